@@ -1,0 +1,247 @@
+//! Potential contact force between two triangles, with a friction spring and normal damping.
+
+/// Contact law of one pair of solids.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactLaw {
+    /// Normal penalty `p` (Pa).
+    pub penalty: f64,
+    /// Tangential spring stiffness per unit thickness (N/m per m).
+    pub tangential: f64,
+    /// Coulomb friction coefficient.
+    pub mu: f64,
+    /// Fraction of critical damping of the normal contact spring.
+    pub damping_ratio: f64,
+}
+
+/// Result of one pair evaluation.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PairOutput {
+    /// Forces on the nodes of triangle a (0..3) then b (3..6), `[fx, fy]` pairs (N).
+    pub forces: [f64; 12],
+    /// Updated elastic tangential slip (m).
+    pub slip: f64,
+    /// Energy dissipated by friction in this step (J).
+    pub friction_work: f64,
+    /// Magnitude of the normal force (N).
+    pub normal: f64,
+}
+
+#[inline(always)]
+fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+/// Area coordinates of `p` in triangle `t` (counter-clockwise).
+#[inline(always)]
+fn area_coords(t: &[[f64; 2]; 3], p: [f64; 2]) -> [f64; 3] {
+    let d = |i: usize| [t[i][0] - p[0], t[i][1] - p[1]];
+    let a2 = cross([t[1][0] - t[0][0], t[1][1] - t[0][1]], [t[2][0] - t[0][0], t[2][1] - t[0][1]]);
+    [cross(d(1), d(2)) / a2, cross(d(2), d(0)) / a2, cross(d(0), d(1)) / a2]
+}
+
+/// Running sums of one directional pass.
+#[derive(Default)]
+struct Acc {
+    /// Forces on the contactor (0..3) and target (3..6) nodes.
+    f: [[f64; 2]; 6],
+    /// Σ |force| · point and Σ |force|, for the friction point.
+    wp: [f64; 2],
+    w: f64,
+}
+
+/// Integrates the force of edge `a→b` of the contactor inside `target`:
+///
+/// ```text
+/// f_edge = −p t ∫ φ_t(P) n_c dΓ,   φ_t = 3 min(λ0, λ1, λ2)
+/// ```
+/// shared between the edge nodes by the linear shape functions and returned to the
+/// target nodes through the area coordinates of each point. φ_t is piecewise linear
+/// between the points where two λ are equal, so two Gauss points per piece are exact.
+#[inline(always)]
+fn edge_in_target(a: [f64; 2], b: [f64; 2], ia: usize, ib: usize, target: &[[f64; 2]; 3], pt: f64, acc: &mut Acc) {
+    let l0 = area_coords(target, a);
+    let l1 = area_coords(target, b);
+    let (mut s0, mut s1) = (0.0_f64, 1.0_f64);
+    for i in 0..3 {
+        let dl = l1[i] - l0[i];
+        if dl == 0.0 {
+            if l0[i] < 0.0 {
+                return;
+            }
+        } else if dl > 0.0 {
+            s0 = s0.max(-l0[i] / dl);
+        } else {
+            s1 = s1.min(-l0[i] / dl);
+        }
+    }
+    if s1 - s0 <= 1e-12 {
+        return;
+    }
+    let mut br = [s0, 0.0, 0.0, 0.0, s1];
+    let mut nb = 1;
+    for (i, j) in [(0, 1), (1, 2), (0, 2)] {
+        let den = (l1[i] - l0[i]) - (l1[j] - l0[j]);
+        if den != 0.0 {
+            let s = (l0[j] - l0[i]) / den;
+            if s > s0 && s < s1 {
+                br[nb] = s;
+                nb += 1;
+            }
+        }
+    }
+    br[nb] = s1;
+    br[1..nb].sort_unstable_by(|x, y| x.total_cmp(y));
+    let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+    let len = (ex * ex + ey * ey).sqrt();
+    // outward normal of a counter-clockwise contactor edge, times −p t |e|
+    let (nx, ny) = (ey / len, -ex / len);
+    const G: f64 = 0.577_350_269_189_625_8;
+    for k in 0..nb {
+        let (lo, hi) = (br[k], br[k + 1]);
+        let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+        for g in [-G, G] {
+            let s = mid + g * half;
+            let lam = [l0[0] + s * (l1[0] - l0[0]), l0[1] + s * (l1[1] - l0[1]), l0[2] + s * (l1[2] - l0[2])];
+            let phi = 3.0 * lam[0].min(lam[1]).min(lam[2]).max(0.0);
+            let mag = pt * phi * len * half;
+            let (fx, fy) = (-mag * nx, -mag * ny);
+            acc.f[ia][0] += (1.0 - s) * fx;
+            acc.f[ia][1] += (1.0 - s) * fy;
+            acc.f[ib][0] += s * fx;
+            acc.f[ib][1] += s * fy;
+            for j in 0..3 {
+                acc.f[3 + j][0] -= lam[j] * fx;
+                acc.f[3 + j][1] -= lam[j] * fy;
+            }
+            acc.wp[0] += mag * (a[0] + s * ex);
+            acc.wp[1] += mag * (a[1] + s * ey);
+            acc.w += mag;
+        }
+    }
+}
+
+/// Forces between triangles `a` and `b` (both counter-clockwise).
+///
+/// Normal part: the potential force of `a`'s edges in `b` plus that of `b`'s edges
+/// in `a`. Friction: an elastic slip `δ += v_t Δt` with force `−k_t δ` capped at
+/// `μ |f_n|`, applied at the force-weighted contact point. Damping:
+/// `−2 ξ sqrt(k m) v_n`, never more than cancels the normal force.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn pair_forces(
+    xa: [[f64; 2]; 3],
+    xb: [[f64; 2]; 3],
+    va: [[f64; 2]; 3],
+    vb: [[f64; 2]; 3],
+    masses: [f64; 2],
+    thickness: f64,
+    law: &ContactLaw,
+    slip: f64,
+    dt: f64,
+) -> PairOutput {
+    let pt = law.penalty * thickness;
+    let mut ab = Acc::default();
+    for i in 0..3 {
+        edge_in_target(xa[i], xa[(i + 1) % 3], i, (i + 1) % 3, &xb, pt, &mut ab);
+    }
+    let mut ba = Acc::default();
+    for i in 0..3 {
+        edge_in_target(xb[i], xb[(i + 1) % 3], i, (i + 1) % 3, &xa, pt, &mut ba);
+    }
+    let mut out = PairOutput::default();
+    let w = ab.w + ba.w;
+    if w <= 0.0 {
+        return out;
+    }
+    let mut fa = [0.0; 2];
+    for k in 0..3 {
+        for d in 0..2 {
+            let on_a = ab.f[k][d] + ba.f[3 + k][d];
+            let on_b = ab.f[3 + k][d] + ba.f[k][d];
+            out.forces[2 * k + d] = on_a;
+            out.forces[6 + 2 * k + d] = on_b;
+            fa[d] += on_a;
+        }
+    }
+    let fn_mag = (fa[0] * fa[0] + fa[1] * fa[1]).sqrt();
+    out.normal = fn_mag;
+    if fn_mag <= 0.0 {
+        return out;
+    }
+    let p = [(ab.wp[0] + ba.wp[0]) / w, (ab.wp[1] + ba.wp[1]) / w];
+    let la = clamp_coords(area_coords(&xa, p));
+    let lb = clamp_coords(area_coords(&xb, p));
+    let vel = |v: &[[f64; 2]; 3], l: [f64; 3]| {
+        [l[0] * v[0][0] + l[1] * v[1][0] + l[2] * v[2][0], l[0] * v[0][1] + l[1] * v[1][1] + l[2] * v[2][1]]
+    };
+    let (pa, pb) = (vel(&va, la), vel(&vb, lb));
+    let (nx, ny) = (fa[0] / fn_mag, fa[1] / fn_mag);
+    let (tx, ty) = (-ny, nx);
+    let (rx, ry) = (pa[0] - pb[0], pa[1] - pb[1]);
+    let (vt, vn) = (rx * tx + ry * ty, rx * nx + ry * ny);
+    let kt = law.tangential * thickness;
+    let trial = slip + vt * dt;
+    let cap = law.mu * fn_mag;
+    let (ft, new_slip) = if kt * trial.abs() > cap {
+        out.friction_work = cap * (trial.abs() - cap / kt);
+        (-cap.copysign(trial), (cap / kt).copysign(trial))
+    } else {
+        (-kt * trial, trial)
+    };
+    out.slip = new_slip;
+    let m_red = masses[0] * masses[1] / (masses[0] + masses[1]);
+    let c = 2.0 * law.damping_ratio * (pt * m_red).sqrt();
+    let fd = (-c * vn).max(-fn_mag);
+    let (gx, gy) = (ft * tx + fd * nx, ft * ty + fd * ny);
+    for k in 0..3 {
+        out.forces[2 * k] += la[k] * gx;
+        out.forces[2 * k + 1] += la[k] * gy;
+        out.forces[6 + 2 * k] -= lb[k] * gx;
+        out.forces[6 + 2 * k + 1] -= lb[k] * gy;
+    }
+    out
+}
+
+#[inline(always)]
+fn clamp_coords(l: [f64; 3]) -> [f64; 3] {
+    let c = [l[0].max(0.0), l[1].max(0.0), l[2].max(0.0)];
+    let s = c[0] + c[1] + c[2];
+    if s > 0.0 {
+        [c[0] / s, c[1] / s, c[2] / s]
+    } else {
+        [1.0 / 3.0; 3]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const LAW: ContactLaw = ContactLaw { penalty: 1e9, tangential: 0.0, mu: 0.0, damping_ratio: 0.0 };
+
+    #[test]
+    fn separated_triangles_feel_nothing() {
+        let a = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+        let b = [[2.0, 0.0], [3.0, 0.0], [2.0, 1.0]];
+        let o = pair_forces(a, b, [[0.0; 2]; 3], [[0.0; 2]; 3], [1.0, 1.0], 1.0, &LAW, 0.0, 1e-6);
+        assert_eq!(o.normal, 0.0);
+    }
+
+    #[test]
+    fn flat_overlap_pushes_apart_with_zero_net_force() {
+        // a: base triangle below y = 0.01; b: triangle resting on y = 0 with its bottom edge inside a.
+        let a = [[-1.0, -1.0], [1.0, -1.0], [0.0, 0.01]];
+        let b = [[-0.1, 0.0], [0.1, 0.0], [0.0, 0.5]];
+        let o = pair_forces(a, b, [[0.0; 2]; 3], [[0.0; 2]; 3], [1.0, 1.0], 1.0, &LAW, 0.0, 1e-6);
+        let (mut sx, mut sy, mut by) = (0.0, 0.0, 0.0);
+        for k in 0..6 {
+            sx += o.forces[2 * k];
+            sy += o.forces[2 * k + 1];
+            if k >= 3 {
+                by += o.forces[2 * k + 1];
+            }
+        }
+        assert!(sx.abs() < 1e-6 * o.normal && sy.abs() < 1e-6 * o.normal);
+        assert!(by > 0.0, "b pushed up: {by}");
+    }
+}

@@ -1,0 +1,6 @@
+//! Constant-strain triangles: co-rotational kinematics and orthotropic elasticity.
+mod cst;
+mod orthotropic;
+
+pub use cst::{cst_forces, cst_reference, CstOutput, CstReference};
+pub use orthotropic::Orthotropic;

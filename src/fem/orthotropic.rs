@@ -1,0 +1,49 @@
+//! Orthotropic plane-stress elasticity along the material axes x and y.
+
+/// Linear orthotropic plane-stress law in the material frame.
+///
+/// With `ν_yx = ν_xy E_y / E_x` and `Δ = 1 − ν_xy ν_yx`:
+///
+/// ```text
+/// σ_x  = (E_x ε_x + ν_xy E_y ε_y) / Δ
+/// σ_y  = (ν_xy E_y ε_x + E_y ε_y) / Δ
+/// τ_xy = G_xy γ_xy,      γ_xy = 2 ε_xy
+/// ```
+///
+/// The isotropic case is `E_x = E_y = E`, `G = E / (2 (1 + ν))`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Orthotropic {
+    pub q11: f64,
+    pub q12: f64,
+    pub q22: f64,
+    pub g: f64,
+}
+
+impl Orthotropic {
+    /// Builds the law from engineering constants (Pa).
+    pub fn new(ex: f64, ey: f64, nu_xy: f64, gxy: f64) -> Self {
+        let nu_yx = nu_xy * ey / ex;
+        let d = 1.0 - nu_xy * nu_yx;
+        Self { q11: ex / d, q12: nu_xy * ey / d, q22: ey / d, g: gxy }
+    }
+
+    /// Isotropic plane-stress law.
+    pub fn isotropic(e: f64, nu: f64) -> Self {
+        Self::new(e, e, nu, e / (2.0 * (1.0 + nu)))
+    }
+
+    /// Stress `[σx, σy, τxy]` from strain `[εx, εy, εxy]` (tensor shear component).
+    #[inline(always)]
+    pub fn stress(&self, eps: [f64; 3]) -> [f64; 3] {
+        [
+            self.q11 * eps[0] + self.q12 * eps[1],
+            self.q12 * eps[0] + self.q22 * eps[1],
+            2.0 * self.g * eps[2],
+        ]
+    }
+
+    /// Largest plane-stress modulus, used for wave speeds and penalties.
+    pub fn max_modulus(&self) -> f64 {
+        self.q11.max(self.q22)
+    }
+}

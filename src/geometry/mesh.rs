@@ -1,0 +1,187 @@
+//! Triangulation of a polygon: structured grids or refined constrained Delaunay (spade).
+use super::Polygon;
+use spade::{AngleLimit, ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation};
+
+/// How a block is meshed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Mesher {
+    /// Constrained Delaunay refinement (min angle ≈ 30°) to a target edge length (m).
+    Delaunay { size: f64 },
+    /// A rectangle split into `nx × ny` cells of two triangles each.
+    Grid { nx: usize, ny: usize },
+}
+
+/// Nodes and counter-clockwise triangles of one block.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MeshPiece {
+    pub points: Vec<[f64; 2]>,
+    pub tris: Vec<[u32; 3]>,
+}
+
+/// Why a polygon could not be meshed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MeshError {
+    #[error("polygon is not simple or has fewer than 3 vertices")]
+    NotSimple,
+    #[error("grid meshing needs an axis-aligned rectangle")]
+    NotRectangle,
+    #[error("mesh size {0} m is not positive")]
+    BadSize(f64),
+    #[error("triangulation failed: {0}")]
+    Triangulation(String),
+}
+
+/// Meshes a polygon.
+pub fn mesh_polygon(poly: &Polygon, mesher: Mesher) -> Result<MeshPiece, MeshError> {
+    if !poly.is_simple() {
+        return Err(MeshError::NotSimple);
+    }
+    match mesher {
+        Mesher::Grid { nx, ny } => grid(poly, nx.max(1), ny.max(1)),
+        Mesher::Delaunay { size } => delaunay(poly, size),
+    }
+}
+
+fn grid(poly: &Polygon, nx: usize, ny: usize) -> Result<MeshPiece, MeshError> {
+    let b = poly.bounds();
+    if poly.points.len() != 4 || (poly.area() - (b[2] - b[0]) * (b[3] - b[1])).abs() > 1e-9 * poly.area() {
+        return Err(MeshError::NotRectangle);
+    }
+    let mut m = MeshPiece::default();
+    for j in 0..=ny {
+        for i in 0..=nx {
+            let x = b[0] + (b[2] - b[0]) * i as f64 / nx as f64;
+            let y = b[1] + (b[3] - b[1]) * j as f64 / ny as f64;
+            m.points.push([x, y]);
+        }
+    }
+    let id = |i: usize, j: usize| (j * (nx + 1) + i) as u32;
+    for j in 0..ny {
+        for i in 0..nx {
+            let (a, b2, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            if (i + j) % 2 == 0 {
+                m.tris.push([a, b2, c]);
+                m.tris.push([a, c, d]);
+            } else {
+                m.tris.push([a, b2, d]);
+                m.tris.push([b2, c, d]);
+            }
+        }
+    }
+    Ok(m)
+}
+
+fn delaunay(poly: &Polygon, size: f64) -> Result<MeshPiece, MeshError> {
+    if !(size > 0.0) {
+        return Err(MeshError::BadSize(size));
+    }
+    let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
+    let n = poly.points.len();
+    // split boundary edges to the target size first, so boundary nodes are regular
+    let mut handles = Vec::new();
+    for i in 0..n {
+        let (a, b) = (poly.points[i], poly.points[(i + 1) % n]);
+        let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+        let k = (len / size).ceil().max(1.0) as usize;
+        for s in 0..k {
+            let t = s as f64 / k as f64;
+            let p = Point2::new(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
+            handles.push(cdt.insert(p).map_err(|e| MeshError::Triangulation(format!("{e:?}")))?);
+        }
+    }
+    for i in 0..handles.len() {
+        let (a, b) = (handles[i], handles[(i + 1) % handles.len()]);
+        if a != b && !cdt.can_add_constraint(a, b) {
+            return Err(MeshError::NotSimple);
+        }
+        cdt.add_constraint(a, b);
+    }
+    let area_target = size * size * 3f64.sqrt() / 4.0;
+    let budget = (4.0 * poly.area() / area_target) as usize + 8 * handles.len() + 100;
+    let params = RefinementParameters::<f64>::new()
+        .exclude_outer_faces(true)
+        .keep_constraint_edges()
+        .with_angle_limit(AngleLimit::from_deg(30.0))
+        .with_max_allowed_area(area_target * 1.5)
+        .with_max_additional_vertices(budget);
+    cdt.refine(params);
+    let mut map = vec![u32::MAX; cdt.num_vertices()];
+    let mut m = MeshPiece::default();
+    for f in cdt.inner_faces() {
+        let vs = f.vertices();
+        let p: Vec<[f64; 2]> = vs.iter().map(|v| [v.position().x, v.position().y]).collect();
+        let c = [(p[0][0] + p[1][0] + p[2][0]) / 3.0, (p[0][1] + p[1][1] + p[2][1]) / 3.0];
+        if !poly.contains(c) {
+            continue;
+        }
+        let mut tri = [0u32; 3];
+        for (k, v) in vs.iter().enumerate() {
+            let i = v.fix().index();
+            if map[i] == u32::MAX {
+                map[i] = m.points.len() as u32;
+                m.points.push(p[k]);
+            }
+            tri[k] = map[i];
+        }
+        let (a, b, c) = (m.points[tri[0] as usize], m.points[tri[1] as usize], m.points[tri[2] as usize]);
+        if (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]) < 0.0 {
+            tri.swap(1, 2);
+        }
+        m.tris.push(tri);
+    }
+    if m.tris.is_empty() {
+        return Err(MeshError::Triangulation("no triangles inside the polygon".into()));
+    }
+    Ok(m)
+}
+
+/// Smallest interior angle of a mesh (degrees).
+pub fn min_angle_deg(m: &MeshPiece) -> f64 {
+    let mut worst: f64 = 180.0;
+    for t in &m.tris {
+        for k in 0..3 {
+            let (a, b, c) = (m.points[t[k] as usize], m.points[t[(k + 1) % 3] as usize], m.points[t[(k + 2) % 3] as usize]);
+            let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - a[0], c[1] - a[1]]);
+            let cosang = (u[0] * v[0] + u[1] * v[1]) / ((u[0].hypot(u[1])) * (v[0].hypot(v[1])));
+            worst = worst.min(cosang.clamp(-1.0, 1.0).acos().to_degrees());
+        }
+    }
+    worst
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn delaunay_rectangle_has_no_slivers_and_right_area() {
+        let p = Polygon::rectangle(0.0, 0.0, 0.21, 0.05);
+        let m = mesh_polygon(&p, Mesher::Delaunay { size: 0.02 }).unwrap();
+        let area: f64 = m
+            .tris
+            .iter()
+            .map(|t| {
+                let (a, b, c) = (m.points[t[0] as usize], m.points[t[1] as usize], m.points[t[2] as usize]);
+                0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]))
+            })
+            .sum();
+        assert!((area - p.area()).abs() < 1e-12);
+        assert!(min_angle_deg(&m) > 25.0, "{}", min_angle_deg(&m));
+    }
+
+    #[test]
+    fn l_shape_is_meshed_inside_only() {
+        let p = Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 0.4], [0.4, 0.4], [0.4, 1.0], [0.0, 1.0]]);
+        let m = mesh_polygon(&p, Mesher::Delaunay { size: 0.1 }).unwrap();
+        let area: f64 = m
+            .tris
+            .iter()
+            .map(|t| {
+                let (a, b, c) = (m.points[t[0] as usize], m.points[t[1] as usize], m.points[t[2] as usize]);
+                0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]))
+            })
+            .sum();
+        assert!((area - 0.64).abs() < 1e-9, "{area}");
+        assert!(min_angle_deg(&m) > 20.0);
+    }
+}

@@ -1,0 +1,6 @@
+//! Block outlines (lyon paths) and their triangulation into CST meshes.
+mod mesh;
+mod polygon;
+
+pub use mesh::{mesh_polygon, min_angle_deg, MeshError, MeshPiece, Mesher};
+pub use polygon::Polygon;

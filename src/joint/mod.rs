@@ -1,0 +1,6 @@
+//! Crack elements: Munjiza's combined single and smeared crack model.
+mod crack;
+mod softening;
+
+pub use crack::{crack_forces, crack_point_traction, CrackLaw, CrackOutput, CrackPoint};
+pub use softening::{softening, SOFTENING_INTEGRAL};

@@ -1,0 +1,12 @@
+//! fdem: combined finite-discrete element simulation of masonry, scripted in Rhai.
+pub mod contact;
+pub mod error;
+pub mod fem;
+pub mod geometry;
+pub mod joint;
+pub mod model;
+pub mod sim;
+
+pub use error::{FdemError, Result};
+pub use model::{Model, ModelBuilder};
+pub use sim::{RunResult, Simulation};

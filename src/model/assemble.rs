@@ -1,0 +1,259 @@
+//! Meshes the blocks and resolves selections into a flat [`Model`].
+use super::builder::{LoadSpec, MeasureSpec, ModelBuilder, Selector, Side};
+use super::types::*;
+use crate::error::{FdemError, Result};
+use crate::geometry::mesh_polygon;
+use std::collections::HashMap;
+
+pub(super) fn assemble(b: &ModelBuilder) -> Result<Model> {
+    check_overlaps(b)?;
+    let mut m = Model {
+        solids: b.solids.clone(),
+        bodies: vec![],
+        nodes: vec![],
+        node_body: vec![],
+        tris: vec![],
+        tri_body: vec![],
+        tri_on_boundary: vec![],
+        joints: vec![],
+        loads: vec![],
+        initial_factors: b.loads.iter().map(|l| l.1).collect(),
+        phases: vec![],
+        measures: vec![],
+        numerics: b.numerics.clone(),
+    };
+    for (id, spec) in b.blocks.iter().enumerate() {
+        let piece = mesh_polygon(&spec.outline, spec.mesher)
+            .map_err(|source| FdemError::Mesh { block: spec.name.clone(), id, source })?;
+        let solid = b.solids.iter().position(|s| s.name == spec.solid).unwrap() as u32;
+        let (n0, t0) = (m.nodes.len() as u32, m.tris.len() as u32);
+        add_piece(&mut m, &piece, id as u32, solid, spec.fidelity);
+        m.bodies.push(Body {
+            name: spec.name.clone(),
+            tag: spec.tag.clone(),
+            solid,
+            fidelity: spec.fidelity,
+            thickness: spec.thickness,
+            nodes: n0..m.nodes.len() as u32,
+            tris: t0..m.tris.len() as u32,
+        });
+    }
+    let sup = b.supports.iter().map(|s| resolve_motion(&m, s)).collect::<Result<Vec<_>>>()?;
+    for (spec, _) in &b.loads {
+        let l = match spec {
+            LoadSpec::Gravity(g) => Load::Gravity(*g),
+            LoadSpec::Pressure { on, pressure } => Load::Nodal(pressure_forces(&m, on, *pressure)?),
+            LoadSpec::Force { on, force } => {
+                let n = select(&m, on)?;
+                let k = 1.0 / n.len() as f64;
+                Load::Nodal(n.iter().map(|&i| (i, [force[0] * k, force[1] * k])).collect())
+            }
+        };
+        m.loads.push(l);
+    }
+    for (i, p) in b.phases.iter().enumerate() {
+        let mut motions = if i == 0 { sup.clone() } else { vec![] };
+        for s in &p.motions {
+            motions.push(resolve_motion(&m, s)?);
+        }
+        m.phases.push(Phase {
+            name: p.name.clone(),
+            duration: p.duration,
+            motions,
+            ramps: p.ramps.clone(),
+            mass_damping: p.mass_damping,
+            velocity_ramp: p.velocity_ramp,
+            until: p.until.clone(),
+        });
+    }
+    if m.phases.is_empty() && !sup.is_empty() {
+        return Err(FdemError::Invalid("the analysis has no phase".into()));
+    }
+    for (name, spec) in &b.measures {
+        let kind = match spec {
+            MeasureSpec::Reaction(s, d) => MeasureKind::Reaction(select(&m, s)?, *d),
+            MeasureSpec::Displacement(s, d) => MeasureKind::Displacement(select(&m, s)?, *d),
+        };
+        m.measures.push(Measure { name: name.clone(), kind });
+    }
+    Ok(m)
+}
+
+/// Adds one meshed block: shared nodes for elastic blocks, own nodes plus crack
+/// elements on every internal edge for fracturable ones.
+fn add_piece(m: &mut Model, piece: &crate::geometry::MeshPiece, body: u32, solid: u32, fid: Fidelity) {
+    let n0 = m.nodes.len() as u32;
+    let t0 = m.tris.len() as u32;
+    // edge → (triangle, local edge) of the first triangle seen
+    let mut edges: HashMap<(u32, u32), (usize, usize)> = HashMap::new();
+    let mut on_boundary = vec![[true; 3]; piece.tris.len()];
+    let mut pairs = vec![];
+    for (t, tri) in piece.tris.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (tri[k], tri[(k + 1) % 3]);
+            if let Some(&(t2, k2)) = edges.get(&(b, a)) {
+                on_boundary[t][k] = false;
+                on_boundary[t2][k2] = false;
+                pairs.push((t2, k2, t, k));
+            } else {
+                edges.insert((a, b), (t, k));
+            }
+        }
+    }
+    match fid {
+        Fidelity::Elastic => {
+            for p in &piece.points {
+                m.nodes.push(*p);
+                m.node_body.push(body);
+            }
+            for tri in &piece.tris {
+                m.tris.push([tri[0] + n0, tri[1] + n0, tri[2] + n0]);
+            }
+        }
+        Fidelity::Fracturable => {
+            for tri in &piece.tris {
+                let base = m.nodes.len() as u32;
+                for &v in tri {
+                    m.nodes.push(piece.points[v as usize]);
+                    m.node_body.push(body);
+                }
+                m.tris.push([base, base + 1, base + 2]);
+            }
+            for (ta, ka, tb, kb) in pairs {
+                let na = |k: usize| n0 + (ta * 3 + k % 3) as u32;
+                let nb = |k: usize| n0 + (tb * 3 + k % 3) as u32;
+                // A's edge ka runs a0→a1; B's edge kb runs a1→a0.
+                let nodes = [na(ka), na(ka + 1), nb(kb), nb(kb + 1)];
+                let (p, q) = (m.nodes[nodes[0] as usize], m.nodes[nodes[1] as usize]);
+                m.joints.push(Joint {
+                    nodes,
+                    tris: [t0 + ta as u32, t0 + tb as u32],
+                    solid,
+                    length: (q[0] - p[0]).hypot(q[1] - p[1]),
+                });
+            }
+        }
+    }
+    for b in on_boundary {
+        m.tri_body.push(body);
+        m.tri_on_boundary.push(b.iter().any(|&x| x));
+    }
+}
+
+fn check_overlaps(b: &ModelBuilder) -> Result<()> {
+    let boxes: Vec<[f64; 4]> = b.blocks.iter().map(|s| s.outline.bounds()).collect();
+    for i in 0..b.blocks.len() {
+        for j in 0..b.blocks.len() {
+            let (p, q) = (boxes[i], boxes[j]);
+            if i == j || p[0] >= q[2] || q[0] >= p[2] || p[1] >= q[3] || q[1] >= p[3] {
+                continue;
+            }
+            let a = &b.blocks[i].outline;
+            let n = a.points.len() as f64;
+            let c = a.points.iter().fold([0.0, 0.0], |s, p| [s[0] + p[0] / n, s[1] + p[1] / n]);
+            for v in &a.points {
+                let w = [v[0] + 1e-6 * (c[0] - v[0]), v[1] + 1e-6 * (c[1] - v[1])];
+                if b.blocks[j].outline.contains(w) {
+                    return Err(FdemError::Overlap { a: b.blocks[i].name.clone(), b: b.blocks[j].name.clone() });
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn body_box(m: &Model, body: usize) -> [f64; 4] {
+    let mut bb = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    for n in m.bodies[body].nodes.clone() {
+        let p = m.nodes[n as usize];
+        bb = [bb[0].min(p[0]), bb[1].min(p[1]), bb[2].max(p[0]), bb[3].max(p[1])];
+    }
+    bb
+}
+
+fn on_side(p: [f64; 2], bb: [f64; 4], side: Side) -> bool {
+    let tol = 1e-9 * (bb[2] - bb[0]).max(bb[3] - bb[1]);
+    match side {
+        Side::Bottom => (p[1] - bb[1]).abs() <= tol,
+        Side::Top => (p[1] - bb[3]).abs() <= tol,
+        Side::Left => (p[0] - bb[0]).abs() <= tol,
+        Side::Right => (p[0] - bb[2]).abs() <= tol,
+    }
+}
+
+/// Node ids matched by a selector, in increasing order; an empty match is an error.
+pub fn select(m: &Model, s: &Selector) -> Result<Vec<u32>> {
+    let mut out = vec![];
+    for (bi, body) in m.bodies.iter().enumerate() {
+        if s.body.as_ref().is_some_and(|n| *n != body.name) || s.tag.as_ref().is_some_and(|t| *t != body.tag) {
+            continue;
+        }
+        let bb = body_box(m, bi);
+        for n in body.nodes.clone() {
+            let p = m.nodes[n as usize];
+            if let Some(r) = s.region {
+                if p[0] < r[0] || p[0] > r[2] || p[1] < r[1] || p[1] > r[3] {
+                    continue;
+                }
+            }
+            if s.side.is_some_and(|side| !on_side(p, bb, side)) {
+                continue;
+            }
+            out.push(n);
+        }
+    }
+    if out.is_empty() {
+        return Err(FdemError::EmptySelection(s.to_string()));
+    }
+    Ok(out)
+}
+
+fn resolve_motion(m: &Model, s: &super::builder::MotionSpec) -> Result<Motion> {
+    Ok(Motion { nodes: select(m, &s.nodes)?, dof: s.dof })
+}
+
+/// Nodal forces of a uniform pressure on the outline edges whose both nodes are selected.
+fn pressure_forces(m: &Model, on: &Selector, p: f64) -> Result<Vec<(u32, [f64; 2])>> {
+    let sel = select(m, on)?;
+    let chosen: std::collections::HashSet<u32> = sel.iter().copied().collect();
+    let mut acc: std::collections::BTreeMap<u32, [f64; 2]> = Default::default();
+    let mut edge_count: HashMap<(u32, u32), u32> = HashMap::new();
+    // outline edges: for shared-node bodies an edge used once; for fracturable ones, edges of
+    // boundary triangles with no crack element on them.
+    let mut jointed = std::collections::HashSet::new();
+    for j in &m.joints {
+        jointed.insert((j.nodes[0], j.nodes[1]));
+        jointed.insert((j.nodes[2], j.nodes[3]));
+    }
+    for t in &m.tris {
+        for k in 0..3 {
+            let (a, b) = (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]));
+            *edge_count.entry((a, b)).or_default() += 1;
+        }
+    }
+    for (ti, t) in m.tris.iter().enumerate() {
+        let th = m.bodies[m.tri_body[ti] as usize].thickness;
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            let key = (a.min(b), a.max(b));
+            if edge_count[&key] != 1 || jointed.contains(&(a, b)) || jointed.contains(&(b, a)) {
+                continue;
+            }
+            if !(chosen.contains(&a) && chosen.contains(&b)) {
+                continue;
+            }
+            let (pa, pb) = (m.nodes[a as usize], m.nodes[b as usize]);
+            // outward normal of a counter-clockwise edge is (dy, −dx); pressure pushes inwards
+            let (fx, fy) = (-(pb[1] - pa[1]) * p * th * 0.5, (pb[0] - pa[0]) * p * th * 0.5);
+            for n in [a, b] {
+                let e = acc.entry(n).or_default();
+                e[0] += fx;
+                e[1] += fy;
+            }
+        }
+    }
+    if acc.is_empty() {
+        return Err(FdemError::EmptySelection(format!("pressure edges of {on}")));
+    }
+    Ok(acc.into_iter().collect())
+}

@@ -1,0 +1,220 @@
+//! `ModelBuilder`: filled by scripts or Rust, validated once by `build()`.
+use super::assemble::assemble;
+use super::types::*;
+use crate::error::{FdemError, Result};
+use crate::geometry::{Mesher, Polygon};
+
+/// One block as the user describes it.
+#[derive(Clone, Debug)]
+pub struct BlockSpec {
+    pub name: String,
+    pub tag: String,
+    pub outline: Polygon,
+    pub solid: String,
+    pub fidelity: Fidelity,
+    pub mesher: Mesher,
+    pub thickness: f64,
+}
+
+/// Which side of a block's bounding box.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    Bottom,
+    Top,
+    Left,
+    Right,
+}
+
+impl std::str::FromStr for Side {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        Ok(match s {
+            "bottom" => Side::Bottom,
+            "top" => Side::Top,
+            "left" => Side::Left,
+            "right" => Side::Right,
+            _ => return Err(format!("unknown side `{s}` (bottom, top, left, right)")),
+        })
+    }
+}
+
+/// A symbolic node selection, resolved after meshing.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Selector {
+    /// Block name, or any block if `None`.
+    pub body: Option<String>,
+    /// Block tag, or any tag.
+    pub tag: Option<String>,
+    /// Box `[xmin, ymin, xmax, ymax]` (m).
+    pub region: Option<[f64; 4]>,
+    /// Nodes on one side of the block's bounding box.
+    pub side: Option<Side>,
+}
+
+impl std::fmt::Display for Selector {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:?}", self)
+    }
+}
+
+/// A boundary-condition change in a phase, before resolution.
+#[derive(Clone, Debug)]
+pub struct MotionSpec {
+    pub nodes: Selector,
+    pub dof: [Option<Dof>; 2],
+}
+
+/// A load before resolution.
+#[derive(Clone, Debug)]
+pub enum LoadSpec {
+    Gravity([f64; 2]),
+    /// Pressure (Pa) on the outline edges of the selected side of a block, pointing inwards.
+    Pressure { on: Selector, pressure: f64 },
+    /// Total force (N) shared equally by the selected nodes.
+    Force { on: Selector, force: [f64; 2] },
+}
+
+/// A phase before resolution.
+#[derive(Clone, Debug)]
+pub struct PhaseSpec {
+    pub name: String,
+    pub duration: f64,
+    pub motions: Vec<MotionSpec>,
+    pub ramps: Vec<LoadRamp>,
+    pub mass_damping: f64,
+    pub velocity_ramp: f64,
+    pub until: Vec<EndCondition>,
+}
+
+impl PhaseSpec {
+    pub fn new(name: &str, duration: f64) -> Self {
+        Self {
+            name: name.into(),
+            duration,
+            motions: vec![],
+            ramps: vec![],
+            mass_damping: 0.0,
+            velocity_ramp: 0.0,
+            until: vec![],
+        }
+    }
+}
+
+/// What a measure will read, before resolution.
+#[derive(Clone, Debug)]
+pub enum MeasureSpec {
+    Reaction(Selector, usize),
+    Displacement(Selector, usize),
+}
+
+/// Collects a scene; `build()` validates it into a [`Model`].
+#[derive(Clone, Debug, Default)]
+pub struct ModelBuilder {
+    pub solids: Vec<Solid>,
+    pub blocks: Vec<BlockSpec>,
+    pub supports: Vec<MotionSpec>,
+    pub loads: Vec<(LoadSpec, f64)>,
+    pub phases: Vec<PhaseSpec>,
+    pub measures: Vec<(String, MeasureSpec)>,
+    pub numerics: Numerics,
+}
+
+impl ModelBuilder {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds or replaces a solid material.
+    pub fn solid(&mut self, s: Solid) -> &mut Self {
+        self.solids.retain(|o| o.name != s.name);
+        self.solids.push(s);
+        self
+    }
+
+    /// Adds a block; returns its index.
+    pub fn block(&mut self, b: BlockSpec) -> usize {
+        self.blocks.push(b);
+        self.blocks.len() - 1
+    }
+
+    /// A support held for the whole analysis (phases may change it).
+    pub fn support(&mut self, m: MotionSpec) {
+        self.supports.push(m);
+    }
+
+    /// Adds a load with its initial factor; returns its index.
+    pub fn load(&mut self, l: LoadSpec, initial_factor: f64) -> usize {
+        self.loads.push((l, initial_factor));
+        self.loads.len() - 1
+    }
+
+    pub fn phase(&mut self, p: PhaseSpec) {
+        self.phases.push(p);
+    }
+
+    pub fn measure(&mut self, name: &str, m: MeasureSpec) {
+        self.measures.push((name.into(), m));
+    }
+
+    /// Validates the scene, meshes it and resolves selections.
+    pub fn build(&self) -> Result<Model> {
+        self.validate()?;
+        assemble(self)
+    }
+
+    fn validate(&self) -> Result<()> {
+        let bad = |m: String| Err(FdemError::Invalid(m));
+        for s in &self.solids {
+            let e = &s.elastic;
+            if !(s.density > 0.0) || !(e.q11 > 0.0) || !(e.q22 > 0.0) || !(e.g > 0.0) {
+                return bad(format!("material `{}`: density and moduli must be positive", s.name));
+            }
+            if !(e.q11 * e.q22 > e.q12 * e.q12) {
+                return bad(format!("material `{}`: Poisson ratio makes the stiffness indefinite", s.name));
+            }
+            let c = &s.crack;
+            if !(c.ft > 0.0 && c.fs > 0.0 && c.gf1 > 0.0 && c.gf2 > 0.0) || c.mu < 0.0 || s.friction < 0.0 {
+                return bad(format!("material `{}`: ft, fs, GfI, GfII must be positive and friction non-negative", s.name));
+            }
+        }
+        let mut names = std::collections::HashSet::new();
+        for b in &self.blocks {
+            if !names.insert(b.name.as_str()) {
+                return bad(format!("two blocks are named `{}`", b.name));
+            }
+            if !(b.thickness > 0.0) {
+                return bad(format!("block `{}`: thickness must be positive", b.name));
+            }
+            if !self.solids.iter().any(|s| s.name == b.solid) {
+                return Err(FdemError::UnknownSolid { block: b.name.clone(), solid: b.solid.clone() });
+            }
+        }
+        if self.blocks.is_empty() {
+            return bad("the scene has no blocks".into());
+        }
+        for p in &self.phases {
+            if !(p.duration > 0.0) {
+                return bad(format!("phase `{}`: duration must be positive", p.name));
+            }
+            for r in &p.ramps {
+                if r.load >= self.loads.len() {
+                    return bad(format!("phase `{}`: load {} does not exist", p.name, r.load));
+                }
+            }
+            for u in &p.until {
+                let (EndCondition::Reaches(n, _) | EndCondition::DropsBelow(n, _)) = u;
+                if !self.measures.iter().any(|(m, _)| m == n) {
+                    return Err(FdemError::UnknownMeasure(n.clone()));
+                }
+            }
+        }
+        let n = &self.numerics;
+        if !(n.dt_safety > 0.0 && n.dt_safety <= 1.0) {
+            return bad(format!("dt_safety {} must be in (0, 1]", n.dt_safety));
+        }
+        if !(n.penalty_factor > 0.0) {
+            return bad("penalty factor must be positive".into());
+        }
+        Ok(())
+    }
+}

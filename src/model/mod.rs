@@ -1,0 +1,7 @@
+//! The model: a builder that scripts fill, and the validated, immutable model it builds.
+mod assemble;
+mod builder;
+mod types;
+
+pub use builder::ModelBuilder;
+pub use types::*;

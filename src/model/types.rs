@@ -1,0 +1,177 @@
+//! Plain data of a validated model (SI units, no Rhai types).
+use crate::fem::Orthotropic;
+use crate::joint::CrackLaw;
+
+/// A solid material of blocks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Solid {
+    pub name: String,
+    /// Density ρ (kg/m³).
+    pub density: f64,
+    /// Orthotropic elasticity along the material axes (global x, y).
+    pub elastic: Orthotropic,
+    /// Crack law of the crack elements inside fracturable blocks.
+    pub crack: CrackLaw,
+    /// Coulomb friction coefficient of dry contact.
+    pub friction: f64,
+    /// Viscous damping of the triangles as a fraction ξ of critical for the element mode.
+    pub damping_ratio: f64,
+}
+
+/// How much a block may do, and how much it costs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fidelity {
+    /// One elastic body: triangles share nodes, no crack elements.
+    Elastic,
+    /// Every triangle owns its nodes; every internal edge is a crack element.
+    Fracturable,
+}
+
+/// One block of the assembled mesh.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Body {
+    pub name: String,
+    pub tag: String,
+    pub solid: u32,
+    pub fidelity: Fidelity,
+    /// Out-of-plane thickness (m).
+    pub thickness: f64,
+    pub nodes: std::ops::Range<u32>,
+    pub tris: std::ops::Range<u32>,
+}
+
+/// A four-node crack element: edge 0→1 of triangle `tris[0]`, edge 3→2 of `tris[1]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Joint {
+    pub nodes: [u32; 4],
+    pub tris: [u32; 2],
+    pub solid: u32,
+    /// Initial length (m).
+    pub length: f64,
+}
+
+/// A prescribed state of one degree of freedom.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Dof {
+    Free,
+    /// Velocity prescribed (m/s); 0 holds the current position.
+    Velocity(f64),
+}
+
+/// A change of boundary condition on a node set at the start of a phase.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Motion {
+    pub nodes: Vec<u32>,
+    /// `[x, y]`; `None` leaves that direction as it was.
+    pub dof: [Option<Dof>; 2],
+}
+
+/// An external load whose factor each phase can ramp.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Load {
+    /// Acceleration of gravity applied to all masses (m/s²).
+    Gravity([f64; 2]),
+    /// Nodal forces at factor 1 (N), e.g. an edge pressure.
+    Nodal(Vec<(u32, [f64; 2])>),
+}
+
+/// Ramp of one load's factor during a phase.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoadRamp {
+    pub load: usize,
+    pub to: f64,
+    /// Time over which the factor moves from its current value to `to` (s).
+    pub over: f64,
+}
+
+/// A named quantity recorded in `curve.csv`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measure {
+    pub name: String,
+    pub kind: MeasureKind,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum MeasureKind {
+    /// Sum of the support reactions on the nodes in direction 0 (x) or 1 (y), N.
+    Reaction(Vec<u32>, usize),
+    /// Mean displacement of the nodes in direction 0 or 1, m.
+    Displacement(Vec<u32>, usize),
+}
+
+/// When a phase stops early.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EndCondition {
+    /// `|measure| ≥ value`.
+    Reaches(String, f64),
+    /// After the peak of `|measure|`, it fell below `fraction · peak`.
+    DropsBelow(String, f64),
+}
+
+/// One stage of the analysis.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Phase {
+    pub name: String,
+    /// Longest duration (s).
+    pub duration: f64,
+    pub motions: Vec<Motion>,
+    pub ramps: Vec<LoadRamp>,
+    /// Mass-proportional damping α (1/s) during the phase.
+    pub mass_damping: f64,
+    /// Time over which prescribed velocities rise smoothly from 0 (s).
+    pub velocity_ramp: f64,
+    pub until: Vec<EndCondition>,
+}
+
+/// Numerical settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Numerics {
+    /// Δt = safety · Δt_crit unless `dt` is set.
+    pub dt_safety: f64,
+    pub dt: Option<f64>,
+    /// Contact and joint penalty as a multiple of the larger modulus: p = α E.
+    pub penalty_factor: f64,
+    /// Tangential contact stiffness as a fraction of the normal penalty.
+    pub tangential_factor: f64,
+    /// Damping ratio of the normal contact spring.
+    pub contact_damping: f64,
+    /// Broad-phase buffer (m); `None` picks a tenth of the smallest element.
+    pub contact_buffer: Option<f64>,
+    /// Rows written to the curve per phase.
+    pub samples_per_phase: usize,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Self {
+            dt_safety: 0.5,
+            dt: None,
+            penalty_factor: 10.0,
+            tangential_factor: 0.5,
+            contact_damping: 0.2,
+            contact_buffer: None,
+            samples_per_phase: 500,
+        }
+    }
+}
+
+/// The validated model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    pub solids: Vec<Solid>,
+    pub bodies: Vec<Body>,
+    /// Reference node positions (m).
+    pub nodes: Vec<[f64; 2]>,
+    pub node_body: Vec<u32>,
+    pub tris: Vec<[u32; 3]>,
+    pub tri_body: Vec<u32>,
+    /// Triangles with an edge on their block's outline.
+    pub tri_on_boundary: Vec<bool>,
+    pub joints: Vec<Joint>,
+    pub loads: Vec<Load>,
+    /// Factor of each load before the first phase.
+    pub initial_factors: Vec<f64>,
+    pub phases: Vec<Phase>,
+    pub measures: Vec<Measure>,
+    pub numerics: Numerics,
+}

@@ -1,0 +1,49 @@
+//! Energy bookkeeping of the step loop (J).
+
+/// Energies and works since the start of the run (J).
+///
+/// Balance: `external + support = kinetic + strain + viscous + mass_damping + joint + contact`,
+/// where `joint` and `contact` are the works absorbed by crack elements and contacts
+/// (stored penalty energy plus fracture and friction dissipation).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Energy {
+    pub kinetic: f64,
+    pub strain: f64,
+    pub external: f64,
+    pub support: f64,
+    pub viscous: f64,
+    pub mass_damping: f64,
+    pub joint: f64,
+    pub contact: f64,
+    /// Part of `contact` dissipated by Coulomb friction.
+    pub friction: f64,
+}
+
+impl Energy {
+    /// Input minus stored and dissipated energy (J).
+    pub fn residual(&self) -> f64 {
+        self.external + self.support
+            - (self.kinetic + self.strain + self.viscous + self.mass_damping + self.joint + self.contact)
+    }
+
+    /// Residual relative to the largest energy term.
+    pub fn balance_error(&self) -> f64 {
+        let scale = [
+            self.kinetic,
+            self.strain,
+            self.external.abs(),
+            self.support.abs(),
+            self.viscous,
+            self.mass_damping,
+            self.joint.abs(),
+            self.contact.abs(),
+        ]
+        .into_iter()
+        .fold(0.0, f64::max);
+        if scale > 0.0 {
+            self.residual().abs() / scale
+        } else {
+            0.0
+        }
+    }
+}

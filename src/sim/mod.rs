@@ -1,0 +1,12 @@
+//! The explicit FEM/DEM simulation: flat arrays, one-screen step, phases and measures.
+mod contact_stage;
+mod energy;
+mod run;
+mod state;
+mod step;
+mod timestep;
+
+pub use energy::Energy;
+pub use run::{EndState, Progress, RunResult, Sample};
+pub use state::Simulation;
+pub use timestep::StepLimit;

@@ -1,0 +1,189 @@
+//! Runs the phases of a model: boundary-condition changes, load ramps, sampling, end conditions.
+use super::{Energy, Simulation, StepLimit};
+use crate::model::{Dof, EndCondition, MeasureKind};
+
+/// One row of the curve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sample {
+    pub step: u64,
+    pub time: f64,
+    pub phase: usize,
+    /// Measures, in the model's order (reactions averaged since the previous row).
+    pub values: Vec<f64>,
+    pub energy: Energy,
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EndState {
+    Completed,
+    Unstable(String),
+}
+
+impl EndState {
+    pub fn label(&self) -> &'static str {
+        match self {
+            EndState::Completed => "completed",
+            EndState::Unstable(_) => "unstable",
+        }
+    }
+}
+
+/// Everything a run produced.
+#[derive(Clone, Debug)]
+pub struct RunResult {
+    pub measures: Vec<String>,
+    pub samples: Vec<Sample>,
+    pub end: EndState,
+    pub steps: u64,
+    pub wall_time: f64,
+    pub limit: StepLimit,
+    pub counts: (usize, usize, usize),
+}
+
+impl RunResult {
+    /// Column of a measure by name.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let i = self.measures.iter().position(|m| m == name)?;
+        Some(self.samples.iter().map(|s| s.values[i]).collect())
+    }
+
+    /// Value of largest magnitude of a measure.
+    pub fn peak(&self, name: &str) -> Option<f64> {
+        self.column(name).map(|c| c.into_iter().fold(0.0, |a: f64, b| if b.abs() > a.abs() { b } else { a }))
+    }
+
+    /// Largest energy-balance error over the rows.
+    pub fn energy_error(&self) -> f64 {
+        self.samples.iter().map(|s| s.energy.balance_error()).fold(0.0, f64::max)
+    }
+}
+
+/// Receives progress as the fraction of the planned duration that has run.
+pub trait Progress {
+    fn update(&mut self, _fraction: f64, _sim: &Simulation) {}
+}
+
+impl Progress for () {}
+
+impl Simulation {
+    fn start_phase(&mut self, p: usize) {
+        let model = self.model.clone();
+        let phase = &model.phases[p];
+        for m in &phase.motions {
+            for &n in &m.nodes {
+                for d in 0..2 {
+                    if let Some(dof) = m.dof[d] {
+                        self.set_dof(n, d, dof);
+                    }
+                }
+            }
+        }
+        self.mass_damping = phase.mass_damping;
+    }
+
+    fn measure_values(&self, reaction_sum: &[f64], window: u64) -> Vec<f64> {
+        self.model
+            .measures
+            .iter()
+            .enumerate()
+            .map(|(k, m)| match &m.kind {
+                MeasureKind::Reaction(..) => reaction_sum[k] / window.max(1) as f64,
+                MeasureKind::Displacement(nodes, d) => {
+                    nodes.iter().map(|&n| self.x[n as usize][*d] - self.model.nodes[n as usize][*d]).sum::<f64>()
+                        / nodes.len() as f64
+                }
+            })
+            .collect()
+    }
+
+    /// Runs every phase of the model. Stops early on an end condition or instability.
+    pub fn run(&mut self, progress: &mut dyn Progress) -> RunResult {
+        let clock = std::time::Instant::now();
+        let model = self.model.clone();
+        let total: f64 = model.phases.iter().map(|p| p.duration).sum();
+        let nm = model.measures.len();
+        let mut samples = vec![];
+        let mut end = EndState::Completed;
+        let mut before = 0.0;
+        'phases: for (pi, phase) in model.phases.iter().enumerate() {
+            self.start_phase(pi);
+            let t0 = self.time;
+            let from: Vec<f64> = self.load_factor.clone();
+            let steps = (phase.duration / self.dt).ceil() as u64;
+            let every = (steps / model.numerics.samples_per_phase.max(1) as u64).max(1);
+            let mut sums = vec![0.0; nm];
+            let mut window = 0u64;
+            let mut peak = vec![0.0_f64; nm];
+            let mut rows = 0usize;
+            for k in 1..=steps {
+                let tau = self.time - t0;
+                self.velocity_factor =
+                    if phase.velocity_ramp > 0.0 { (tau / phase.velocity_ramp).min(1.0) } else { 1.0 };
+                if !phase.ramps.is_empty() && phase.ramps.iter().any(|r| tau <= r.over + self.dt) {
+                    for r in &phase.ramps {
+                        let s = if r.over > 0.0 { (tau / r.over).min(1.0) } else { 1.0 };
+                        self.load_factor[r.load] = from[r.load] + (r.to - from[r.load]) * s;
+                    }
+                    self.apply_load_factors();
+                }
+                let res = self.step();
+                for (j, m) in model.measures.iter().enumerate() {
+                    if let MeasureKind::Reaction(nodes, d) = &m.kind {
+                        sums[j] += nodes.iter().map(|&n| self.reaction[n as usize][*d]).sum::<f64>();
+                    }
+                }
+                window += 1;
+                if let Err(reason) = res {
+                    end = EndState::Unstable(reason);
+                    samples.push(self.sample(pi, &sums, window));
+                    break 'phases;
+                }
+                if k % every == 0 || k == steps {
+                    let s = self.sample(pi, &sums, window);
+                    sums.iter_mut().for_each(|v| *v = 0.0);
+                    window = 0;
+                    rows += 1;
+                    let mut stop = false;
+                    for (j, v) in s.values.iter().enumerate() {
+                        peak[j] = peak[j].max(v.abs());
+                    }
+                    for u in &phase.until {
+                        let idx = |n: &str| model.measures.iter().position(|m| m.name == n).unwrap();
+                        stop |= match u {
+                            EndCondition::Reaches(n, v) => s.values[idx(n)].abs() >= *v,
+                            EndCondition::DropsBelow(n, f) => {
+                                rows >= 20 && s.values[idx(n)].abs() < f * peak[idx(n)]
+                            }
+                        };
+                    }
+                    samples.push(s);
+                    progress.update((before + (self.time - t0)) / total, self);
+                    if stop {
+                        break;
+                    }
+                }
+            }
+            before += phase.duration;
+        }
+        RunResult {
+            measures: model.measures.iter().map(|m| m.name.clone()).collect(),
+            samples,
+            end,
+            steps: self.step,
+            wall_time: clock.elapsed().as_secs_f64(),
+            limit: self.limit.clone(),
+            counts: self.counts(),
+        }
+    }
+
+    fn sample(&mut self, phase: usize, sums: &[f64], window: u64) -> Sample {
+        self.energy.strain = self.strain_energy();
+        Sample { step: self.step, time: self.time, phase, values: self.measure_values(sums, window), energy: self.energy }
+    }
+}
+
+#[allow(dead_code)]
+fn _dof_is_used(d: Dof) -> Dof {
+    d
+}

@@ -1,0 +1,307 @@
+//! Flat arrays of the simulation, allocated once from the model.
+use super::Energy;
+use crate::contact::{ContactGrid, ContactLaw};
+use crate::fem::{cst_reference, CstReference, Orthotropic};
+use crate::joint::CrackLaw;
+use crate::model::Model;
+use std::sync::Arc;
+
+/// Node count per chunk of the parallel node loop; fixed so sums do not depend on threads.
+pub(crate) const CHUNK: usize = 1024;
+
+/// Per-chunk partial sums of the node loop.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Partial {
+    pub kinetic: f64,
+    pub w_tri: f64,
+    pub w_joint: f64,
+    pub w_contact: f64,
+    pub w_ext: f64,
+    pub w_sup: f64,
+    pub w_mass: f64,
+    pub vmax: f64,
+    pub worst: f64,
+    pub worst_node: u32,
+}
+
+/// Contact state: candidates, sorted pairs and their friction history.
+#[derive(Debug, Default, Clone)]
+pub(crate) struct Contacts {
+    pub candidate: Vec<bool>,
+    /// Triangles next to a broken crack element.
+    pub opened: Vec<bool>,
+    pub list: Vec<u32>,
+    pub pairs: Vec<[u32; 2]>,
+    pub slip: Vec<f64>,
+    pub forces: Vec<[f64; 12]>,
+    pub friction: Vec<f64>,
+    pub slot_start: Vec<u32>,
+    pub slots: Vec<u32>,
+    pub new_pairs: Vec<[u32; 2]>,
+    pub new_slip: Vec<f64>,
+    /// `(tri_a, tri_b, joint)` for every crack element, sorted.
+    pub joined: Vec<(u32, u32, u32)>,
+    /// Laws indexed by `solid_a * n_solids + solid_b`.
+    pub laws: Vec<ContactLaw>,
+    pub buffer: f64,
+    pub drift: f64,
+    pub dirty: bool,
+    pub detections: u64,
+}
+
+/// A running simulation. Built from a [`Model`]; the model itself never changes.
+#[derive(Clone)]
+pub struct Simulation {
+    pub model: Arc<Model>,
+    // nodes
+    pub x: Vec<[f64; 2]>,
+    pub v: Vec<[f64; 2]>,
+    pub mass: Vec<f64>,
+    pub(crate) h_node: Vec<f64>,
+    pub(crate) prescribed: Vec<[bool; 2]>,
+    pub(crate) target_v: Vec<[f64; 2]>,
+    pub(crate) f_ext: Vec<[f64; 2]>,
+    pub reaction: Vec<[f64; 2]>,
+    // triangles
+    pub(crate) tri_ref: Vec<CstReference>,
+    pub(crate) tri_solid: Vec<u32>,
+    pub(crate) tri_thick: Vec<f64>,
+    pub(crate) tri_visc: Vec<f64>,
+    pub(crate) tri_mass: Vec<f64>,
+    pub(crate) tri_f: Vec<[f64; 6]>,
+    pub(crate) tri_power: Vec<f64>,
+    pub(crate) laws: Vec<Orthotropic>,
+    // crack elements
+    pub(crate) crack_laws: Vec<CrackLaw>,
+    pub(crate) joint_thick: Vec<f64>,
+    pub joint_damage: Vec<[f64; 3]>,
+    pub joint_broken: Vec<bool>,
+    pub(crate) joint_new_break: Vec<bool>,
+    pub(crate) joint_f: Vec<[f64; 8]>,
+    // gather maps node → slots
+    pub(crate) tri_slot_start: Vec<u32>,
+    pub(crate) tri_slots: Vec<u32>,
+    pub(crate) joint_slot_start: Vec<u32>,
+    pub(crate) joint_slots: Vec<u32>,
+    pub(crate) contacts: Contacts,
+    pub(crate) grid: Box<ContactGrid>,
+    pub(crate) partials: Vec<Partial>,
+    // loads and control
+    pub(crate) load_factor: Vec<f64>,
+    pub(crate) gravity: [f64; 2],
+    pub(crate) mass_damping: f64,
+    pub(crate) velocity_factor: f64,
+    // time
+    pub dt: f64,
+    pub time: f64,
+    pub step: u64,
+    pub energy: Energy,
+    pub limit: super::StepLimit,
+}
+
+fn csr(n: usize, items: impl Iterator<Item = (u32, u32)> + Clone) -> (Vec<u32>, Vec<u32>) {
+    let mut start = vec![0u32; n + 1];
+    for (node, _) in items.clone() {
+        start[node as usize + 1] += 1;
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut fill = start.clone();
+    let mut slots = vec![0u32; start[n] as usize];
+    for (node, slot) in items {
+        slots[fill[node as usize] as usize] = slot;
+        fill[node as usize] += 1;
+    }
+    (start, slots)
+}
+
+impl Simulation {
+    /// Allocates every array from the model and picks the time step.
+    pub fn new(model: Arc<Model>) -> crate::Result<Self> {
+        let m = &*model;
+        let nn = m.nodes.len();
+        let ns = m.solids.len();
+        let laws: Vec<Orthotropic> = m.solids.iter().map(|s| s.elastic).collect();
+        let alpha = m.numerics.penalty_factor;
+        let crack_laws: Vec<CrackLaw> = m
+            .solids
+            .iter()
+            .map(|s| CrackLaw { penalty: alpha * s.elastic.max_modulus(), ..s.crack })
+            .collect();
+        let mut tri_ref = Vec::with_capacity(m.tris.len());
+        let mut mass = vec![0.0; nn];
+        let mut h_node = vec![f64::INFINITY; nn];
+        let (mut tri_solid, mut tri_thick, mut tri_visc, mut tri_mass) = (vec![], vec![], vec![], vec![]);
+        for (i, t) in m.tris.iter().enumerate() {
+            let body = &m.bodies[m.tri_body[i] as usize];
+            let solid = &m.solids[body.solid as usize];
+            let p = [m.nodes[t[0] as usize], m.nodes[t[1] as usize], m.nodes[t[2] as usize]];
+            let r = cst_reference(p).ok_or_else(|| {
+                crate::FdemError::Invalid(format!("triangle {i} of block `{}` is degenerate", body.name))
+            })?;
+            let longest = (0..3)
+                .map(|k| {
+                    let (a, b) = (p[k], p[(k + 1) % 3]);
+                    (b[0] - a[0]).hypot(b[1] - a[1])
+                })
+                .fold(0.0, f64::max);
+            let h = 2.0 * r.area / longest;
+            let tm = solid.density * body.thickness * r.area;
+            for &n in t {
+                mass[n as usize] += tm / 3.0;
+                h_node[n as usize] = h_node[n as usize].min(h);
+            }
+            // η = 2 ξ h sqrt(E ρ)
+            tri_visc.push(2.0 * solid.damping_ratio * h * (solid.elastic.max_modulus() * solid.density).sqrt());
+            tri_solid.push(body.solid);
+            tri_thick.push(body.thickness);
+            tri_mass.push(tm);
+            tri_ref.push(r);
+        }
+        let (tri_slot_start, tri_slots) = csr(
+            nn,
+            m.tris.iter().enumerate().flat_map(|(i, t)| (0..3).map(move |k| (t[k], (3 * i + k) as u32))),
+        );
+        let (joint_slot_start, joint_slots) = csr(
+            nn,
+            m.joints.iter().enumerate().flat_map(|(i, j)| (0..4).map(move |k| (j.nodes[k], (4 * i + k) as u32))),
+        );
+        let mut contact_laws = Vec::with_capacity(ns * ns);
+        for a in &m.solids {
+            for b in &m.solids {
+                let p = alpha * a.elastic.max_modulus().min(b.elastic.max_modulus());
+                contact_laws.push(ContactLaw {
+                    penalty: p,
+                    tangential: m.numerics.tangential_factor * p,
+                    mu: a.friction.min(b.friction),
+                    damping_ratio: m.numerics.contact_damping,
+                });
+            }
+        }
+        let mut joined: Vec<(u32, u32, u32)> =
+            m.joints.iter().enumerate().map(|(i, j)| (j.tris[0].min(j.tris[1]), j.tris[0].max(j.tris[1]), i as u32)).collect();
+        joined.sort_unstable();
+        let candidate = m.tri_on_boundary.clone();
+        let h_min = h_node.iter().copied().fold(f64::INFINITY, f64::min);
+        let contacts = Contacts {
+            list: (0..m.tris.len() as u32).filter(|&i| candidate[i as usize]).collect(),
+            opened: vec![false; candidate.len()],
+            candidate,
+            joined,
+            laws: contact_laws,
+            buffer: m.numerics.contact_buffer.unwrap_or(0.1 * h_min),
+            dirty: true,
+            ..Default::default()
+        };
+        let nt = m.tris.len();
+        let nj = m.joints.len();
+        let mut sim = Simulation {
+            x: m.nodes.clone(),
+            v: vec![[0.0; 2]; nn],
+            mass,
+            h_node,
+            prescribed: vec![[false; 2]; nn],
+            target_v: vec![[0.0; 2]; nn],
+            f_ext: vec![[0.0; 2]; nn],
+            reaction: vec![[0.0; 2]; nn],
+            tri_ref,
+            tri_solid,
+            tri_thick,
+            tri_visc,
+            tri_mass,
+            tri_f: vec![[0.0; 6]; nt],
+            tri_power: vec![0.0; nt],
+            laws,
+            crack_laws,
+            joint_thick: m.joints.iter().map(|j| m.bodies[m.tri_body[j.tris[0] as usize] as usize].thickness).collect(),
+            joint_damage: vec![[0.0; 3]; nj],
+            joint_broken: vec![false; nj],
+            joint_new_break: vec![false; nj],
+            joint_f: vec![[0.0; 8]; nj],
+            tri_slot_start,
+            tri_slots,
+            joint_slot_start,
+            joint_slots,
+            contacts,
+            grid: Box::default(),
+            partials: vec![Partial::default(); nn.div_ceil(CHUNK)],
+            load_factor: m.initial_factors.clone(),
+            gravity: [0.0; 2],
+            mass_damping: 0.0,
+            velocity_factor: 1.0,
+            dt: 0.0,
+            time: 0.0,
+            step: 0,
+            energy: Energy::default(),
+            limit: Default::default(),
+            model: model.clone(),
+        };
+        sim.apply_load_factors();
+        sim.limit = sim.critical_step();
+        sim.dt = m.numerics.dt.unwrap_or(m.numerics.dt_safety * sim.limit.dt_crit);
+        sim.limit.dt = sim.dt;
+        Ok(sim)
+    }
+
+    /// Recomputes the gravity vector and nodal external forces from the load factors.
+    pub(crate) fn apply_load_factors(&mut self) {
+        self.gravity = [0.0; 2];
+        for f in self.f_ext.iter_mut() {
+            *f = [0.0; 2];
+        }
+        for (l, &k) in self.model.loads.iter().zip(&self.load_factor) {
+            match l {
+                crate::model::Load::Gravity(g) => {
+                    self.gravity[0] += k * g[0];
+                    self.gravity[1] += k * g[1];
+                }
+                crate::model::Load::Nodal(list) => {
+                    for (n, f) in list {
+                        self.f_ext[*n as usize][0] += k * f[0];
+                        self.f_ext[*n as usize][1] += k * f[1];
+                    }
+                }
+            }
+        }
+    }
+
+    /// Number of nodes, triangles and crack elements.
+    pub fn counts(&self) -> (usize, usize, usize) {
+        (self.x.len(), self.tri_ref.len(), self.joint_f.len())
+    }
+
+    /// Number of contact pairs from the last detection.
+    pub fn contact_pairs(&self) -> usize {
+        self.contacts.pairs.len()
+    }
+
+    /// Number of broad-phase detections so far.
+    pub fn detections(&self) -> u64 {
+        self.contacts.detections
+    }
+
+    /// Sets a prescribed velocity on one degree of freedom, or frees it.
+    pub fn set_dof(&mut self, node: u32, dir: usize, dof: crate::model::Dof) {
+        match dof {
+            crate::model::Dof::Free => self.prescribed[node as usize][dir] = false,
+            crate::model::Dof::Velocity(v) => {
+                self.prescribed[node as usize][dir] = true;
+                self.target_v[node as usize][dir] = v;
+            }
+        }
+    }
+
+    /// Current Biot stress `[σx, σy, τxy]` of every triangle (Pa) and its elastic energy (J).
+    pub fn triangle_stress(&self) -> Vec<([f64; 3], f64)> {
+        let m = &self.model;
+        (0..self.tri_ref.len())
+            .map(|i| {
+                let t = m.tris[i];
+                let x = [self.x[t[0] as usize], self.x[t[1] as usize], self.x[t[2] as usize]];
+                let o = crate::fem::cst_forces(x, [[0.0; 2]; 3], &self.tri_ref[i], &self.laws[self.tri_solid[i] as usize], self.tri_thick[i], 0.0);
+                (o.stress, o.strain_energy)
+            })
+            .collect()
+    }
+}

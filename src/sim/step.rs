@@ -1,0 +1,250 @@
+//! One explicit step: every stage is one call.
+use super::state::{Partial, Simulation, CHUNK};
+use crate::fem::cst_forces;
+use crate::joint::crack_forces;
+use rayon::prelude::*;
+
+/// Largest fraction of its element size a node may move in one step before the run
+/// is declared unstable.
+pub(crate) const MAX_STEP_MOTION: f64 = 0.05;
+
+impl Simulation {
+    /// Advances one time step (central difference). Returns the node that moved too
+    /// far, if the step went unstable.
+    pub fn step(&mut self) -> Result<(), String> {
+        self.update_contacts();
+        self.triangle_forces(true);
+        self.joint_forces();
+        self.contact_forces();
+        self.integrate();
+        self.account_step()
+    }
+
+    /// Stage 1: co-rotational CST forces into per-triangle buffers.
+    pub(crate) fn triangle_forces(&mut self, damping: bool) {
+        let (x, v, tris) = (&self.x, &self.v, &self.model.tris);
+        let (refs, solid, thick, visc, laws) = (&self.tri_ref, &self.tri_solid, &self.tri_thick, &self.tri_visc, &self.laws);
+        self.tri_f.par_iter_mut().zip(self.tri_power.par_iter_mut()).enumerate().for_each(|(i, (f, pw))| {
+            let t = tris[i];
+            let xs = [x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]];
+            let vs = [v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]];
+            let eta = if damping { visc[i] } else { 0.0 };
+            let o = cst_forces(xs, vs, &refs[i], &laws[solid[i] as usize], thick[i], eta);
+            *f = o.forces;
+            *pw = o.damping_power;
+        });
+    }
+
+    /// Stage 2: crack elements, with irreversible damage and breakage.
+    pub(crate) fn joint_forces(&mut self) {
+        let (x, joints, laws, thick) = (&self.x, &self.model.joints, &self.crack_laws, &self.joint_thick);
+        self.joint_f
+            .par_iter_mut()
+            .zip(self.joint_damage.par_iter_mut())
+            .zip(self.joint_broken.par_iter_mut().zip(self.joint_new_break.par_iter_mut()))
+            .enumerate()
+            .for_each(|(i, ((f, d), (broken, fresh)))| {
+                *fresh = false;
+                if *broken {
+                    *f = [0.0; 8];
+                    return;
+                }
+                let j = &joints[i];
+                let n = j.nodes;
+                let xs = [x[n[0] as usize], x[n[1] as usize], x[n[2] as usize], x[n[3] as usize]];
+                let o = crack_forces(xs, *d, j.length, thick[i], &laws[j.solid as usize]);
+                *d = o.damage;
+                let failed = o.damage.iter().filter(|&&q| q >= 1.0).count();
+                if failed >= 2 {
+                    *broken = true;
+                    *fresh = true;
+                    *f = [0.0; 8];
+                } else {
+                    *f = o.forces;
+                }
+            });
+        if self.joint_new_break.par_iter().any(|&b| b) {
+            self.open_broken_faces();
+        }
+    }
+
+    /// Triangles on both sides of newly broken crack elements become contact candidates.
+    fn open_broken_faces(&mut self) {
+        for (i, &fresh) in self.joint_new_break.iter().enumerate() {
+            if fresh {
+                for t in self.model.joints[i].tris {
+                    self.contacts.candidate[t as usize] = true;
+                    self.contacts.opened[t as usize] = true;
+                }
+            }
+        }
+        let c = &self.contacts.candidate;
+        self.contacts.list.clear();
+        self.contacts.list.extend((0..c.len() as u32).filter(|&i| c[i as usize]));
+        self.contacts.dirty = true;
+    }
+
+    /// Stage 4: gathers forces per node, applies supports and mass damping, updates
+    /// velocities and positions, and sums the works of the step per fixed-size chunk.
+    pub(crate) fn integrate(&mut self) {
+        let dt = self.dt;
+        let (alpha, g, vf) = (self.mass_damping, self.gravity, self.velocity_factor);
+        let Simulation {
+            x,
+            v,
+            reaction,
+            partials,
+            tri_f,
+            joint_f,
+            contacts,
+            tri_slot_start: ts,
+            tri_slots: tl,
+            joint_slot_start: js,
+            joint_slots: jl,
+            mass,
+            f_ext: fext,
+            prescribed: pres,
+            target_v: tv,
+            h_node: hn,
+            ..
+        } = self;
+        let (pair_f, cs, cl) = (&contacts.forces, &contacts.slot_start, &contacts.slots);
+        x.par_chunks_mut(CHUNK)
+            .zip(v.par_chunks_mut(CHUNK))
+            .zip(reaction.par_chunks_mut(CHUNK))
+            .zip(partials.par_iter_mut())
+            .enumerate()
+            .for_each(|(c, (((xc, vc), rc), part))| {
+                let mut p = Partial::default();
+                for k in 0..xc.len() {
+                    let i = c * CHUNK + k;
+                    let mut ft = [0.0; 2];
+                    for &s in &tl[ts[i] as usize..ts[i + 1] as usize] {
+                        let f = &tri_f[(s / 3) as usize];
+                        let l = 2 * (s % 3) as usize;
+                        ft[0] += f[l];
+                        ft[1] += f[l + 1];
+                    }
+                    let mut fj = [0.0; 2];
+                    for &s in &jl[js[i] as usize..js[i + 1] as usize] {
+                        let f = &joint_f[(s / 4) as usize];
+                        let l = 2 * (s % 4) as usize;
+                        fj[0] += f[l];
+                        fj[1] += f[l + 1];
+                    }
+                    let mut fc = [0.0; 2];
+                    if !cs.is_empty() {
+                        for &s in &cl[cs[i] as usize..cs[i + 1] as usize] {
+                            let f = &pair_f[(s / 6) as usize];
+                            let l = 2 * (s % 6) as usize;
+                            fc[0] += f[l];
+                            fc[1] += f[l + 1];
+                        }
+                    }
+                    let m = mass[i];
+                    let fe = [fext[i][0] + m * g[0], fext[i][1] + m * g[1]];
+                    let mut vn = [0.0; 2];
+                    let mut avg = [0.0; 2];
+                    for d in 0..2 {
+                        let f = ft[d] + fj[d] + fc[d] + fe[d];
+                        let v0 = vc[k][d];
+                        if pres[i][d] {
+                            vn[d] = tv[i][d] * vf;
+                            rc[k][d] = m * (vn[d] - v0) / dt - f;
+                            avg[d] = 0.5 * (v0 + vn[d]);
+                            p.w_sup += rc[k][d] * avg[d] * dt;
+                        } else {
+                            vn[d] = ((1.0 - 0.5 * alpha * dt) * v0 + dt * f / m) / (1.0 + 0.5 * alpha * dt);
+                            rc[k][d] = 0.0;
+                            avg[d] = 0.5 * (v0 + vn[d]);
+                            p.w_mass += alpha * m * avg[d] * avg[d] * dt;
+                        }
+                        p.w_tri += ft[d] * avg[d] * dt;
+                        p.w_joint += fj[d] * avg[d] * dt;
+                        p.w_contact += fc[d] * avg[d] * dt;
+                        p.w_ext += fe[d] * avg[d] * dt;
+                        xc[k][d] += dt * vn[d];
+                        vc[k][d] = vn[d];
+                    }
+                    let speed = vn[0].hypot(vn[1]);
+                    p.kinetic += 0.5 * m * speed * speed;
+                    p.vmax = p.vmax.max(speed);
+                    let ratio = speed * dt / hn[i];
+                    let ratio = if ratio.is_finite() { ratio } else { f64::INFINITY };
+                    if ratio > p.worst {
+                        p.worst = ratio;
+                        p.worst_node = i as u32;
+                    }
+                }
+                *part = p;
+            });
+    }
+
+    /// Elastic energy stored in the triangles (J), summed in fixed chunks.
+    pub fn strain_energy(&self) -> f64 {
+        let (x, tris, refs, laws, solid, thick) =
+            (&self.x, &self.model.tris, &self.tri_ref, &self.laws, &self.tri_solid, &self.tri_thick);
+        let per_chunk: Vec<f64> = (0..tris.len())
+            .collect::<Vec<_>>()
+            .par_chunks(CHUNK)
+            .map(|c| {
+                c.iter()
+                    .map(|&i| {
+                        let t = tris[i];
+                        let xs = [x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]];
+                        cst_forces(xs, [[0.0; 2]; 3], &refs[i], &laws[solid[i] as usize], thick[i], 0.0).strain_energy
+                    })
+                    .sum::<f64>()
+            })
+            .collect();
+        per_chunk.iter().sum()
+    }
+
+    /// Adds the step's works to the energy ledger and checks stability.
+    fn account_step(&mut self) -> Result<(), String> {
+        let mut s = Partial::default();
+        for p in &self.partials {
+            s.kinetic += p.kinetic;
+            s.w_tri += p.w_tri;
+            s.w_joint += p.w_joint;
+            s.w_contact += p.w_contact;
+            s.w_ext += p.w_ext;
+            s.w_sup += p.w_sup;
+            s.w_mass += p.w_mass;
+            s.vmax = s.vmax.max(p.vmax);
+            if p.worst > s.worst {
+                s.worst = p.worst;
+                s.worst_node = p.worst_node;
+            }
+        }
+        let dt = self.dt;
+        let e = &mut self.energy;
+        e.kinetic = s.kinetic;
+        e.external += s.w_ext;
+        e.support += s.w_sup;
+        e.mass_damping += s.w_mass;
+        e.joint -= s.w_joint;
+        e.contact -= s.w_contact;
+        // viscous dissipation: per-triangle powers summed in fixed chunks
+        let visc: f64 = self.tri_power.par_chunks(CHUNK).map(|c| c.iter().sum::<f64>()).collect::<Vec<_>>().iter().sum();
+        e.viscous += visc * dt;
+        e.friction += self.contacts.friction.iter().sum::<f64>();
+        self.contacts.drift += 2.0 * s.vmax * dt;
+        self.time += dt;
+        self.step += 1;
+        if !(s.worst <= MAX_STEP_MOTION) {
+            let n = s.worst_node as usize;
+            let body = &self.model.bodies[self.model.node_body[n] as usize].name;
+            return Err(format!(
+                "node {n} of block `{body}` moved {:.3} of its element size in one step (velocity {:.3e} m/s); \
+                 reduce dt_safety (Δt = {:.3e} s, Δt_crit = {:.3e} s, limited by {})",
+                s.worst,
+                self.v[n][0].hypot(self.v[n][1]),
+                self.dt,
+                self.limit.dt_crit,
+                self.limit.limited_by
+            ));
+        }
+        Ok(())
+    }
+}

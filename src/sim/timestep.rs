@@ -1,0 +1,145 @@
+//! The critical time step: power iteration on the linearised system plus a contact bound.
+use super::state::Simulation;
+
+/// What limits the time step, as reported to the user.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct StepLimit {
+    /// Step used (s).
+    pub dt: f64,
+    /// Critical step `min(2/ω_max, Δt_contact)` (s).
+    pub dt_crit: f64,
+    /// `2/ω_max` of the triangles alone (s).
+    pub dt_triangles: f64,
+    /// `2/ω_max` of triangles and crack elements together (s).
+    pub dt_elements: f64,
+    /// Contact bound `0.35 h sqrt(ρ/p)` over candidate triangles (s).
+    pub dt_contact: f64,
+    /// `triangles`, `crack elements` or `contact`.
+    pub limited_by: String,
+}
+
+impl Simulation {
+    /// Estimates the critical step. `ω_max²` is the largest eigenvalue of `M⁻¹K`, found by
+    /// power iteration with the Rayleigh quotient on finite differences of the internal
+    /// forces at the reference state (supported directions held).
+    pub(crate) fn critical_step(&self) -> StepLimit {
+        let dt_triangles = 2.0 / self.omega_max(false).sqrt();
+        let dt_elements = if self.joint_f.is_empty() { dt_triangles } else { 2.0 / self.omega_max(true).sqrt() };
+        let mut dt_contact = f64::INFINITY;
+        for (t, &c) in self.contacts.candidate.iter().enumerate() {
+            if c {
+                let s = self.tri_solid[t] as usize;
+                let p = self.contacts.laws[s * self.laws.len() + s].penalty;
+                let rho = self.model.solids[s].density;
+                let n = self.model.tris[t];
+                let h = n.iter().map(|&k| self.h_node[k as usize]).fold(f64::INFINITY, f64::min);
+                dt_contact = dt_contact.min(0.35 * h * (rho / p).sqrt());
+            }
+        }
+        let dt_crit = dt_elements.min(dt_contact);
+        let limited_by = if dt_contact < dt_elements {
+            "contact"
+        } else if dt_elements < 0.95 * dt_triangles {
+            "crack elements"
+        } else {
+            "triangles"
+        };
+        StepLimit { dt: 0.0, dt_crit, dt_triangles, dt_elements, dt_contact, limited_by: limited_by.into() }
+    }
+
+    fn omega_max(&self, with_joints: bool) -> f64 {
+        let mut s = self.clone();
+        let nn = s.x.len();
+        let x0 = s.x.clone();
+        for v in s.v.iter_mut() {
+            *v = [0.0; 2];
+        }
+        let h_min = s.h_node.iter().copied().fold(f64::INFINITY, f64::min);
+        let op_min = s
+            .model
+            .joints
+            .iter()
+            .map(|j| s.crack_laws[j.solid as usize].point(j.length).op)
+            .fold(h_min, f64::min);
+        let eps = 1e-4 * op_min.min(1e-3 * h_min);
+        let force = |s: &mut Simulation, out: &mut Vec<[f64; 2]>| {
+            s.triangle_forces(false);
+            if with_joints {
+                s.joint_forces();
+            }
+            s.gather_internal(with_joints, out);
+        };
+        let mut f0 = vec![[0.0; 2]; nn];
+        let mut f = vec![[0.0; 2]; nn];
+        force(&mut s, &mut f0);
+        let free = |i: usize, d: usize| !self.prescribed[i][d];
+        let mut seed = 0x9E37_79B9_7F4A_7C15u64;
+        let mut u: Vec<[f64; 2]> = (0..nn)
+            .map(|i| {
+                let mut r = [0.0; 2];
+                for (d, rd) in r.iter_mut().enumerate() {
+                    seed ^= seed << 13;
+                    seed ^= seed >> 7;
+                    seed ^= seed << 17;
+                    *rd = if free(i, d) { (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5 } else { 0.0 };
+                }
+                r
+            })
+            .collect();
+        let (mut lambda, mut prev, mut calm) = (0.0, 0.0, 0);
+        for _ in 0..300 {
+            let umax = u.iter().flat_map(|p| p.iter()).fold(0.0_f64, |a, b| a.max(b.abs()));
+            if umax == 0.0 {
+                break;
+            }
+            for i in 0..nn {
+                s.x[i] = [x0[i][0] + eps * u[i][0] / umax, x0[i][1] + eps * u[i][1] / umax];
+            }
+            force(&mut s, &mut f);
+            let (mut uku, mut umu) = (0.0, 0.0);
+            for i in 0..nn {
+                for d in 0..2 {
+                    if free(i, d) {
+                        let ku = -(f[i][d] - f0[i][d]) * umax / eps;
+                        uku += u[i][d] * ku;
+                        umu += u[i][d] * u[i][d] * s.mass[i];
+                        u[i][d] = ku / s.mass[i];
+                    } else {
+                        u[i][d] = 0.0;
+                    }
+                }
+            }
+            lambda = uku / umu;
+            if (lambda - prev).abs() <= 1e-6 * lambda {
+                calm += 1;
+                if calm >= 5 {
+                    break;
+                }
+            } else {
+                calm = 0;
+            }
+            prev = lambda;
+        }
+        lambda.max(f64::MIN_POSITIVE)
+    }
+
+    /// Sums the triangle (and optionally crack-element) forces per node.
+    pub(crate) fn gather_internal(&self, with_joints: bool, out: &mut [[f64; 2]]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            let mut f = [0.0; 2];
+            for &s in &self.tri_slots[self.tri_slot_start[i] as usize..self.tri_slot_start[i + 1] as usize] {
+                let e = &self.tri_f[(s / 3) as usize];
+                f[0] += e[2 * (s % 3) as usize];
+                f[1] += e[2 * (s % 3) as usize + 1];
+            }
+            if with_joints {
+                for &s in &self.joint_slots[self.joint_slot_start[i] as usize..self.joint_slot_start[i + 1] as usize] {
+                    let e = &self.joint_f[(s / 4) as usize];
+                    f[0] += e[2 * (s % 4) as usize];
+                    f[1] += e[2 * (s % 4) as usize + 1];
+                }
+            }
+            *o = f;
+        }
+    }
+}
