@@ -1,10 +1,13 @@
 //! fdem: combined finite-discrete element simulation of masonry, scripted in Rhai.
+pub mod bench;
 pub mod contact;
 pub mod error;
 pub mod fem;
 pub mod geometry;
 pub mod joint;
 pub mod model;
+pub mod output;
+pub mod script;
 pub mod sim;
 
 pub use error::{FdemError, Result};

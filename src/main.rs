@@ -1,1 +1,104 @@
-fn main(){}
+//! The `fdem` command line.
+use clap::{Parser, Subcommand};
+use fdem::script::{run_script, ScriptOptions};
+use fdem::sim::EndState;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "fdem", version, about = "FEM/DEM simulation of masonry, scripted in Rhai")]
+struct Cli {
+    /// Worker threads (default: all cores).
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Runs a Rhai scene script.
+    Script {
+        file: PathBuf,
+        /// Output folder (default: out/<script stem>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// No progress bar or messages.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Runs the reference benchmark scene and prints triangle-steps per second last.
+    Bench {
+        /// Cells per side: 50 (5,000 triangles) or 100 (20,000).
+        #[arg(long, default_value_t = 50)]
+        size: usize,
+        #[arg(long, default_value_t = 10_000)]
+        steps: u64,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    if let Some(n) = cli.threads {
+        if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n).build_global() {
+            eprintln!("error: cannot start {n} threads: {e}");
+            return ExitCode::from(1);
+        }
+    }
+    match cli.command {
+        Command::Script { file, out, quiet } => {
+            let stem = file.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
+            let out = out.unwrap_or_else(|| PathBuf::from("out").join(stem));
+            let stdlib = std::env::var_os("FDEM_STDLIB")
+                .map(PathBuf::from)
+                .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("stdlib"));
+            match run_script(&file, ScriptOptions { out, quiet, stdlib }) {
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
+                }
+                Ok(records) => {
+                    for r in &records {
+                        if let EndState::Unstable(reason) = &r.result.end {
+                            eprintln!("error: run `{}` unstable: {reason}", r.name);
+                            return ExitCode::from(3);
+                        }
+                    }
+                    ExitCode::SUCCESS
+                }
+            }
+        }
+        Command::Bench { size, steps } => bench(size, steps),
+    }
+}
+
+fn bench(size: usize, steps: u64) -> ExitCode {
+    let model = match fdem::bench::reference_scene(size, steps).build() {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let mut sim = match fdem::Simulation::new(std::sync::Arc::new(model)) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let (n, t, j) = sim.counts();
+    let threads = rayon::current_num_threads();
+    println!("reference scene {size}x{size}: {n} nodes, {t} triangles, {j} crack elements, {threads} threads");
+    let r = sim.run(&mut ());
+    if let EndState::Unstable(reason) = &r.end {
+        eprintln!("error: unstable: {reason}");
+        return ExitCode::from(3);
+    }
+    let tps = t as f64 * r.steps as f64 / r.wall_time;
+    println!("steps {} in {:.3} s; contact detections {}; pairs {}", r.steps, r.wall_time, sim.detections(), sim.contact_pairs());
+    println!("crack-element-steps/s {:.4e}", j as f64 * r.steps as f64 / r.wall_time);
+    println!("triangle-steps/s");
+    println!("{tps:.0}");
+    ExitCode::SUCCESS
+}

@@ -1,6 +1,6 @@
 //! The model: a builder that scripts fill, and the validated, immutable model it builds.
 mod assemble;
-mod builder;
+pub mod builder;
 mod types;
 
 pub use builder::ModelBuilder;

@@ -1,0 +1,81 @@
+//! Files a run leaves behind: `curve.csv` and `summary.json`.
+use crate::error::{FdemError, Result};
+use crate::sim::RunResult;
+use std::io::Write;
+use std::path::Path;
+
+/// Energy columns of `curve.csv`, after the measures.
+pub const ENERGY_COLUMNS: &[&str] = &[
+    "kinetic_J",
+    "strain_J",
+    "external_work_J",
+    "support_work_J",
+    "viscous_J",
+    "mass_damping_J",
+    "joint_work_J",
+    "contact_work_J",
+    "friction_J",
+    "energy_error",
+];
+
+fn io(path: &Path) -> impl Fn(std::io::Error) -> FdemError + '_ {
+    move |source| FdemError::Io { path: path.display().to_string(), source }
+}
+
+/// Writes `curve.csv` and `summary.json` into `dir`.
+pub fn write_run(dir: &Path, r: &RunResult) -> Result<()> {
+    let path = dir.join("curve.csv");
+    let mut f = std::io::BufWriter::new(std::fs::File::create(&path).map_err(io(&path))?);
+    let mut header = vec!["step".to_string(), "time_s".into(), "phase".into()];
+    header.extend(r.measures.iter().cloned());
+    header.extend(ENERGY_COLUMNS.iter().map(|s| s.to_string()));
+    writeln!(f, "{}", header.join(",")).map_err(io(&path))?;
+    for s in &r.samples {
+        let e = &s.energy;
+        let mut row = vec![s.step.to_string(), format!("{:.9e}", s.time), s.phase.to_string()];
+        row.extend(s.values.iter().map(|v| format!("{v:.9e}")));
+        for v in [
+            e.kinetic,
+            e.strain,
+            e.external,
+            e.support,
+            e.viscous,
+            e.mass_damping,
+            e.joint,
+            e.contact,
+            e.friction,
+            e.balance_error(),
+        ] {
+            row.push(format!("{v:.6e}"));
+        }
+        writeln!(f, "{}", row.join(",")).map_err(io(&path))?;
+    }
+    f.flush().map_err(io(&path))?;
+    let path = dir.join("summary.json");
+    std::fs::write(&path, serde_json::to_string_pretty(&summary(r)).unwrap()).map_err(io(&path))
+}
+
+/// The summary as JSON.
+pub fn summary(r: &RunResult) -> serde_json::Value {
+    let peaks: serde_json::Map<String, serde_json::Value> =
+        r.measures.iter().map(|m| (m.clone(), serde_json::json!(r.peak(m).unwrap_or(0.0)))).collect();
+    let last = r.samples.last().map(|s| s.energy).unwrap_or_default();
+    serde_json::json!({
+        "nodes": r.counts.0,
+        "triangles": r.counts.1,
+        "crack_elements": r.counts.2,
+        "interface_elements": 0,
+        "steps": r.steps,
+        "dt_s": r.limit.dt,
+        "dt_crit_s": r.limit.dt_crit,
+        "dt_over_dt_crit": r.limit.dt / r.limit.dt_crit,
+        "dt_limited_by": r.limit.limited_by,
+        "time_step": r.limit,
+        "wall_time_s": r.wall_time,
+        "peaks": peaks,
+        "energy": last,
+        "energy_balance_error": r.energy_error(),
+        "end_state": r.end.label(),
+        "end_reason": match &r.end { crate::sim::EndState::Unstable(m) => m.clone(), _ => String::new() },
+    })
+}

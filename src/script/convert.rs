@@ -1,0 +1,82 @@
+//! Reading numbers, strings and selections out of Rhai values.
+use crate::model::builder::Selector;
+use rhai::{Dynamic, EvalAltResult, Map, Position};
+
+pub type RResult<T> = Result<T, Box<EvalAltResult>>;
+
+pub fn err<T>(msg: impl Into<String>) -> RResult<T> {
+    Err(Box::new(EvalAltResult::ErrorRuntime(Dynamic::from(msg.into()), Position::NONE)))
+}
+
+/// A number, integer or float.
+pub fn num(v: &Dynamic, what: &str) -> RResult<f64> {
+    if let Some(f) = v.clone().try_cast::<f64>() {
+        Ok(f)
+    } else if let Some(i) = v.clone().try_cast::<i64>() {
+        Ok(i as f64)
+    } else {
+        err(format!("`{what}` must be a number, got {}", v.type_name()))
+    }
+}
+
+pub fn get_num(m: &Map, key: &str) -> RResult<Option<f64>> {
+    m.get(key).map(|v| num(v, key)).transpose()
+}
+
+pub fn num_or(m: &Map, key: &str, default: f64) -> RResult<f64> {
+    Ok(get_num(m, key)?.unwrap_or(default))
+}
+
+pub fn need_num(m: &Map, key: &str, ctx: &str) -> RResult<f64> {
+    get_num(m, key)?.map_or_else(|| err(format!("{ctx}: missing `{key}`")), Ok)
+}
+
+pub fn get_str(m: &Map, key: &str) -> RResult<Option<String>> {
+    match m.get(key) {
+        None => Ok(None),
+        Some(v) => v.clone().into_string().map(Some).or_else(|_| err(format!("`{key}` must be a string"))),
+    }
+}
+
+/// Rejects keys not in `allowed`, so typos are reported instead of ignored.
+pub fn check_keys(m: &Map, allowed: &[&str], ctx: &str) -> RResult<()> {
+    for k in m.keys() {
+        if !allowed.contains(&k.as_str()) {
+            return err(format!("{ctx}: unknown option `{k}` (expected one of: {})", allowed.join(", ")));
+        }
+    }
+    Ok(())
+}
+
+/// A selection map: `#{ body: "top", tag: "unit", side: "bottom", region: [x0, y0, x1, y1] }`.
+pub fn selector(m: &Map) -> RResult<Selector> {
+    check_keys(m, &["body", "tag", "side", "region"], "selection")?;
+    let side = match get_str(m, "side")? {
+        Some(s) => Some(s.parse().or_else(|e: String| err(e))?),
+        None => None,
+    };
+    let region = match m.get("region") {
+        None => None,
+        Some(v) => {
+            let a = v.clone().into_array().or_else(|_| err("`region` must be [xmin, ymin, xmax, ymax]"))?;
+            if a.len() != 4 {
+                return err("`region` must be [xmin, ymin, xmax, ymax]");
+            }
+            Some([num(&a[0], "region")?, num(&a[1], "region")?, num(&a[2], "region")?, num(&a[3], "region")?])
+        }
+    };
+    Ok(Selector { body: get_str(m, "body")?, tag: get_str(m, "tag")?, region, side })
+}
+
+/// A list of `[x, y]` points.
+pub fn points(a: &rhai::Array) -> RResult<Vec<[f64; 2]>> {
+    a.iter()
+        .map(|p| {
+            let q = p.clone().into_array().or_else(|_| err("a point must be [x, y]"))?;
+            if q.len() != 2 {
+                return err("a point must be [x, y]");
+            }
+            Ok([num(&q[0], "x")?, num(&q[1], "y")?])
+        })
+        .collect()
+}
