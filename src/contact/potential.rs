@@ -122,15 +122,19 @@ fn edge_in_target(a: [f64; 2], b: [f64; 2], ia: usize, ib: usize, target: &[[f64
 
 /// Forces between triangles `a` and `b` (both counter-clockwise).
 ///
-/// Normal part: the potential force of `a`'s edges in `b` plus that of `b`'s edges
-/// in `a`. Friction: an elastic slip `δ += v_t Δt` with force `−k_t δ` capped at
+/// Normal part: the potential force of `a`'s free edges in `b` plus that of `b`'s free
+/// edges in `a` (`free`: bit k set when edge k→k+1 is on an outline or a broken crack).
+/// Interior edges are skipped: their contributions cancel between neighbouring
+/// triangles and would only tilt each pair's normal. Friction: an elastic slip `δ += v_t Δt` with force `−k_t δ` capped at
 /// `μ |f_n|`, applied at the force-weighted contact point. Damping:
-/// `−2 ξ sqrt(k m) v_n`, never more than cancels the normal force.
+/// `−2 ξ sqrt(k m) v_n`, clamped to `±|f_n|` so that a barely touching pair (whose
+/// penalty force is small) cannot receive a large damping force.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn pair_forces(
     xa: [[f64; 2]; 3],
     xb: [[f64; 2]; 3],
+    free: [u8; 2],
     va: [[f64; 2]; 3],
     vb: [[f64; 2]; 3],
     masses: [f64; 2],
@@ -142,11 +146,15 @@ pub fn pair_forces(
     let pt = law.penalty * thickness;
     let mut ab = Acc::default();
     for i in 0..3 {
-        edge_in_target(xa[i], xa[(i + 1) % 3], i, (i + 1) % 3, &xb, pt, &mut ab);
+        if free[0] & (1 << i) != 0 {
+            edge_in_target(xa[i], xa[(i + 1) % 3], i, (i + 1) % 3, &xb, pt, &mut ab);
+        }
     }
     let mut ba = Acc::default();
     for i in 0..3 {
-        edge_in_target(xb[i], xb[(i + 1) % 3], i, (i + 1) % 3, &xa, pt, &mut ba);
+        if free[1] & (1 << i) != 0 {
+            edge_in_target(xb[i], xb[(i + 1) % 3], i, (i + 1) % 3, &xa, pt, &mut ba);
+        }
     }
     let mut out = PairOutput::default();
     let w = ab.w + ba.w;
@@ -191,7 +199,7 @@ pub fn pair_forces(
     out.slip = new_slip;
     let m_red = masses[0] * masses[1] / (masses[0] + masses[1]);
     let c = 2.0 * law.damping_ratio * (pt * m_red).sqrt();
-    let fd = (-c * vn).max(-fn_mag);
+    let fd = (-c * vn).clamp(-fn_mag, fn_mag);
     let (gx, gy) = (ft * tx + fd * nx, ft * ty + fd * ny);
     for k in 0..3 {
         out.forces[2 * k] += la[k] * gx;
@@ -223,7 +231,7 @@ mod tests {
     fn separated_triangles_feel_nothing() {
         let a = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
         let b = [[2.0, 0.0], [3.0, 0.0], [2.0, 1.0]];
-        let o = pair_forces(a, b, [[0.0; 2]; 3], [[0.0; 2]; 3], [1.0, 1.0], 1.0, &LAW, 0.0, 1e-6);
+        let o = pair_forces(a, b, [7, 7], [[0.0; 2]; 3], [[0.0; 2]; 3], [1.0, 1.0], 1.0, &LAW, 0.0, 1e-6);
         assert_eq!(o.normal, 0.0);
     }
 
@@ -232,7 +240,7 @@ mod tests {
         // a: base triangle below y = 0.01; b: triangle resting on y = 0 with its bottom edge inside a.
         let a = [[-1.0, -1.0], [1.0, -1.0], [0.0, 0.01]];
         let b = [[-0.1, 0.0], [0.1, 0.0], [0.0, 0.5]];
-        let o = pair_forces(a, b, [[0.0; 2]; 3], [[0.0; 2]; 3], [1.0, 1.0], 1.0, &LAW, 0.0, 1e-6);
+        let o = pair_forces(a, b, [7, 7], [[0.0; 2]; 3], [[0.0; 2]; 3], [1.0, 1.0], 1.0, &LAW, 0.0, 1e-6);
         let (mut sx, mut sy, mut by) = (0.0, 0.0, 0.0);
         for k in 0..6 {
             sx += o.forces[2 * k];
@@ -243,5 +251,23 @@ mod tests {
         }
         assert!(sx.abs() < 1e-6 * o.normal && sy.abs() < 1e-6 * o.normal);
         assert!(by > 0.0, "b pushed up: {by}");
+    }
+}
+
+#[cfg(test)]
+mod regression {
+    use super::*;
+
+    /// Two triangles that only touch near a corner, without overlap, feel nothing.
+    #[test]
+    fn corner_without_overlap_is_force_free() {
+        let a = [[0.125, -0.025], [0.125, 0.0], [0.1, 0.0]];
+        let b = [[0.10000000780043083, -3.979432664666151e-10], [0.10000000497821294, 0.024999983505176654], [0.075000002663116, 0.02499997992303701]];
+        let law = ContactLaw { penalty: 1e10, tangential: 0.0, mu: 0.0, damping_ratio: 0.0 };
+        for free in [[2u8, 1u8], [7, 7]] {
+            let o = pair_forces(a, b, free, [[0.0; 2]; 3], [[0.0; 2]; 3], [1.0, 1.0], 0.1, &law, 0.0, 1e-6);
+            assert!(o.normal < 1e-3, "{free:?}: {:?}", o.forces);
+            let _ = o;
+        }
     }
 }

@@ -77,30 +77,22 @@ fn delaunay(poly: &Polygon, size: f64) -> Result<MeshPiece, MeshError> {
     }
     let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
     let n = poly.points.len();
-    // split boundary edges to the target size first, so boundary nodes are regular
     let mut handles = Vec::new();
-    for i in 0..n {
-        let (a, b) = (poly.points[i], poly.points[(i + 1) % n]);
-        let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
-        let k = (len / size).ceil().max(1.0) as usize;
-        for s in 0..k {
-            let t = s as f64 / k as f64;
-            let p = Point2::new(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
-            handles.push(cdt.insert(p).map_err(|e| MeshError::Triangulation(format!("{e:?}")))?);
-        }
+    for p in &poly.points {
+        handles.push(cdt.insert(Point2::new(p[0], p[1])).map_err(|e| MeshError::Triangulation(format!("{e:?}")))?);
     }
     for i in 0..handles.len() {
         let (a, b) = (handles[i], handles[(i + 1) % handles.len()]);
-        if a != b && !cdt.can_add_constraint(a, b) {
+        if a == b || !cdt.can_add_constraint(a, b) {
             return Err(MeshError::NotSimple);
         }
         cdt.add_constraint(a, b);
     }
     let area_target = size * size * 3f64.sqrt() / 4.0;
-    let budget = (4.0 * poly.area() / area_target) as usize + 8 * handles.len() + 100;
+    let perimeter: f64 = (0..n).map(|i| { let (a, b) = (poly.points[i], poly.points[(i + 1) % n]); (b[0] - a[0]).hypot(b[1] - a[1]) }).sum();
+    let budget = (4.0 * poly.area() / area_target + 4.0 * perimeter / size) as usize + 100;
     let params = RefinementParameters::<f64>::new()
         .exclude_outer_faces(true)
-        .keep_constraint_edges()
         .with_angle_limit(AngleLimit::from_deg(30.0))
         .with_max_allowed_area(area_target * 1.5)
         .with_max_additional_vertices(budget);

@@ -25,9 +25,10 @@ pub struct CrackPoint {
     pub op: f64,
     /// Elastic sliding limit `sp = 2 h fs / p` (m).
     pub sp: f64,
-    /// Softening opening `ot = GfI / (∫z · ft)` (m), so that a full mode-I crack dissipates `GfI`.
+    /// Softening opening `ot = (GfI − ⅔ ft op) / (∫z · ft)` (m): a full mode-I crack,
+    /// pre-peak part included, dissipates exactly `GfI`.
     pub ot: f64,
-    /// Softening sliding `st = GfII / (∫z · fs)` (m).
+    /// Softening sliding `st = (GfII − ⅔ fs sp) / (∫z · fs)` (m).
     pub st: f64,
 }
 
@@ -39,8 +40,8 @@ impl CrackLaw {
         CrackPoint {
             op,
             sp,
-            ot: (self.gf1 / (SOFTENING_INTEGRAL * self.ft)).max(op),
-            st: (self.gf2 / (SOFTENING_INTEGRAL * self.fs)).max(sp),
+            ot: ((self.gf1 - 2.0 / 3.0 * self.ft * op) / (SOFTENING_INTEGRAL * self.ft)).max(op),
+            st: ((self.gf2 - 2.0 / 3.0 * self.fs * sp) / (SOFTENING_INTEGRAL * self.fs)).max(sp),
         }
     }
 }
@@ -155,8 +156,7 @@ mod tests {
             dh = d;
             prev = o;
         }
-        let elastic = 2.0 / 3.0 * l.ft * pt.op;
-        assert!(((w - elastic) - l.gf1).abs() < 0.005 * l.gf1, "{w}");
+        assert!((w - l.gf1).abs() < 0.002 * l.gf1, "{w}");
     }
 
     #[test]

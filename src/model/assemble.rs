@@ -12,9 +12,10 @@ pub(super) fn assemble(b: &ModelBuilder) -> Result<Model> {
         bodies: vec![],
         nodes: vec![],
         node_body: vec![],
+        node_site: vec![],
         tris: vec![],
         tri_body: vec![],
-        tri_on_boundary: vec![],
+        tri_free_edges: vec![],
         joints: vec![],
         loads: vec![],
         initial_factors: b.loads.iter().map(|l| l.1).collect(),
@@ -84,6 +85,7 @@ pub(super) fn assemble(b: &ModelBuilder) -> Result<Model> {
 fn add_piece(m: &mut Model, piece: &crate::geometry::MeshPiece, body: u32, solid: u32, fid: Fidelity) {
     let n0 = m.nodes.len() as u32;
     let t0 = m.tris.len() as u32;
+    let site0 = m.node_site.iter().map(|&s| s + 1).max().unwrap_or(0);
     // edge → (triangle, local edge) of the first triangle seen
     let mut edges: HashMap<(u32, u32), (usize, usize)> = HashMap::new();
     let mut on_boundary = vec![[true; 3]; piece.tris.len()];
@@ -102,9 +104,10 @@ fn add_piece(m: &mut Model, piece: &crate::geometry::MeshPiece, body: u32, solid
     }
     match fid {
         Fidelity::Elastic => {
-            for p in &piece.points {
+            for (k, p) in piece.points.iter().enumerate() {
                 m.nodes.push(*p);
                 m.node_body.push(body);
+                m.node_site.push(site0 + k as u32);
             }
             for tri in &piece.tris {
                 m.tris.push([tri[0] + n0, tri[1] + n0, tri[2] + n0]);
@@ -116,6 +119,7 @@ fn add_piece(m: &mut Model, piece: &crate::geometry::MeshPiece, body: u32, solid
                 for &v in tri {
                     m.nodes.push(piece.points[v as usize]);
                     m.node_body.push(body);
+                    m.node_site.push(site0 + v);
                 }
                 m.tris.push([base, base + 1, base + 2]);
             }
@@ -136,7 +140,7 @@ fn add_piece(m: &mut Model, piece: &crate::geometry::MeshPiece, body: u32, solid
     }
     for b in on_boundary {
         m.tri_body.push(body);
-        m.tri_on_boundary.push(b.iter().any(|&x| x));
+        m.tri_free_edges.push(b.iter().enumerate().map(|(k, &f)| (f as u8) << k).sum());
     }
 }
 

@@ -163,10 +163,12 @@ pub struct Model {
     /// Reference node positions (m).
     pub nodes: Vec<[f64; 2]>,
     pub node_body: Vec<u32>,
+    /// Mesh vertex of each node: nodes of a fracturable block that coincide share a site.
+    pub node_site: Vec<u32>,
     pub tris: Vec<[u32; 3]>,
     pub tri_body: Vec<u32>,
-    /// Triangles with an edge on their block's outline.
-    pub tri_on_boundary: Vec<bool>,
+    /// Outline edges of each triangle as a bit mask (bit k: edge from local node k to k+1).
+    pub tri_free_edges: Vec<u8>,
     pub joints: Vec<Joint>,
     pub loads: Vec<Load>,
     /// Factor of each load before the first phase.

@@ -97,7 +97,7 @@ impl Simulation {
         let (solid, thick, tmass) = (&self.tri_solid, &self.tri_thick, &self.tri_mass);
         let ns = self.laws.len();
         let c = &mut self.contacts;
-        let (pairs, laws) = (&c.pairs, &c.laws);
+        let (pairs, laws, free) = (&c.pairs, &c.laws, &c.free_edges);
         c.forces
             .par_iter_mut()
             .zip(c.slip.par_iter_mut())
@@ -111,6 +111,7 @@ impl Simulation {
                 let o = pair_forces(
                     get(x, ta),
                     get(x, tb),
+                    [free[a as usize], free[b as usize]],
                     get(v, ta),
                     get(v, tb),
                     [tmass[a as usize], tmass[b as usize]],

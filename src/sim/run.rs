@@ -1,6 +1,6 @@
 //! Runs the phases of a model: boundary-condition changes, load ramps, sampling, end conditions.
 use super::{Energy, Simulation, StepLimit};
-use crate::model::{Dof, EndCondition, MeasureKind};
+use crate::model::{EndCondition, MeasureKind};
 
 /// One row of the curve.
 #[derive(Clone, Debug, PartialEq)]
@@ -67,7 +67,7 @@ pub trait Progress {
 impl Progress for () {}
 
 impl Simulation {
-    fn start_phase(&mut self, p: usize) {
+    pub(crate) fn start_phase(&mut self, p: usize) {
         let model = self.model.clone();
         let phase = &model.phases[p];
         for m in &phase.motions {
@@ -181,9 +181,4 @@ impl Simulation {
         self.energy.strain = self.strain_energy();
         Sample { step: self.step, time: self.time, phase, values: self.measure_values(sums, window), energy: self.energy }
     }
-}
-
-#[allow(dead_code)]
-fn _dof_is_used(d: Dof) -> Dof {
-    d
 }

@@ -28,6 +28,11 @@ pub(crate) struct Partial {
 #[derive(Debug, Default, Clone)]
 pub(crate) struct Contacts {
     pub candidate: Vec<bool>,
+    /// Free (outline or broken) edges of each triangle, bit k for edge k→k+1.
+    pub free_edges: Vec<u8>,
+    /// Triangles around each mesh site.
+    pub site_tri_start: Vec<u32>,
+    pub site_tris: Vec<u32>,
     /// Triangles next to a broken crack element.
     pub opened: Vec<bool>,
     pub list: Vec<u32>,
@@ -182,11 +187,29 @@ impl Simulation {
         let mut joined: Vec<(u32, u32, u32)> =
             m.joints.iter().enumerate().map(|(i, j)| (j.tris[0].min(j.tris[1]), j.tris[0].max(j.tris[1]), i as u32)).collect();
         joined.sort_unstable();
-        let candidate = m.tri_on_boundary.clone();
+        let n_sites = m.node_site.iter().map(|&s| s as usize + 1).max().unwrap_or(0);
+        let (site_tri_start, site_tris) = csr(
+            n_sites,
+            m.tris.iter().enumerate().flat_map(|(i, t)| t.map(|n| (m.node_site[n as usize], i as u32))),
+        );
+        let mut surface = vec![false; n_sites];
+        for (t, &mask) in m.tris.iter().zip(&m.tri_free_edges) {
+            for k in 0..3 {
+                if mask & (1 << k) != 0 {
+                    surface[m.node_site[t[k] as usize] as usize] = true;
+                    surface[m.node_site[t[(k + 1) % 3] as usize] as usize] = true;
+                }
+            }
+        }
+        // a triangle touching the surface, even at one vertex, can be a contact target
+        let candidate: Vec<bool> = m.tris.iter().map(|t| t.iter().any(|&n| surface[m.node_site[n as usize] as usize])).collect();
         let h_min = h_node.iter().copied().fold(f64::INFINITY, f64::min);
         let contacts = Contacts {
             list: (0..m.tris.len() as u32).filter(|&i| candidate[i as usize]).collect(),
             opened: vec![false; candidate.len()],
+            free_edges: m.tri_free_edges.clone(),
+            site_tri_start,
+            site_tris,
             candidate,
             joined,
             laws: contact_laws,
@@ -266,6 +289,25 @@ impl Simulation {
         }
     }
 
+    /// Internal forces per node (N): triangles and crack elements, without damping.
+    pub fn internal_forces(&mut self) -> Vec<[f64; 2]> {
+        self.triangle_forces(false);
+        self.joint_forces();
+        let mut out = vec![[0.0; 2]; self.x.len()];
+        self.gather_internal(true, &mut out);
+        out
+    }
+
+    /// Sets mass-proportional damping α (1/s) for the following steps.
+    pub fn set_mass_damping(&mut self, alpha: f64) {
+        self.mass_damping = alpha;
+    }
+
+    /// Starts phase `p` of the model: applies its boundary-condition changes.
+    pub fn begin_phase(&mut self, p: usize) {
+        self.start_phase(p);
+    }
+
     /// Number of nodes, triangles and crack elements.
     pub fn counts(&self) -> (usize, usize, usize) {
         (self.x.len(), self.tri_ref.len(), self.joint_f.len())
@@ -303,5 +345,29 @@ impl Simulation {
                 (o.stress, o.strain_energy)
             })
             .collect()
+    }
+}
+
+impl Simulation {
+    /// Contact force gathered on each node from the last step (N), for diagnostics and tests.
+    pub fn contact_force_on(&self, node: usize) -> [f64; 2] {
+        let c = &self.contacts;
+        let mut f = [0.0; 2];
+        if c.slot_start.is_empty() {
+            return f;
+        }
+        for &s in &c.slots[c.slot_start[node] as usize..c.slot_start[node + 1] as usize] {
+            let e = &c.forces[(s / 6) as usize];
+            f[0] += e[2 * (s % 6) as usize];
+            f[1] += e[2 * (s % 6) as usize + 1];
+        }
+        f
+    }
+}
+
+impl Simulation {
+    /// Contact pairs and their last forces, for diagnostics.
+    pub fn contact_pair_forces(&self) -> Vec<([u32; 2], [f64; 12])> {
+        self.contacts.pairs.iter().copied().zip(self.contacts.forces.iter().copied()).collect()
     }
 }

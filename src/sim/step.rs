@@ -72,9 +72,18 @@ impl Simulation {
     fn open_broken_faces(&mut self) {
         for (i, &fresh) in self.joint_new_break.iter().enumerate() {
             if fresh {
-                for t in self.model.joints[i].tris {
-                    self.contacts.candidate[t as usize] = true;
-                    self.contacts.opened[t as usize] = true;
+                let j = &self.model.joints[i];
+                let c = &mut self.contacts;
+                for (t, first) in [(j.tris[0], j.nodes[0]), (j.tris[1], j.nodes[2])] {
+                    let local = self.model.tris[t as usize].iter().position(|&n| n == first).unwrap();
+                    c.free_edges[t as usize] |= 1 << local;
+                }
+                for n in [j.nodes[0], j.nodes[1]] {
+                    let s = self.model.node_site[n as usize] as usize;
+                    for &t in &c.site_tris[c.site_tri_start[s] as usize..c.site_tri_start[s + 1] as usize] {
+                        c.candidate[t as usize] = true;
+                        c.opened[t as usize] = true;
+                    }
                 }
             }
         }

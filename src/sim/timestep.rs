@@ -110,6 +110,10 @@ impl Simulation {
                 }
             }
             lambda = uku / umu;
+            let norm = u.iter().flat_map(|p| p.iter()).fold(0.0_f64, |a, b| a.max(b.abs()));
+            if norm > 0.0 {
+                u.iter_mut().for_each(|p| *p = [p[0] / norm, p[1] / norm]);
+            }
             if (lambda - prev).abs() <= 1e-6 * lambda {
                 calm += 1;
                 if calm >= 5 {

@@ -1,0 +1,8 @@
+//! Physics tests: every mechanism against a closed form.
+mod physics {
+    pub mod common;
+    mod contact;
+    mod crack;
+    mod elastic;
+    mod stability;
+}

@@ -1,0 +1,50 @@
+//! Scene helpers shared by the physics tests.
+use fdem::fem::Orthotropic;
+use fdem::geometry::{Mesher, Polygon};
+use fdem::joint::CrackLaw;
+use fdem::model::builder::{BlockSpec, MotionSpec, Selector, Side};
+use fdem::model::{Dof, Fidelity, ModelBuilder, Solid};
+use fdem::Simulation;
+use std::sync::Arc;
+
+pub fn solid(name: &str, e: f64, nu: f64, rho: f64) -> Solid {
+    Solid {
+        name: name.into(),
+        density: rho,
+        elastic: Orthotropic::isotropic(e, nu),
+        crack: CrackLaw { ft: 1e6, fs: 1e6, gf1: 50.0, gf2: 50.0, mu: 0.5, penalty: 1.0 },
+        friction: 0.5,
+        damping_ratio: 0.0,
+    }
+}
+
+pub fn block(name: &str, outline: Polygon, solid: &str, fidelity: Fidelity, mesher: Mesher) -> BlockSpec {
+    BlockSpec { name: name.into(), tag: String::new(), outline, solid: solid.into(), fidelity, mesher, thickness: 0.1 }
+}
+
+pub fn on(body: &str) -> Selector {
+    Selector { body: Some(body.into()), ..Default::default() }
+}
+
+pub fn side(body: &str, s: Side) -> Selector {
+    Selector { body: Some(body.into()), side: Some(s), ..Default::default() }
+}
+
+pub fn hold(sel: Selector) -> MotionSpec {
+    MotionSpec { nodes: sel, dof: [Some(Dof::Velocity(0.0)), Some(Dof::Velocity(0.0))] }
+}
+
+pub fn sim(b: &ModelBuilder) -> Simulation {
+    Simulation::new(Arc::new(b.build().expect("model builds"))).expect("simulation starts")
+}
+
+/// Nodes of a body.
+pub fn nodes_of(s: &Simulation, body: &str) -> std::ops::Range<usize> {
+    let b = s.model.bodies.iter().find(|b| b.name == body).unwrap();
+    b.nodes.start as usize..b.nodes.end as usize
+}
+
+pub fn mean(s: &Simulation, r: std::ops::Range<usize>, d: usize) -> f64 {
+    let n = r.len() as f64;
+    r.map(|i| s.x[i][d]).sum::<f64>() / n
+}

@@ -1,0 +1,100 @@
+//! Contact: a block sliding to rest, blocks resting without drift, energy balance.
+use super::common::*;
+use fdem::geometry::{Mesher, Polygon};
+use fdem::model::builder::{LoadSpec, PhaseSpec};
+use fdem::model::{Fidelity, ModelBuilder};
+
+fn on_base(mu: f64, blocks: &[(&str, [f64; 4])]) -> ModelBuilder {
+    let mut b = ModelBuilder::new();
+    let mut s = solid("s", 1e9, 0.2, 2000.0);
+    s.friction = mu;
+    b.solid(s);
+    b.block(block("base", Polygon::rectangle(-0.1, -0.05, 0.6, 0.05), "s", Fidelity::Elastic, Mesher::Grid { nx: 24, ny: 2 }));
+    for (name, r) in blocks {
+        b.block(block(name, Polygon::rectangle(r[0], r[1], r[2], r[3]), "s", Fidelity::Elastic, Mesher::Grid { nx: 4, ny: 2 }));
+    }
+    b.support(hold(on("base")));
+    b.load(LoadSpec::Gravity([0.0, -9.81]), 1.0);
+    b.phase(PhaseSpec::new("settle", 0.05));
+    b
+}
+
+/// A block launched at v0 on a flat surface stops after v0² / (2 μ g).
+#[test]
+fn sliding_block_stops_after_coulomb_distance() {
+    let (mu, v0, g) = (0.4, 0.5, 9.81);
+    let b = on_base(mu, &[("blk", [0.0, 0.0, 0.1, 0.05])]);
+    let mut s = sim(&b);
+    s.begin_phase(0);
+    s.set_mass_damping(200.0);
+    for _ in 0..((0.03 / s.dt) as usize) {
+        s.step().unwrap();
+    }
+    s.set_mass_damping(0.0);
+    let nodes = nodes_of(&s, "blk");
+    for i in nodes.clone() {
+        s.v[i] = [v0, 0.0];
+    }
+    let x0 = mean(&s, nodes.clone(), 0);
+    let stop = v0 / (mu * g);
+    for _ in 0..((1.5 * stop / s.dt) as usize) {
+        s.step().unwrap();
+    }
+    let d = mean(&s, nodes.clone(), 0) - x0;
+    let expect = v0 * v0 / (2.0 * mu * g);
+    assert!((d / expect - 1.0).abs() < 0.03, "slid {d:.5} m, expected {expect:.5} m");
+    let vmax = nodes.map(|i| s.v[i][0].abs()).fold(0.0, f64::max);
+    assert!(vmax < 0.01 * v0, "still moving at {vmax} m/s");
+}
+
+/// Two stacked blocks come to rest under gravity: no drift, no jitter, and the base
+/// carries their weight.
+#[test]
+fn stacked_blocks_rest_without_drift() {
+    let b = on_base(0.6, &[("low", [0.1, 0.0, 0.2, 0.1]), ("high", [0.15, 0.1, 0.1, 0.05])]);
+    let mut s = sim(&b);
+    s.begin_phase(0);
+    s.set_mass_damping(100.0);
+    for _ in 0..((0.05 / s.dt) as usize) {
+        s.step().unwrap();
+    }
+    s.set_mass_damping(0.0);
+    let hi = nodes_of(&s, "high");
+    let y1 = mean(&s, hi.clone(), 1);
+    let x1 = mean(&s, hi.clone(), 0);
+    let base = nodes_of(&s, "base");
+    let mut reaction = 0.0;
+    let n = (0.02 / s.dt) as usize;
+    for _ in 0..n {
+        s.step().unwrap();
+        reaction += base.clone().map(|i| s.reaction[i][1]).sum::<f64>() / n as f64;
+    }
+    let drift = (mean(&s, hi.clone(), 1) - y1).hypot(mean(&s, hi.clone(), 0) - x1);
+    let vmax = (0..s.x.len()).map(|i| s.v[i][0].hypot(s.v[i][1])).fold(0.0, f64::max);
+    assert!(drift < 1e-7, "drift {drift:e} m");
+    assert!(vmax < 1e-4, "jitter {vmax:e} m/s");
+    // the held base carries its own weight plus the blocks'
+    let weight = 2000.0 * 0.1 * (0.2 * 0.1 + 0.1 * 0.05) * 9.81;
+    let base_weight = 2000.0 * 0.1 * 0.6 * 0.05 * 9.81;
+    let carried = reaction - base_weight;
+    assert!((carried / weight - 1.0).abs() < 0.005, "blocks' weight carried {carried} N vs {weight} N");
+    // the upper block stays where it was put: penetration ≪ its height
+    assert!((y1 - 0.125).abs() < 1e-4, "upper block centre at {y1}");
+}
+
+/// A block dropped onto the base: the energy ledger balances.
+#[test]
+fn energy_balances_in_an_impact() {
+    let b = on_base(0.5, &[("blk", [0.0, 0.01, 0.1, 0.05])]);
+    let mut s = sim(&b);
+    s.begin_phase(0);
+    for _ in 0..((0.06 / s.dt) as usize) {
+        s.step().unwrap();
+    }
+    s.energy.strain = s.strain_energy();
+    let e = s.energy;
+    // the block has landed (it fell most of its 10 mm) and bounced
+    let mgh = 2000.0 * 0.1 * 0.005 * 9.81 * 0.01;
+    assert!(e.external > 0.5 * mgh && e.contact > 0.1 * mgh, "{e:?}");
+    assert!(e.balance_error() < 0.02, "{e:?} error {}", e.balance_error());
+}
