@@ -27,6 +27,7 @@ pub fn reference_scene(n: usize, steps: u64) -> ModelBuilder {
         fidelity: Fidelity::Fracturable,
         mesher: Mesher::Grid { nx: n, ny: n },
         thickness: 1.0,
+        group: None,
     });
     b.block(BlockSpec {
         name: "base".into(),
@@ -36,6 +37,7 @@ pub fn reference_scene(n: usize, steps: u64) -> ModelBuilder {
         fidelity: Fidelity::Elastic,
         mesher: Mesher::Grid { nx: n, ny: 1 },
         thickness: 1.0,
+        group: None,
     });
     // E_max of plane stress is E/(1-ν²); α so that p = 3e11 Pa
     b.numerics.penalty_factor = 3e11 / (30e9 / (1.0 - 0.0625));

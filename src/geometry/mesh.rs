@@ -177,3 +177,132 @@ mod tests {
         assert!(min_angle_deg(&m) > 20.0);
     }
 }
+
+/// Meshes several polygons that touch along their edges as one conforming mesh, so
+/// that facing edges share their nodes. Returns the mesh and, per triangle, the index
+/// of the polygon it lies in. Edges are split where another polygon's vertex lies on
+/// them (T-junctions of a running bond).
+pub fn mesh_group(polys: &[Polygon], size: f64) -> Result<(MeshPiece, Vec<usize>), MeshError> {
+    if !(size > 0.0) {
+        return Err(MeshError::BadSize(size));
+    }
+    let mut all: Vec<[f64; 2]> = polys.iter().flat_map(|p| p.points.iter().copied()).collect();
+    all.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    all.dedup();
+    let scale = polys.iter().map(|p| {
+        let b = p.bounds();
+        (b[2] - b[0]).max(b[3] - b[1])
+    });
+    let tol = 1e-9 * scale.fold(0.0, f64::max);
+    let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
+    let mut handle = std::collections::HashMap::new();
+    for p in &all {
+        let h = cdt.insert(Point2::new(p[0], p[1])).map_err(|e| MeshError::Triangulation(format!("{e:?}")))?;
+        handle.insert((p[0].to_bits(), p[1].to_bits()), h);
+    }
+    let mut area = 0.0;
+    let mut done = std::collections::HashSet::new();
+    for poly in polys {
+        if !poly.is_simple() {
+            return Err(MeshError::NotSimple);
+        }
+        area += poly.area();
+        let n = poly.points.len();
+        for i in 0..n {
+            let (a, b) = (poly.points[i], poly.points[(i + 1) % n]);
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            let len2 = dx * dx + dy * dy;
+            let mut on: Vec<(f64, [f64; 2])> = all
+                .iter()
+                .filter_map(|q| {
+                    let t = ((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / len2;
+                    let dist = ((q[0] - a[0]) * dy - (q[1] - a[1]) * dx).abs() / len2.sqrt();
+                    (t > 0.0 && t < 1.0 && dist <= tol).then_some((t, *q))
+                })
+                .collect();
+            on.sort_by(|x, y| x.0.total_cmp(&y.0));
+            let mut chain = vec![a];
+            chain.extend(on.into_iter().map(|x| x.1));
+            chain.push(b);
+            for w in chain.windows(2) {
+                let (ha, hb) = (handle[&(w[0][0].to_bits(), w[0][1].to_bits())], handle[&(w[1][0].to_bits(), w[1][1].to_bits())]);
+                let key = (ha.index().min(hb.index()), ha.index().max(hb.index()));
+                if ha != hb && done.insert(key) {
+                    if !cdt.can_add_constraint(ha, hb) {
+                        return Err(MeshError::Triangulation("block outlines cross each other".into()));
+                    }
+                    cdt.add_constraint(ha, hb);
+                }
+            }
+        }
+    }
+    // spade's outer-face test flips at every constraint, so shared edges would mark
+    // every other block as outside: refine everything and drop faces outside all blocks
+    let area_target = size * size * 3f64.sqrt() / 4.0;
+    let params = RefinementParameters::<f64>::new()
+        .exclude_outer_faces(false)
+        .with_angle_limit(AngleLimit::from_deg(30.0))
+        .with_max_allowed_area(area_target * 1.5)
+        .with_max_additional_vertices((6.0 * area / area_target) as usize + 8 * all.len() + 100);
+    cdt.refine(params);
+    let boxes: Vec<[f64; 4]> = polys.iter().map(|p| p.bounds()).collect();
+    let mut map = vec![u32::MAX; cdt.num_vertices()];
+    let (mut m, mut labels) = (MeshPiece::default(), vec![]);
+    for f in cdt.inner_faces() {
+        let vs = f.vertices();
+        let p: Vec<[f64; 2]> = vs.iter().map(|v| [v.position().x, v.position().y]).collect();
+        let c = [(p[0][0] + p[1][0] + p[2][0]) / 3.0, (p[0][1] + p[1][1] + p[2][1]) / 3.0];
+        let Some(owner) = (0..polys.len())
+            .find(|&i| c[0] >= boxes[i][0] && c[0] <= boxes[i][2] && c[1] >= boxes[i][1] && c[1] <= boxes[i][3] && polys[i].contains(c))
+        else {
+            continue;
+        };
+        let mut tri = [0u32; 3];
+        for (k, v) in vs.iter().enumerate() {
+            let i = v.fix().index();
+            if map[i] == u32::MAX {
+                map[i] = m.points.len() as u32;
+                m.points.push(p[k]);
+            }
+            tri[k] = map[i];
+        }
+        let (a, b, c) = (m.points[tri[0] as usize], m.points[tri[1] as usize], m.points[tri[2] as usize]);
+        if (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]) < 0.0 {
+            tri.swap(1, 2);
+        }
+        m.tris.push(tri);
+        labels.push(owner);
+    }
+    Ok((m, labels))
+}
+
+#[cfg(test)]
+mod group_tests {
+    use super::*;
+
+    #[test]
+    fn running_bond_group_is_conforming_and_refined() {
+        // two units below, one unit centred on their joint above: a T-junction
+        let polys = vec![
+            Polygon::rectangle(0.0, 0.0, 0.2, 0.06),
+            Polygon::rectangle(0.2, 0.0, 0.2, 0.06),
+            Polygon::rectangle(0.1, 0.06, 0.2, 0.06),
+        ];
+        let (m, labels) = mesh_group(&polys, 0.02).unwrap();
+        for k in 0..3 {
+            let area: f64 = m
+                .tris
+                .iter()
+                .zip(&labels)
+                .filter(|(_, &l)| l == k)
+                .map(|(t, _)| {
+                    let (a, b, c) = (m.points[t[0] as usize], m.points[t[1] as usize], m.points[t[2] as usize]);
+                    0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]))
+                })
+                .sum();
+            assert!((area - 0.012).abs() < 1e-12, "block {k}: area {area}");
+        }
+        assert!(m.tris.len() as f64 > 3.0 * 0.012 / (0.02 * 0.02 * 0.433 * 1.5), "{} triangles", m.tris.len());
+        assert!(min_angle_deg(&m) > 20.0, "{}", min_angle_deg(&m));
+    }
+}

@@ -2,5 +2,5 @@
 mod mesh;
 mod polygon;
 
-pub use mesh::{mesh_polygon, min_angle_deg, MeshError, MeshPiece, Mesher};
+pub use mesh::{mesh_group, mesh_polygon, min_angle_deg, MeshError, MeshPiece, Mesher};
 pub use polygon::Polygon;

@@ -1,8 +1,8 @@
 //! Meshes the blocks and resolves selections into a flat [`Model`].
-use super::builder::{LoadSpec, MeasureSpec, ModelBuilder, Selector, Side};
+use super::builder::{BlockSpec, LoadSpec, MeasureSpec, ModelBuilder, Selector, Side};
+use super::pieces::{add_group, Group};
 use super::types::*;
 use crate::error::{FdemError, Result};
-use crate::geometry::mesh_polygon;
 use std::collections::HashMap;
 
 pub(super) fn assemble(b: &ModelBuilder) -> Result<Model> {
@@ -23,21 +23,19 @@ pub(super) fn assemble(b: &ModelBuilder) -> Result<Model> {
         measures: vec![],
         numerics: b.numerics.clone(),
     };
+    let solid_of = |name: &str| b.solids.iter().position(|s| s.name == name).unwrap() as u32;
+    let mut seen = std::collections::HashSet::new();
     for (id, spec) in b.blocks.iter().enumerate() {
-        let piece = mesh_polygon(&spec.outline, spec.mesher)
-            .map_err(|source| FdemError::Mesh { block: spec.name.clone(), id, source })?;
-        let solid = b.solids.iter().position(|s| s.name == spec.solid).unwrap() as u32;
-        let (n0, t0) = (m.nodes.len() as u32, m.tris.len() as u32);
-        add_piece(&mut m, &piece, id as u32, solid, spec.fidelity);
-        m.bodies.push(Body {
-            name: spec.name.clone(),
-            tag: spec.tag.clone(),
-            solid,
-            fidelity: spec.fidelity,
-            thickness: spec.thickness,
-            nodes: n0..m.nodes.len() as u32,
-            tris: t0..m.tris.len() as u32,
-        });
+        let group: Vec<(usize, &BlockSpec)> = match &spec.group {
+            None => vec![(id, spec)],
+            Some(g) if seen.insert(g.clone()) => {
+                b.blocks.iter().enumerate().filter(|(_, s)| s.group.as_deref() == Some(g)).collect()
+            }
+            Some(_) => continue,
+        };
+        let bond = spec.group.as_ref().and_then(|g| b.bonds.iter().find(|(n, _)| n == g)).map(|(_, s)| solid_of(s));
+        let solids = group.iter().map(|(_, s)| solid_of(&s.solid)).collect();
+        add_group(&mut m, &Group { blocks: group, solids, bond })?;
     }
     let sup = b.supports.iter().map(|s| resolve_motion(&m, s)).collect::<Result<Vec<_>>>()?;
     for (spec, _) in &b.loads {
@@ -78,70 +76,6 @@ pub(super) fn assemble(b: &ModelBuilder) -> Result<Model> {
         m.measures.push(Measure { name: name.clone(), kind });
     }
     Ok(m)
-}
-
-/// Adds one meshed block: shared nodes for elastic blocks, own nodes plus crack
-/// elements on every internal edge for fracturable ones.
-fn add_piece(m: &mut Model, piece: &crate::geometry::MeshPiece, body: u32, solid: u32, fid: Fidelity) {
-    let n0 = m.nodes.len() as u32;
-    let t0 = m.tris.len() as u32;
-    let site0 = m.node_site.iter().map(|&s| s + 1).max().unwrap_or(0);
-    // edge → (triangle, local edge) of the first triangle seen
-    let mut edges: HashMap<(u32, u32), (usize, usize)> = HashMap::new();
-    let mut on_boundary = vec![[true; 3]; piece.tris.len()];
-    let mut pairs = vec![];
-    for (t, tri) in piece.tris.iter().enumerate() {
-        for k in 0..3 {
-            let (a, b) = (tri[k], tri[(k + 1) % 3]);
-            if let Some(&(t2, k2)) = edges.get(&(b, a)) {
-                on_boundary[t][k] = false;
-                on_boundary[t2][k2] = false;
-                pairs.push((t2, k2, t, k));
-            } else {
-                edges.insert((a, b), (t, k));
-            }
-        }
-    }
-    match fid {
-        Fidelity::Elastic => {
-            for (k, p) in piece.points.iter().enumerate() {
-                m.nodes.push(*p);
-                m.node_body.push(body);
-                m.node_site.push(site0 + k as u32);
-            }
-            for tri in &piece.tris {
-                m.tris.push([tri[0] + n0, tri[1] + n0, tri[2] + n0]);
-            }
-        }
-        Fidelity::Fracturable => {
-            for tri in &piece.tris {
-                let base = m.nodes.len() as u32;
-                for &v in tri {
-                    m.nodes.push(piece.points[v as usize]);
-                    m.node_body.push(body);
-                    m.node_site.push(site0 + v);
-                }
-                m.tris.push([base, base + 1, base + 2]);
-            }
-            for (ta, ka, tb, kb) in pairs {
-                let na = |k: usize| n0 + (ta * 3 + k % 3) as u32;
-                let nb = |k: usize| n0 + (tb * 3 + k % 3) as u32;
-                // A's edge ka runs a0→a1; B's edge kb runs a1→a0.
-                let nodes = [na(ka), na(ka + 1), nb(kb), nb(kb + 1)];
-                let (p, q) = (m.nodes[nodes[0] as usize], m.nodes[nodes[1] as usize]);
-                m.joints.push(Joint {
-                    nodes,
-                    tris: [t0 + ta as u32, t0 + tb as u32],
-                    solid,
-                    length: (q[0] - p[0]).hypot(q[1] - p[1]),
-                });
-            }
-        }
-    }
-    for b in on_boundary {
-        m.tri_body.push(body);
-        m.tri_free_edges.push(b.iter().enumerate().map(|(k, &f)| (f as u8) << k).sum());
-    }
 }
 
 fn check_overlaps(b: &ModelBuilder) -> Result<()> {

@@ -14,6 +14,9 @@ pub struct BlockSpec {
     pub fidelity: Fidelity,
     pub mesher: Mesher,
     pub thickness: f64,
+    /// Blocks of one group are meshed together and bonded by crack elements of the
+    /// group's bond material (see [`ModelBuilder::bond`]).
+    pub group: Option<String>,
 }
 
 /// Which side of a block's bounding box.
@@ -117,6 +120,8 @@ pub struct ModelBuilder {
     pub phases: Vec<PhaseSpec>,
     pub measures: Vec<(String, MeasureSpec)>,
     pub numerics: Numerics,
+    /// `(group, material)`: joints between blocks of the group use the material's crack law.
+    pub bonds: Vec<(String, String)>,
 }
 
 impl ModelBuilder {
@@ -146,6 +151,12 @@ impl ModelBuilder {
     pub fn load(&mut self, l: LoadSpec, initial_factor: f64) -> usize {
         self.loads.push((l, initial_factor));
         self.loads.len() - 1
+    }
+
+    /// Bonds the blocks of `group` with crack elements of material `solid` (mortar).
+    pub fn bond(&mut self, group: &str, solid: &str) {
+        self.bonds.retain(|(g, _)| g != group);
+        self.bonds.push((group.into(), solid.into()));
     }
 
     pub fn phase(&mut self, p: PhaseSpec) {
@@ -187,6 +198,14 @@ impl ModelBuilder {
             }
             if !self.solids.iter().any(|s| s.name == b.solid) {
                 return Err(FdemError::UnknownSolid { block: b.name.clone(), solid: b.solid.clone() });
+            }
+        }
+        for (g, s) in &self.bonds {
+            if !self.solids.iter().any(|o| o.name == *s) {
+                return bad(format!("bond of group `{g}`: unknown material `{s}`"));
+            }
+            if !self.blocks.iter().any(|b| b.group.as_deref() == Some(g)) {
+                return bad(format!("bond of group `{g}`: no block is in that group"));
             }
         }
         if self.blocks.is_empty() {

@@ -36,7 +36,8 @@ pub const UNITS: &[(&str, f64)] = &[
     ("GPa", 1e9),
     ("N_m", 1.0),
     ("kg_m3", 1.0),
-    ("s", 1.0),
+    ("m_s", 1.0),
+    ("mm_s", 1e-3),
     ("ms", 1e-3),
     ("g_earth", 9.81),
 ];
@@ -71,7 +72,7 @@ fn material(name: &str, m: &Map) -> RResult<Solid> {
 }
 
 fn block(name: &str, shape: &Shape, m: &Map) -> RResult<BlockSpec> {
-    check_keys(m, &["material", "fidelity", "size", "grid", "thickness", "tag"], &format!("block `{name}`"))?;
+    check_keys(m, &["material", "fidelity", "size", "grid", "thickness", "tag", "group"], &format!("block `{name}`"))?;
     let fidelity = match get_str(m, "fidelity")?.as_deref().unwrap_or("fracturable") {
         "fracturable" => Fidelity::Fracturable,
         "elastic" => Fidelity::Elastic,
@@ -96,6 +97,7 @@ fn block(name: &str, shape: &Shape, m: &Map) -> RResult<BlockSpec> {
         fidelity,
         mesher,
         thickness: need_num(m, "thickness", &format!("block `{name}`"))?,
+        group: get_str(m, "group")?,
     })
 }
 
@@ -118,7 +120,7 @@ fn motion(m: &Map) -> RResult<MotionSpec> {
 }
 
 fn phase(name: &str, m: &Map) -> RResult<PhaseSpec> {
-    check_keys(m, &["duration", "ramp", "move", "mass_damping", "velocity_ramp", "until"], &format!("phase `{name}`"))?;
+    check_keys(m, &["duration", "ramp", "move", "mass_damping", "velocity_ramp", "stop_when"], &format!("phase `{name}`"))?;
     let mut p = PhaseSpec::new(name, need_num(m, "duration", &format!("phase `{name}`"))?);
     p.mass_damping = num_or(m, "mass_damping", 0.0)?;
     p.velocity_ramp = num_or(m, "velocity_ramp", 0.0)?;
@@ -137,10 +139,10 @@ fn phase(name: &str, m: &Map) -> RResult<PhaseSpec> {
     for mv in list("move")? {
         p.motions.push(motion(&mv.try_cast::<Map>().map_or_else(|| err("move entries are maps"), Ok)?)?);
     }
-    for u in list("until")? {
-        let u = u.try_cast::<Map>().map_or_else(|| err("until entries are #{ measure, reaches | drops_below }"), Ok)?;
-        check_keys(&u, &["measure", "reaches", "drops_below"], "until")?;
-        let n = get_str(&u, "measure")?.map_or_else(|| err("until: missing `measure`"), Ok)?;
+    for u in list("stop_when")? {
+        let u = u.try_cast::<Map>().map_or_else(|| err("stop_when entries are #{ measure, reaches | drops_below }"), Ok)?;
+        check_keys(&u, &["measure", "reaches", "drops_below"], "stop_when")?;
+        let n = get_str(&u, "measure")?.map_or_else(|| err("stop_when: missing `measure`"), Ok)?;
         if let Some(v) = get_num(&u, "reaches")? {
             p.until.push(EndCondition::Reaches(n.clone(), v));
         }
@@ -157,15 +159,20 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
     engine.register_type_with_name::<Shape>("Shape");
     engine.register_type_with_name::<RunHandle>("RunResult");
     engine.register_fn("scene", || Scene(Rc::new(RefCell::new(ModelBuilder::new()))));
-    engine.register_fn("rect", |x: f64, y: f64, w: f64, h: f64| -> RResult<Shape> {
+    engine.register_fn("rect", |x: Dynamic, y: Dynamic, w: Dynamic, h: Dynamic| -> RResult<Shape> {
+        let (x, y, w, h) = (num(&x, "x")?, num(&y, "y")?, num(&w, "width")?, num(&h, "height")?);
         if !(w > 0.0 && h > 0.0) {
             return err(format!("rect: width {w} and height {h} must be positive"));
         }
         Ok(Shape(Polygon::rectangle(x, y, w, h)))
     });
     engine.register_fn("polygon", |a: Array| -> RResult<Shape> { Ok(Shape(Polygon::new(points(&a)?))) });
-    engine.register_fn("translate", |s: &mut Shape, dx: f64, dy: f64| Shape(s.0.translated(dx, dy)));
-    engine.register_fn("rotate", |s: &mut Shape, deg: f64, cx: f64, cy: f64| Shape(s.0.rotated(deg.to_radians(), [cx, cy])));
+    engine.register_fn("translate", |s: &mut Shape, dx: Dynamic, dy: Dynamic| -> RResult<Shape> {
+        Ok(Shape(s.0.translated(num(&dx, "dx")?, num(&dy, "dy")?)))
+    });
+    engine.register_fn("rotate", |s: &mut Shape, deg: Dynamic, cx: Dynamic, cy: Dynamic| -> RResult<Shape> {
+        Ok(Shape(s.0.rotated(num(&deg, "angle")?.to_radians(), [num(&cx, "cx")?, num(&cy, "cy")?])))
+    });
     engine.register_get("area", |s: &mut Shape| s.0.area());
     engine.register_fn("material", |s: &mut Scene, name: &str, m: Map| -> RResult<()> {
         s.0.borrow_mut().solid(material(name, &m)?);
@@ -183,12 +190,19 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
         s.0.borrow_mut().support(motion(&m)?);
         Ok(())
     });
-    engine.register_fn("gravity", |s: &mut Scene, g: f64| s.0.borrow_mut().load(LoadSpec::Gravity([0.0, -g]), 1.0) as i64);
-    engine.register_fn("pressure", |s: &mut Scene, sel: Map, p: f64| -> RResult<i64> {
-        Ok(s.0.borrow_mut().load(LoadSpec::Pressure { on: selector(&sel)?, pressure: p }, 0.0) as i64)
+    engine.register_fn("gravity", |s: &mut Scene, g: Dynamic| -> RResult<i64> {
+        Ok(s.0.borrow_mut().load(LoadSpec::Gravity([0.0, -num(&g, "g")?]), 1.0) as i64)
     });
-    engine.register_fn("force", |s: &mut Scene, sel: Map, fx: f64, fy: f64| -> RResult<i64> {
-        Ok(s.0.borrow_mut().load(LoadSpec::Force { on: selector(&sel)?, force: [fx, fy] }, 0.0) as i64)
+    engine.register_fn("pressure", |s: &mut Scene, sel: Map, p: Dynamic| -> RResult<i64> {
+        let pressure = num(&p, "pressure")?;
+        Ok(s.0.borrow_mut().load(LoadSpec::Pressure { on: selector(&sel)?, pressure }, 0.0) as i64)
+    });
+    engine.register_fn("force", |s: &mut Scene, sel: Map, fx: Dynamic, fy: Dynamic| -> RResult<i64> {
+        let force = [num(&fx, "fx")?, num(&fy, "fy")?];
+        Ok(s.0.borrow_mut().load(LoadSpec::Force { on: selector(&sel)?, force }, 0.0) as i64)
+    });
+    engine.register_fn("bond", |s: &mut Scene, group: &str, material: &str| {
+        s.0.borrow_mut().bond(group, material);
     });
     engine.register_fn("phase", |s: &mut Scene, name: &str, m: Map| -> RResult<()> {
         s.0.borrow_mut().phase(phase(name, &m)?);

@@ -103,6 +103,7 @@ impl Simulation {
             .zip(c.slip.par_iter_mut())
             .zip(c.friction.par_iter_mut())
             .enumerate()
+            .with_min_len(super::step::MIN_LEN)
             .for_each(|(i, ((f, slip), fw))| {
                 let [a, b] = pairs[i];
                 let (ta, tb) = (tris[a as usize], tris[b as usize]);

@@ -60,7 +60,7 @@ impl RunResult {
 }
 
 /// Receives progress as the fraction of the planned duration that has run.
-pub trait Progress {
+pub trait Progress: Send {
     fn update(&mut self, _fraction: f64, _sim: &Simulation) {}
 }
 
@@ -99,6 +99,13 @@ impl Simulation {
 
     /// Runs every phase of the model. Stops early on an end condition or instability.
     pub fn run(&mut self, progress: &mut dyn Progress) -> RunResult {
+        // on a worker thread, stages too small to split run inline without a hand-off
+        let mut out = None;
+        rayon::scope(|_| out = Some(self.run_phases(progress)));
+        out.unwrap()
+    }
+
+    fn run_phases(&mut self, progress: &mut dyn Progress) -> RunResult {
         let clock = std::time::Instant::now();
         let model = self.model.clone();
         let total: f64 = model.phases.iter().map(|p| p.duration).sum();

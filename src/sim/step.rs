@@ -8,6 +8,9 @@ use rayon::prelude::*;
 /// is declared unstable.
 pub(crate) const MAX_STEP_MOTION: f64 = 0.05;
 
+/// Smallest number of elements handed to one parallel task.
+pub(crate) const MIN_LEN: usize = 256;
+
 impl Simulation {
     /// Advances one time step (central difference). Returns the node that moved too
     /// far, if the step went unstable.
@@ -24,7 +27,7 @@ impl Simulation {
     pub(crate) fn triangle_forces(&mut self, damping: bool) {
         let (x, v, tris) = (&self.x, &self.v, &self.model.tris);
         let (refs, solid, thick, visc, laws) = (&self.tri_ref, &self.tri_solid, &self.tri_thick, &self.tri_visc, &self.laws);
-        self.tri_f.par_iter_mut().zip(self.tri_power.par_iter_mut()).enumerate().for_each(|(i, (f, pw))| {
+        self.tri_f.par_iter_mut().zip(self.tri_power.par_iter_mut()).enumerate().with_min_len(MIN_LEN).for_each(|(i, (f, pw))| {
             let t = tris[i];
             let xs = [x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]];
             let vs = [v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]];
@@ -43,6 +46,7 @@ impl Simulation {
             .zip(self.joint_damage.par_iter_mut())
             .zip(self.joint_broken.par_iter_mut().zip(self.joint_new_break.par_iter_mut()))
             .enumerate()
+            .with_min_len(MIN_LEN)
             .for_each(|(i, ((f, d), (broken, fresh)))| {
                 *fresh = false;
                 if *broken {

@@ -19,7 +19,7 @@ pub fn solid(name: &str, e: f64, nu: f64, rho: f64) -> Solid {
 }
 
 pub fn block(name: &str, outline: Polygon, solid: &str, fidelity: Fidelity, mesher: Mesher) -> BlockSpec {
-    BlockSpec { name: name.into(), tag: String::new(), outline, solid: solid.into(), fidelity, mesher, thickness: 0.1 }
+    BlockSpec { name: name.into(), tag: String::new(), outline, solid: solid.into(), fidelity, mesher, thickness: 0.1, group: None }
 }
 
 pub fn on(body: &str) -> Selector {
