@@ -1,6 +1,7 @@
 // The default main job: a small running-bond wall between steel beams, pre-compressed
-// at 0.30 MPa, then pushed horizontally at its top beam (vertical motion and rotation
-// of the beam held) until the force has dropped well past its peak.
+// at 0.30 MPa, then pushed horizontally at its top beam until the force has dropped
+// well past its peak. The beam's horizontal motion is prescribed on all its nodes, so it
+// cannot rotate; it stays free vertically and keeps carrying the pre-compression.
 // Materials after Lourenço (1996) for the TU Eindhoven walls, see fdem-formulas §7.
 import "bonds" as bonds;
 
@@ -22,7 +23,7 @@ let t = 100*mm;
 s.block("base", rect(0, -50*mm, L, 50*mm), #{ material: "steel", fidelity: "elastic", size: 40*mm, thickness: t, group: "wall" });
 s.block("beam", rect(0, H, L, 50*mm), #{ material: "steel", fidelity: "elastic", size: 40*mm, thickness: t, group: "wall" });
 bonds::running_bond(s, #{ x0: 0.0, y0: 0.0, length: L, courses: courses, unit_w: 220*mm, unit_h: unit_h,
-                          material: "brick", size: 35*mm, thickness: t, group: "wall", prefix: "b" });
+                          material: "brick", size: 40*mm, thickness: t, group: "wall", prefix: "b" });
 s.bond("wall", "mortar");
 
 s.fix(#{ body: "base" });
@@ -33,13 +34,13 @@ s.measure("displacement_m", "displacement_x", #{ body: "beam" });
 s.measure("force_N", "reaction_x", #{ body: "beam" });
 s.measure("uplift_m", "displacement_y", #{ body: "beam" });
 
-s.phase("precompress", #{ duration: 20*ms, ramp: [#{ load: pre, to: 1.0, over: 15*ms }], mass_damping: 300.0 });
+s.phase("precompress", #{ duration: 10*ms, ramp: [#{ load: pre, to: 1.0, over: 6*ms }], mass_damping: 500.0 });
 s.phase("push", #{
-    duration: 100*ms,
-    move: [#{ nodes: #{ body: "beam" }, x: 40*mm_s, y: "hold" }],
+    duration: 50*ms,
+    move: [#{ nodes: #{ body: "beam" }, x: 80*mm_s }],
     velocity_ramp: 5*ms,
     mass_damping: 30.0,
-    stop_when: [#{ measure: "force_N", drops_below: 0.6 }, #{ measure: "displacement_m", reaches: 4*mm }]
+    stop_when: [#{ measure: "force_N", drops_below: 0.6 }, #{ measure: "displacement_m", reaches: 3*mm }]
 });
 
 let r = s.run();

@@ -14,7 +14,14 @@ pub fn reference_scene(n: usize, steps: u64) -> ModelBuilder {
         name: "rock".into(),
         density: 2700.0,
         elastic: Orthotropic::isotropic(30e9, 0.25),
-        crack: CrackLaw { ft: 50e6, fs: 100e6, gf1: 100.0, gf2: 500.0, mu: 0.6, penalty: 1.0 },
+        crack: CrackLaw {
+            ft: 50e6,
+            fs: 100e6,
+            gf1: 100.0,
+            gf2: 500.0,
+            mu: 0.6,
+            penalty: 1.0,
+        },
         friction: 0.6,
         damping_ratio: 0.0,
     });
@@ -46,9 +53,22 @@ pub fn reference_scene(n: usize, steps: u64) -> ModelBuilder {
     b.numerics.contact_damping = 0.0;
     b.numerics.samples_per_phase = 10;
     let fixed = Some(Dof::Velocity(0.0));
-    b.support(MotionSpec { nodes: Selector { body: Some("base".into()), ..Default::default() }, dof: [fixed, fixed] });
-    let top = Selector { body: Some("body".into()), side: Some(crate::model::builder::Side::Top), ..Default::default() };
-    b.support(MotionSpec { nodes: top, dof: [None, Some(Dof::Velocity(-1.0))] });
+    b.support(MotionSpec {
+        nodes: Selector {
+            body: Some("base".into()),
+            ..Default::default()
+        },
+        dof: [fixed, fixed],
+    });
+    let top = Selector {
+        body: Some("body".into()),
+        side: Some(crate::model::builder::Side::Top),
+        ..Default::default()
+    };
+    b.support(MotionSpec {
+        nodes: top,
+        dof: [None, Some(Dof::Velocity(-1.0))],
+    });
     b.load(LoadSpec::Gravity([0.0, -9.81]), 1.0);
     b.phase(PhaseSpec::new("drive", steps as f64 * 1e-7 * (1.0 - 1e-9)));
     b

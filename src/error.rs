@@ -7,7 +7,11 @@ pub enum FdemError {
     #[error("invalid model: {0}")]
     Invalid(String),
     #[error("block `{block}` (id {id}): {source}")]
-    Mesh { block: String, id: usize, source: MeshError },
+    Mesh {
+        block: String,
+        id: usize,
+        source: MeshError,
+    },
     #[error("block `{block}`: unknown material `{solid}`")]
     UnknownSolid { block: String, solid: String },
     #[error("blocks `{a}` and `{b}` overlap")]
@@ -17,11 +21,23 @@ pub enum FdemError {
     #[error("unknown measure `{0}`")]
     UnknownMeasure(String),
     #[error("unstable at step {step} (t = {time:.6e} s): {reason}")]
-    Unstable { step: u64, time: f64, reason: String },
+    Unstable {
+        step: u64,
+        time: f64,
+        reason: String,
+    },
     #[error("{file}:{line}:{col}: {message}")]
-    Script { file: String, line: usize, col: usize, message: String },
+    Script {
+        file: String,
+        line: usize,
+        col: usize,
+        message: String,
+    },
     #[error("{path}: {source}")]
-    Io { path: String, source: std::io::Error },
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
 }
 
 pub type Result<T> = std::result::Result<T, FdemError>;

@@ -6,7 +6,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "fdem", version, about = "FEM/DEM simulation of masonry, scripted in Rhai")]
+#[command(
+    name = "fdem",
+    version,
+    about = "FEM/DEM simulation of masonry, scripted in Rhai"
+)]
 struct Cli {
     /// Worker threads (default: all cores).
     #[arg(long, global = true)]
@@ -40,14 +44,20 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     if let Some(n) = cli.threads {
-        if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n).build_global() {
+        if let Err(e) = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+        {
             eprintln!("error: cannot start {n} threads: {e}");
             return ExitCode::from(1);
         }
     }
     match cli.command {
         Command::Script { file, out, quiet } => {
-            let stem = file.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_else(|| "run".into());
+            let stem = file
+                .file_stem()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_else(|| "run".into());
             let out = out.unwrap_or_else(|| PathBuf::from("out").join(stem));
             let stdlib = std::env::var_os("FDEM_STDLIB")
                 .map(PathBuf::from)
@@ -96,8 +106,17 @@ fn bench(size: usize, steps: u64) -> ExitCode {
         return ExitCode::from(3);
     }
     let tps = t as f64 * r.steps as f64 / r.wall_time;
-    println!("steps {} in {:.3} s; contact detections {}; pairs {}", r.steps, r.wall_time, sim.detections(), sim.contact_pairs());
-    println!("crack-element-steps/s {:.4e}", j as f64 * r.steps as f64 / r.wall_time);
+    println!(
+        "steps {} in {:.3} s; contact detections {}; pairs {}",
+        r.steps,
+        r.wall_time,
+        sim.detections(),
+        sim.contact_pairs()
+    );
+    println!(
+        "crack-element-steps/s {:.4e}",
+        j as f64 * r.steps as f64 / r.wall_time
+    );
     println!("triangle-steps/s");
     println!("{tps:.0}");
     ExitCode::SUCCESS

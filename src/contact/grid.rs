@@ -80,7 +80,9 @@ impl ContactGrid {
             for gy in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
                 for gx in cx.saturating_sub(1)..=(cx + 1).min(nx - 1) {
                     let g = gy * nx + gx;
-                    for &j in &self.cell_items[self.cell_start[g] as usize..self.cell_start[g + 1] as usize] {
+                    for &j in &self.cell_items
+                        [self.cell_start[g] as usize..self.cell_start[g + 1] as usize]
+                    {
                         let j = j as usize;
                         if j <= i {
                             continue;
@@ -110,7 +112,9 @@ mod tests {
     fn finds_the_same_pairs_as_brute_force() {
         let mut seed = 12345u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
         let boxes: Vec<[f64; 4]> = (0..400)
@@ -127,7 +131,11 @@ mod tests {
             for j in i + 1..400 {
                 let (a, b) = (boxes[i], boxes[j]);
                 let h = 0.005;
-                if !(a[0] - h > b[2] + h || b[0] - h > a[2] + h || a[1] - h > b[3] + h || b[1] - h > a[3] + h) {
+                if !(a[0] - h > b[2] + h
+                    || b[0] - h > a[2] + h
+                    || a[1] - h > b[3] + h
+                    || b[1] - h > a[3] + h)
+                {
                     brute.push([i as u32, j as u32]);
                 }
             }

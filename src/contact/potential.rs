@@ -35,8 +35,15 @@ fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
 #[inline(always)]
 fn area_coords(t: &[[f64; 2]; 3], p: [f64; 2]) -> [f64; 3] {
     let d = |i: usize| [t[i][0] - p[0], t[i][1] - p[1]];
-    let a2 = cross([t[1][0] - t[0][0], t[1][1] - t[0][1]], [t[2][0] - t[0][0], t[2][1] - t[0][1]]);
-    [cross(d(1), d(2)) / a2, cross(d(2), d(0)) / a2, cross(d(0), d(1)) / a2]
+    let a2 = cross(
+        [t[1][0] - t[0][0], t[1][1] - t[0][1]],
+        [t[2][0] - t[0][0], t[2][1] - t[0][1]],
+    );
+    [
+        cross(d(1), d(2)) / a2,
+        cross(d(2), d(0)) / a2,
+        cross(d(0), d(1)) / a2,
+    ]
 }
 
 /// Running sums of one directional pass.
@@ -58,7 +65,15 @@ struct Acc {
 /// target nodes through the area coordinates of each point. φ_t is piecewise linear
 /// between the points where two λ are equal, so two Gauss points per piece are exact.
 #[inline(always)]
-fn edge_in_target(a: [f64; 2], b: [f64; 2], ia: usize, ib: usize, target: &[[f64; 2]; 3], pt: f64, acc: &mut Acc) {
+fn edge_in_target(
+    a: [f64; 2],
+    b: [f64; 2],
+    ia: usize,
+    ib: usize,
+    target: &[[f64; 2]; 3],
+    pt: f64,
+    acc: &mut Acc,
+) {
     let l0 = area_coords(target, a);
     let l1 = area_coords(target, b);
     let (mut s0, mut s1) = (0.0_f64, 1.0_f64);
@@ -101,7 +116,11 @@ fn edge_in_target(a: [f64; 2], b: [f64; 2], ia: usize, ib: usize, target: &[[f64
         let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
         for g in [-G, G] {
             let s = mid + g * half;
-            let lam = [l0[0] + s * (l1[0] - l0[0]), l0[1] + s * (l1[1] - l0[1]), l0[2] + s * (l1[2] - l0[2])];
+            let lam = [
+                l0[0] + s * (l1[0] - l0[0]),
+                l0[1] + s * (l1[1] - l0[1]),
+                l0[2] + s * (l1[2] - l0[2]),
+            ];
             let phi = 3.0 * lam[0].min(lam[1]).min(lam[2]).max(0.0);
             let mag = pt * phi * len * half;
             let (fx, fy) = (-mag * nx, -mag * ny);
@@ -180,7 +199,10 @@ pub fn pair_forces(
     let la = clamp_coords(area_coords(&xa, p));
     let lb = clamp_coords(area_coords(&xb, p));
     let vel = |v: &[[f64; 2]; 3], l: [f64; 3]| {
-        [l[0] * v[0][0] + l[1] * v[1][0] + l[2] * v[2][0], l[0] * v[0][1] + l[1] * v[1][1] + l[2] * v[2][1]]
+        [
+            l[0] * v[0][0] + l[1] * v[1][0] + l[2] * v[2][0],
+            l[0] * v[0][1] + l[1] * v[1][1] + l[2] * v[2][1],
+        ]
     };
     let (pa, pb) = (vel(&va, la), vel(&vb, lb));
     let (nx, ny) = (fa[0] / fn_mag, fa[1] / fn_mag);
@@ -225,13 +247,29 @@ fn clamp_coords(l: [f64; 3]) -> [f64; 3] {
 mod tests {
     use super::*;
 
-    const LAW: ContactLaw = ContactLaw { penalty: 1e9, tangential: 0.0, mu: 0.0, damping_ratio: 0.0 };
+    const LAW: ContactLaw = ContactLaw {
+        penalty: 1e9,
+        tangential: 0.0,
+        mu: 0.0,
+        damping_ratio: 0.0,
+    };
 
     #[test]
     fn separated_triangles_feel_nothing() {
         let a = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
         let b = [[2.0, 0.0], [3.0, 0.0], [2.0, 1.0]];
-        let o = pair_forces(a, b, [7, 7], [[0.0; 2]; 3], [[0.0; 2]; 3], [1.0, 1.0], 1.0, &LAW, 0.0, 1e-6);
+        let o = pair_forces(
+            a,
+            b,
+            [7, 7],
+            [[0.0; 2]; 3],
+            [[0.0; 2]; 3],
+            [1.0, 1.0],
+            1.0,
+            &LAW,
+            0.0,
+            1e-6,
+        );
         assert_eq!(o.normal, 0.0);
     }
 
@@ -240,7 +278,18 @@ mod tests {
         // a: base triangle below y = 0.01; b: triangle resting on y = 0 with its bottom edge inside a.
         let a = [[-1.0, -1.0], [1.0, -1.0], [0.0, 0.01]];
         let b = [[-0.1, 0.0], [0.1, 0.0], [0.0, 0.5]];
-        let o = pair_forces(a, b, [7, 7], [[0.0; 2]; 3], [[0.0; 2]; 3], [1.0, 1.0], 1.0, &LAW, 0.0, 1e-6);
+        let o = pair_forces(
+            a,
+            b,
+            [7, 7],
+            [[0.0; 2]; 3],
+            [[0.0; 2]; 3],
+            [1.0, 1.0],
+            1.0,
+            &LAW,
+            0.0,
+            1e-6,
+        );
         let (mut sx, mut sy, mut by) = (0.0, 0.0, 0.0);
         for k in 0..6 {
             sx += o.forces[2 * k];
@@ -262,10 +311,30 @@ mod regression {
     #[test]
     fn corner_without_overlap_is_force_free() {
         let a = [[0.125, -0.025], [0.125, 0.0], [0.1, 0.0]];
-        let b = [[0.10000000780043083, -3.979432664666151e-10], [0.10000000497821294, 0.024999983505176654], [0.075000002663116, 0.02499997992303701]];
-        let law = ContactLaw { penalty: 1e10, tangential: 0.0, mu: 0.0, damping_ratio: 0.0 };
+        let b = [
+            [0.10000000780043083, -3.979432664666151e-10],
+            [0.10000000497821294, 0.024999983505176654],
+            [0.075000002663116, 0.02499997992303701],
+        ];
+        let law = ContactLaw {
+            penalty: 1e10,
+            tangential: 0.0,
+            mu: 0.0,
+            damping_ratio: 0.0,
+        };
         for free in [[2u8, 1u8], [7, 7]] {
-            let o = pair_forces(a, b, free, [[0.0; 2]; 3], [[0.0; 2]; 3], [1.0, 1.0], 0.1, &law, 0.0, 1e-6);
+            let o = pair_forces(
+                a,
+                b,
+                free,
+                [[0.0; 2]; 3],
+                [[0.0; 2]; 3],
+                [1.0, 1.0],
+                0.1,
+                &law,
+                0.0,
+                1e-6,
+            );
             assert!(o.normal < 1e-3, "{free:?}: {:?}", o.forces);
             let _ = o;
         }

@@ -18,7 +18,10 @@ pub fn cst_reference(p: [[f64; 2]; 3]) -> Option<CstReference> {
     if !(det > 0.0) {
         return None;
     }
-    Some(CstReference { dm_inv: [d / det, -b / det, -c / det, a / det], area: 0.5 * det })
+    Some(CstReference {
+        dm_inv: [d / det, -b / det, -c / det, a / det],
+        area: 0.5 * det,
+    })
 }
 
 /// What one triangle evaluation returns.
@@ -55,7 +58,10 @@ pub fn cst_forces(
     viscosity: f64,
 ) -> CstOutput {
     let m = r.dm_inv;
-    let (e1, e2) = ([x[1][0] - x[0][0], x[1][1] - x[0][1]], [x[2][0] - x[0][0], x[2][1] - x[0][1]]);
+    let (e1, e2) = (
+        [x[1][0] - x[0][0], x[1][1] - x[0][1]],
+        [x[2][0] - x[0][0], x[2][1] - x[0][1]],
+    );
     // F = Ds · Dm⁻¹ (row-major [F00, F01, F10, F11])
     let f = [
         e1[0] * m[0] + e2[0] * m[2],
@@ -82,7 +88,10 @@ pub fn cst_forces(
     ];
     let mut damping_power = 0.0;
     if viscosity > 0.0 {
-        let (w1, w2) = ([v[1][0] - v[0][0], v[1][1] - v[0][1]], [v[2][0] - v[0][0], v[2][1] - v[0][1]]);
+        let (w1, w2) = (
+            [v[1][0] - v[0][0], v[1][1] - v[0][1]],
+            [v[2][0] - v[0][0], v[2][1] - v[0][1]],
+        );
         let fd = [
             w1[0] * m[0] + w2[0] * m[2],
             w1[0] * m[1] + w2[0] * m[3],
@@ -105,17 +114,32 @@ pub fn cst_forces(
         p[1] += j * (sv[0] * fi[2] + sv[1] * fi[3]);
         p[2] += j * (sv[1] * fi[0] + sv[2] * fi[1]);
         p[3] += j * (sv[1] * fi[2] + sv[2] * fi[3]);
-        damping_power = viscosity * (d[0] * d[0] + 2.0 * d[1] * d[1] + d[2] * d[2]) * j * r.area * thickness;
+        damping_power =
+            viscosity * (d[0] * d[0] + 2.0 * d[1] * d[1] + d[2] * d[2]) * j * r.area * thickness;
     }
     let k = -thickness * r.area;
     // ∇₀N1 = row 0 of Dm⁻¹, ∇₀N2 = row 1, ∇₀N0 = −(∇₀N1 + ∇₀N2)
     let g1 = [m[0], m[1]];
     let g2 = [m[2], m[3]];
-    let f1 = [k * (p[0] * g1[0] + p[1] * g1[1]), k * (p[2] * g1[0] + p[3] * g1[1])];
-    let f2 = [k * (p[0] * g2[0] + p[1] * g2[1]), k * (p[2] * g2[0] + p[3] * g2[1])];
-    let strain_energy = 0.5 * (t[0] * eps[0] + t[1] * eps[1] + 2.0 * t[2] * eps[2]) * r.area * thickness;
+    let f1 = [
+        k * (p[0] * g1[0] + p[1] * g1[1]),
+        k * (p[2] * g1[0] + p[3] * g1[1]),
+    ];
+    let f2 = [
+        k * (p[0] * g2[0] + p[1] * g2[1]),
+        k * (p[2] * g2[0] + p[3] * g2[1]),
+    ];
+    let strain_energy =
+        0.5 * (t[0] * eps[0] + t[1] * eps[1] + 2.0 * t[2] * eps[2]) * r.area * thickness;
     CstOutput {
-        forces: [-(f1[0] + f2[0]), -(f1[1] + f2[1]), f1[0], f1[1], f2[0], f2[1]],
+        forces: [
+            -(f1[0] + f2[0]),
+            -(f1[1] + f2[1]),
+            f1[0],
+            f1[1],
+            f2[0],
+            f2[1],
+        ],
         stress: t,
         damping_power,
         strain_energy,
@@ -132,7 +156,12 @@ mod tests {
         let r = cst_reference(x0).unwrap();
         let law = Orthotropic::new(7.5e9, 4e9, 0.09, 2e9);
         let th = 1.2_f64;
-        let rot = |p: [f64; 2]| [th.cos() * p[0] - th.sin() * p[1] + 3.0, th.sin() * p[0] + th.cos() * p[1] - 1.0];
+        let rot = |p: [f64; 2]| {
+            [
+                th.cos() * p[0] - th.sin() * p[1] + 3.0,
+                th.sin() * p[0] + th.cos() * p[1] - 1.0,
+            ]
+        };
         let x = [rot(x0[0]), rot(x0[1]), rot(x0[2])];
         let out = cst_forces(x, [[0.0; 2]; 3], &r, &law, 0.1, 0.0);
         for f in out.forces {

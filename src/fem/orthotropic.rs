@@ -24,7 +24,12 @@ impl Orthotropic {
     pub fn new(ex: f64, ey: f64, nu_xy: f64, gxy: f64) -> Self {
         let nu_yx = nu_xy * ey / ex;
         let d = 1.0 - nu_xy * nu_yx;
-        Self { q11: ex / d, q12: nu_xy * ey / d, q22: ey / d, g: gxy }
+        Self {
+            q11: ex / d,
+            q12: nu_xy * ey / d,
+            q22: ey / d,
+            g: gxy,
+        }
     }
 
     /// Isotropic plane-stress law.

@@ -1,6 +1,8 @@
 //! Triangulation of a polygon: structured grids or refined constrained Delaunay (spade).
 use super::Polygon;
-use spade::{AngleLimit, ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation};
+use spade::{
+    AngleLimit, ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation,
+};
 
 /// How a block is meshed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -44,7 +46,9 @@ pub fn mesh_polygon(poly: &Polygon, mesher: Mesher) -> Result<MeshPiece, MeshErr
 
 fn grid(poly: &Polygon, nx: usize, ny: usize) -> Result<MeshPiece, MeshError> {
     let b = poly.bounds();
-    if poly.points.len() != 4 || (poly.area() - (b[2] - b[0]) * (b[3] - b[1])).abs() > 1e-9 * poly.area() {
+    if poly.points.len() != 4
+        || (poly.area() - (b[2] - b[0]) * (b[3] - b[1])).abs() > 1e-9 * poly.area()
+    {
         return Err(MeshError::NotRectangle);
     }
     let mut m = MeshPiece::default();
@@ -79,7 +83,10 @@ fn delaunay(poly: &Polygon, size: f64) -> Result<MeshPiece, MeshError> {
     let n = poly.points.len();
     let mut handles = Vec::new();
     for p in &poly.points {
-        handles.push(cdt.insert(Point2::new(p[0], p[1])).map_err(|e| MeshError::Triangulation(format!("{e:?}")))?);
+        handles.push(
+            cdt.insert(Point2::new(p[0], p[1]))
+                .map_err(|e| MeshError::Triangulation(format!("{e:?}")))?,
+        );
     }
     for i in 0..handles.len() {
         let (a, b) = (handles[i], handles[(i + 1) % handles.len()]);
@@ -89,7 +96,12 @@ fn delaunay(poly: &Polygon, size: f64) -> Result<MeshPiece, MeshError> {
         cdt.add_constraint(a, b);
     }
     let area_target = size * size * 3f64.sqrt() / 4.0;
-    let perimeter: f64 = (0..n).map(|i| { let (a, b) = (poly.points[i], poly.points[(i + 1) % n]); (b[0] - a[0]).hypot(b[1] - a[1]) }).sum();
+    let perimeter: f64 = (0..n)
+        .map(|i| {
+            let (a, b) = (poly.points[i], poly.points[(i + 1) % n]);
+            (b[0] - a[0]).hypot(b[1] - a[1])
+        })
+        .sum();
     let budget = (4.0 * poly.area() / area_target + 4.0 * perimeter / size) as usize + 100;
     let params = RefinementParameters::<f64>::new()
         .exclude_outer_faces(true)
@@ -101,8 +113,14 @@ fn delaunay(poly: &Polygon, size: f64) -> Result<MeshPiece, MeshError> {
     let mut m = MeshPiece::default();
     for f in cdt.inner_faces() {
         let vs = f.vertices();
-        let p: Vec<[f64; 2]> = vs.iter().map(|v| [v.position().x, v.position().y]).collect();
-        let c = [(p[0][0] + p[1][0] + p[2][0]) / 3.0, (p[0][1] + p[1][1] + p[2][1]) / 3.0];
+        let p: Vec<[f64; 2]> = vs
+            .iter()
+            .map(|v| [v.position().x, v.position().y])
+            .collect();
+        let c = [
+            (p[0][0] + p[1][0] + p[2][0]) / 3.0,
+            (p[0][1] + p[1][1] + p[2][1]) / 3.0,
+        ];
         if !poly.contains(c) {
             continue;
         }
@@ -115,14 +133,20 @@ fn delaunay(poly: &Polygon, size: f64) -> Result<MeshPiece, MeshError> {
             }
             tri[k] = map[i];
         }
-        let (a, b, c) = (m.points[tri[0] as usize], m.points[tri[1] as usize], m.points[tri[2] as usize]);
+        let (a, b, c) = (
+            m.points[tri[0] as usize],
+            m.points[tri[1] as usize],
+            m.points[tri[2] as usize],
+        );
         if (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]) < 0.0 {
             tri.swap(1, 2);
         }
         m.tris.push(tri);
     }
     if m.tris.is_empty() {
-        return Err(MeshError::Triangulation("no triangles inside the polygon".into()));
+        return Err(MeshError::Triangulation(
+            "no triangles inside the polygon".into(),
+        ));
     }
     Ok(m)
 }
@@ -132,7 +156,11 @@ pub fn min_angle_deg(m: &MeshPiece) -> f64 {
     let mut worst: f64 = 180.0;
     for t in &m.tris {
         for k in 0..3 {
-            let (a, b, c) = (m.points[t[k] as usize], m.points[t[(k + 1) % 3] as usize], m.points[t[(k + 2) % 3] as usize]);
+            let (a, b, c) = (
+                m.points[t[k] as usize],
+                m.points[t[(k + 1) % 3] as usize],
+                m.points[t[(k + 2) % 3] as usize],
+            );
             let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - a[0], c[1] - a[1]]);
             let cosang = (u[0] * v[0] + u[1] * v[1]) / ((u[0].hypot(u[1])) * (v[0].hypot(v[1])));
             worst = worst.min(cosang.clamp(-1.0, 1.0).acos().to_degrees());
@@ -153,7 +181,11 @@ mod tests {
             .tris
             .iter()
             .map(|t| {
-                let (a, b, c) = (m.points[t[0] as usize], m.points[t[1] as usize], m.points[t[2] as usize]);
+                let (a, b, c) = (
+                    m.points[t[0] as usize],
+                    m.points[t[1] as usize],
+                    m.points[t[2] as usize],
+                );
                 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]))
             })
             .sum();
@@ -163,13 +195,24 @@ mod tests {
 
     #[test]
     fn l_shape_is_meshed_inside_only() {
-        let p = Polygon::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 0.4], [0.4, 0.4], [0.4, 1.0], [0.0, 1.0]]);
+        let p = Polygon::new(vec![
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [1.0, 0.4],
+            [0.4, 0.4],
+            [0.4, 1.0],
+            [0.0, 1.0],
+        ]);
         let m = mesh_polygon(&p, Mesher::Delaunay { size: 0.1 }).unwrap();
         let area: f64 = m
             .tris
             .iter()
             .map(|t| {
-                let (a, b, c) = (m.points[t[0] as usize], m.points[t[1] as usize], m.points[t[2] as usize]);
+                let (a, b, c) = (
+                    m.points[t[0] as usize],
+                    m.points[t[1] as usize],
+                    m.points[t[2] as usize],
+                );
                 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]))
             })
             .sum();
@@ -186,7 +229,10 @@ pub fn mesh_group(polys: &[Polygon], size: f64) -> Result<(MeshPiece, Vec<usize>
     if !(size > 0.0) {
         return Err(MeshError::BadSize(size));
     }
-    let mut all: Vec<[f64; 2]> = polys.iter().flat_map(|p| p.points.iter().copied()).collect();
+    let mut all: Vec<[f64; 2]> = polys
+        .iter()
+        .flat_map(|p| p.points.iter().copied())
+        .collect();
     all.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
     all.dedup();
     let scale = polys.iter().map(|p| {
@@ -197,7 +243,9 @@ pub fn mesh_group(polys: &[Polygon], size: f64) -> Result<(MeshPiece, Vec<usize>
     let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
     let mut handle = std::collections::HashMap::new();
     for p in &all {
-        let h = cdt.insert(Point2::new(p[0], p[1])).map_err(|e| MeshError::Triangulation(format!("{e:?}")))?;
+        let h = cdt
+            .insert(Point2::new(p[0], p[1]))
+            .map_err(|e| MeshError::Triangulation(format!("{e:?}")))?;
         handle.insert((p[0].to_bits(), p[1].to_bits()), h);
     }
     let mut area = 0.0;
@@ -225,11 +273,16 @@ pub fn mesh_group(polys: &[Polygon], size: f64) -> Result<(MeshPiece, Vec<usize>
             chain.extend(on.into_iter().map(|x| x.1));
             chain.push(b);
             for w in chain.windows(2) {
-                let (ha, hb) = (handle[&(w[0][0].to_bits(), w[0][1].to_bits())], handle[&(w[1][0].to_bits(), w[1][1].to_bits())]);
+                let (ha, hb) = (
+                    handle[&(w[0][0].to_bits(), w[0][1].to_bits())],
+                    handle[&(w[1][0].to_bits(), w[1][1].to_bits())],
+                );
                 let key = (ha.index().min(hb.index()), ha.index().max(hb.index()));
                 if ha != hb && done.insert(key) {
                     if !cdt.can_add_constraint(ha, hb) {
-                        return Err(MeshError::Triangulation("block outlines cross each other".into()));
+                        return Err(MeshError::Triangulation(
+                            "block outlines cross each other".into(),
+                        ));
                     }
                     cdt.add_constraint(ha, hb);
                 }
@@ -250,11 +303,21 @@ pub fn mesh_group(polys: &[Polygon], size: f64) -> Result<(MeshPiece, Vec<usize>
     let (mut m, mut labels) = (MeshPiece::default(), vec![]);
     for f in cdt.inner_faces() {
         let vs = f.vertices();
-        let p: Vec<[f64; 2]> = vs.iter().map(|v| [v.position().x, v.position().y]).collect();
-        let c = [(p[0][0] + p[1][0] + p[2][0]) / 3.0, (p[0][1] + p[1][1] + p[2][1]) / 3.0];
-        let Some(owner) = (0..polys.len())
-            .find(|&i| c[0] >= boxes[i][0] && c[0] <= boxes[i][2] && c[1] >= boxes[i][1] && c[1] <= boxes[i][3] && polys[i].contains(c))
-        else {
+        let p: Vec<[f64; 2]> = vs
+            .iter()
+            .map(|v| [v.position().x, v.position().y])
+            .collect();
+        let c = [
+            (p[0][0] + p[1][0] + p[2][0]) / 3.0,
+            (p[0][1] + p[1][1] + p[2][1]) / 3.0,
+        ];
+        let Some(owner) = (0..polys.len()).find(|&i| {
+            c[0] >= boxes[i][0]
+                && c[0] <= boxes[i][2]
+                && c[1] >= boxes[i][1]
+                && c[1] <= boxes[i][3]
+                && polys[i].contains(c)
+        }) else {
             continue;
         };
         let mut tri = [0u32; 3];
@@ -266,7 +329,11 @@ pub fn mesh_group(polys: &[Polygon], size: f64) -> Result<(MeshPiece, Vec<usize>
             }
             tri[k] = map[i];
         }
-        let (a, b, c) = (m.points[tri[0] as usize], m.points[tri[1] as usize], m.points[tri[2] as usize]);
+        let (a, b, c) = (
+            m.points[tri[0] as usize],
+            m.points[tri[1] as usize],
+            m.points[tri[2] as usize],
+        );
         if (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]) < 0.0 {
             tri.swap(1, 2);
         }
@@ -296,13 +363,21 @@ mod group_tests {
                 .zip(&labels)
                 .filter(|(_, &l)| l == k)
                 .map(|(t, _)| {
-                    let (a, b, c) = (m.points[t[0] as usize], m.points[t[1] as usize], m.points[t[2] as usize]);
+                    let (a, b, c) = (
+                        m.points[t[0] as usize],
+                        m.points[t[1] as usize],
+                        m.points[t[2] as usize],
+                    );
                     0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]))
                 })
                 .sum();
             assert!((area - 0.012).abs() < 1e-12, "block {k}: area {area}");
         }
-        assert!(m.tris.len() as f64 > 3.0 * 0.012 / (0.02 * 0.02 * 0.433 * 1.5), "{} triangles", m.tris.len());
+        assert!(
+            m.tris.len() as f64 > 3.0 * 0.012 / (0.02 * 0.02 * 0.433 * 1.5),
+            "{} triangles",
+            m.tris.len()
+        );
         assert!(min_angle_deg(&m) > 20.0, "{}", min_angle_deg(&m));
     }
 }

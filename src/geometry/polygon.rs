@@ -49,16 +49,28 @@ impl Polygon {
 
     /// Bounding box `[xmin, ymin, xmax, ymax]`.
     pub fn bounds(&self) -> [f64; 4] {
-        let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+        let mut b = [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ];
         for p in &self.points {
-            b = [b[0].min(p[0]), b[1].min(p[1]), b[2].max(p[0]), b[3].max(p[1])];
+            b = [
+                b[0].min(p[0]),
+                b[1].min(p[1]),
+                b[2].max(p[0]),
+                b[3].max(p[1]),
+            ];
         }
         b
     }
 
     /// Translated copy.
     pub fn translated(&self, dx: f64, dy: f64) -> Self {
-        Self { points: self.points.iter().map(|p| [p[0] + dx, p[1] + dy]).collect() }
+        Self {
+            points: self.points.iter().map(|p| [p[0] + dx, p[1] + dy]).collect(),
+        }
     }
 
     /// Copy rotated by `angle` (rad) about `centre`.
@@ -87,8 +99,9 @@ impl Polygon {
                 if j == i + 1 || (i == 0 && j == n - 1) {
                     continue;
                 }
-                let seg = |k: usize| {
-                    lyon::geom::LineSegment { from: pt(self.points[k]), to: pt(self.points[(k + 1) % n]) }
+                let seg = |k: usize| lyon::geom::LineSegment {
+                    from: pt(self.points[k]),
+                    to: pt(self.points[(k + 1) % n]),
                 };
                 if seg(i).intersects(&seg(j)) {
                     return false;
@@ -105,5 +118,8 @@ fn pt(p: [f64; 2]) -> Point {
 
 fn signed_area(p: &[[f64; 2]]) -> f64 {
     let n = p.len();
-    (0..n).map(|i| p[i][0] * p[(i + 1) % n][1] - p[(i + 1) % n][0] * p[i][1]).sum::<f64>() * 0.5
+    (0..n)
+        .map(|i| p[i][0] * p[(i + 1) % n][1] - p[(i + 1) % n][0] * p[i][1])
+        .sum::<f64>()
+        * 0.5
 }

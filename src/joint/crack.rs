@@ -23,12 +23,12 @@ pub struct CrackLaw {
 pub struct CrackPoint {
     /// Elastic opening limit `op = 2 h ft / p` (m).
     pub op: f64,
-    /// Elastic sliding limit `sp = 2 h fs / p` (m).
+    /// Elastic sliding at the cohesion limit `fs h / p` (m).
     pub sp: f64,
     /// Softening opening `ot = (GfI − ⅔ ft op) / (∫z · ft)` (m): a full mode-I crack,
     /// pre-peak part included, dissipates exactly `GfI`.
     pub ot: f64,
-    /// Softening sliding `st = (GfII − ⅔ fs sp) / (∫z · fs)` (m).
+    /// Softening plastic slip `st = GfII / (∫z · fs)` (m).
     pub st: f64,
 }
 
@@ -36,36 +36,60 @@ impl CrackLaw {
     /// Limits for an element of initial length `h` (m).
     pub fn point(&self, h: f64) -> CrackPoint {
         let op = 2.0 * h * self.ft / self.penalty;
-        let sp = 2.0 * h * self.fs / self.penalty;
+        let sp = h * self.fs / self.penalty;
         CrackPoint {
             op,
             sp,
             ot: ((self.gf1 - 2.0 / 3.0 * self.ft * op) / (SOFTENING_INTEGRAL * self.ft)).max(op),
-            st: ((self.gf2 - 2.0 / 3.0 * self.fs * sp) / (SOFTENING_INTEGRAL * self.fs)).max(sp),
+            st: (self.gf2 / (SOFTENING_INTEGRAL * self.fs)).max(sp),
         }
     }
 }
 
-/// Traction `(σ, τ, D)` at one integration point with opening `o`, sliding `s`
-/// and the largest damage reached so far `d_hist`.
+/// State of one integration point carried between steps.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PointState {
+    /// Largest damage reached.
+    pub damage: f64,
+    /// Plastic slip (m).
+    pub slip: f64,
+    /// Accumulated plastic slip `κ = Σ|Δs_p|` (m).
+    pub kappa: f64,
+}
+
+/// Traction `(σ, τ)` and the new state at one integration point with opening `o` and
+/// sliding `s`, for an element of initial length `h`.
+///
+/// Opening follows Munjiza's combined single and smeared crack curve; sliding is
+/// elastic–plastic with a Mohr–Coulomb limit whose cohesion softens with the same z(D):
 ///
 /// ```text
-/// D = ‖((o − op)⁺/ot, (|s| − sp)⁺/st)‖, kept irreversible, clamped to 1
-/// σ = p o / h                          o < 0
-/// σ = (2 o/op − (o/op)²) z(D) ft       0 ≤ o ≤ op
-/// σ = z(D) ft                          o > op
-/// τ = sign(s) [shape(|s|/sp) z(D) fs + (−μ σ)⁺ · min(1, |s|/sp)]
+/// D   = max(D_prev, ‖((o − op)⁺/ot, κ/st)‖), clamped to 1
+/// σ   = p o / h                          o < 0
+/// σ   = (2 o/op − (o/op)²) z(D) ft       0 ≤ o ≤ op
+/// σ   = z(D) ft                          o > op
+/// τ   = (p/h)(s − s_p),  |τ| ≤ τ_y = z(D) fs + μ (−σ)⁺
 /// ```
-/// where `shape(r) = 2r − r²` for `r ≤ 1` and 1 beyond.
+/// On yield the plastic slip `s_p` follows and `κ` accumulates. With `st = GfII/(∫z · fs)`
+/// a full mode-II crack without compression dissipates `GfII`; friction adds `μ|σ| κ`.
 #[inline(always)]
-pub fn crack_point_traction(o: f64, s: f64, d_hist: f64, law: &CrackLaw, pt: &CrackPoint) -> (f64, f64, f64) {
+pub fn crack_point_traction(
+    o: f64,
+    s: f64,
+    h: f64,
+    st: PointState,
+    law: &CrackLaw,
+    pt: &CrackPoint,
+) -> (f64, f64, PointState) {
     let dn = ((o - pt.op) / pt.ot).max(0.0);
-    let ds = ((s.abs() - pt.sp) / pt.st).max(0.0);
-    let d = (dn * dn + ds * ds).sqrt().max(d_hist).min(1.0);
-    if d >= 1.0 {
-        return (0.0, 0.0, 1.0);
+    let d0 = (dn * dn + (st.kappa / pt.st).powi(2))
+        .sqrt()
+        .max(st.damage)
+        .min(1.0);
+    if d0 >= 1.0 {
+        return (0.0, 0.0, PointState { damage: 1.0, ..st });
     }
-    let z = if d > 0.0 { softening(d) } else { 1.0 };
+    let z = if d0 > 0.0 { softening(d0) } else { 1.0 };
     let sigma = if o < 0.0 {
         2.0 * o * law.ft / pt.op
     } else if o <= pt.op {
@@ -74,11 +98,23 @@ pub fn crack_point_traction(o: f64, s: f64, d_hist: f64, law: &CrackLaw, pt: &Cr
     } else {
         z * law.ft
     };
-    let r = (s.abs() / pt.sp).min(1.0);
-    let shape = 2.0 * r - r * r;
-    let friction = (-law.mu * sigma).max(0.0);
-    let tau = (shape * z * law.fs + friction * r).copysign(s);
-    (sigma, tau, d)
+    let k = law.penalty / h;
+    let yield_ = z * law.fs + law.mu * (-sigma).max(0.0);
+    let trial = k * (s - st.slip);
+    let mut next = st;
+    let tau = if trial.abs() > yield_ {
+        let t = yield_.copysign(trial);
+        next.kappa += (trial.abs() - yield_) / k;
+        next.slip = s - t / k;
+        t
+    } else {
+        trial
+    };
+    next.damage = (dn * dn + (next.kappa / pt.st).powi(2))
+        .sqrt()
+        .max(d0)
+        .min(1.0);
+    (sigma, tau, next)
 }
 
 /// Result of one crack-element evaluation.
@@ -86,8 +122,8 @@ pub fn crack_point_traction(o: f64, s: f64, d_hist: f64, law: &CrackLaw, pt: &Cr
 pub struct CrackOutput {
     /// Forces on nodes 0..4, `[f0x, f0y, …, f3x, f3y]` (N).
     pub forces: [f64; 8],
-    /// Damage at the three integration points (end 0–3, middle, end 1–2).
-    pub damage: [f64; 3],
+    /// State of the three integration points (end 0–3, middle, end 1–2).
+    pub state: [PointState; 3],
 }
 
 /// Forces of a crack element joining edge 0→1 of triangle A (A on its left)
@@ -101,7 +137,7 @@ pub struct CrackOutput {
 #[inline(always)]
 pub fn crack_forces(
     x: [[f64; 2]; 4],
-    d_hist: [f64; 3],
+    state: [PointState; 3],
     h0: f64,
     thickness: f64,
     law: &CrackLaw,
@@ -121,8 +157,8 @@ pub fn crack_forces(
     for (k, d) in [d0, dm, d1].into_iter().enumerate() {
         let o = d[0] * nx + d[1] * ny;
         let s = d[0] * ux + d[1] * uy;
-        let (sig, tau, dmg) = crack_point_traction(o, s, d_hist[k], law, &pt);
-        out.damage[k] = dmg;
+        let (sig, tau, new) = crack_point_traction(o, s, h0, state[k], law, &pt);
+        out.state[k] = new;
         let c = -w[k] * thickness;
         fb[k] = [c * (sig * nx + tau * ux), c * (sig * ny + tau * uy)];
     }
@@ -138,22 +174,29 @@ mod tests {
     use super::*;
 
     fn law() -> CrackLaw {
-        CrackLaw { ft: 2e6, fs: 2.8e6, gf1: 80.0, gf2: 500.0, mu: 0.75, penalty: 1e11 }
+        CrackLaw {
+            ft: 2e6,
+            fs: 2.8e6,
+            gf1: 80.0,
+            gf2: 500.0,
+            mu: 0.75,
+            penalty: 1e11,
+        }
     }
 
     #[test]
     fn mode_one_energy_equals_gf1() {
         let l = law();
         let pt = l.point(0.02);
-        let (mut w, mut dh, mut prev) = (0.0, 0.0, 0.0);
+        let (mut w, mut st, mut prev) = (0.0, PointState::default(), 0.0);
         let n = 400_000;
         let omax = pt.op + pt.ot;
         for i in 1..=n {
             let o = omax * i as f64 / n as f64;
-            let (sig, _, d) = crack_point_traction(o, 0.0, dh, &l, &pt);
-            let (sig0, _, _) = crack_point_traction(prev, 0.0, dh, &l, &pt);
+            let (sig, _, new) = crack_point_traction(o, 0.0, 0.02, st, &l, &pt);
+            let (sig0, _, _) = crack_point_traction(prev, 0.0, 0.02, st, &l, &pt);
             w += 0.5 * (sig + sig0) * (o - prev);
-            dh = d;
+            st = new;
             prev = o;
         }
         assert!((w - l.gf1).abs() < 0.002 * l.gf1, "{w}");
@@ -163,7 +206,50 @@ mod tests {
     fn peak_traction_is_ft() {
         let l = law();
         let pt = l.point(0.02);
-        let (sig, _, d) = crack_point_traction(pt.op, 0.0, 0.0, &l, &pt);
-        assert!((sig - l.ft).abs() < 1e-9 * l.ft && d == 0.0);
+        let (sig, _, st) = crack_point_traction(pt.op, 0.0, 0.02, PointState::default(), &l, &pt);
+        assert!((sig - l.ft).abs() < 1e-9 * l.ft && st.damage == 0.0);
+    }
+
+    /// Pure shear without compression dissipates GfII; the peak is fs.
+    #[test]
+    fn mode_two_energy_equals_gf2() {
+        let l = law();
+        let h = 0.02;
+        let pt = l.point(h);
+        let (mut st, mut w, mut prev_s, mut prev_t, mut peak) =
+            (PointState::default(), 0.0, 0.0, 0.0, 0.0_f64);
+        let n = 400_000;
+        let smax = 1.2 * pt.st;
+        for i in 1..=n {
+            let s = smax * i as f64 / n as f64;
+            let (_, tau, new) = crack_point_traction(0.0, s, h, st, &l, &pt);
+            w += 0.5 * (tau + prev_t) * (s - prev_s);
+            peak = peak.max(tau);
+            st = new;
+            prev_s = s;
+            prev_t = tau;
+        }
+        assert!(st.damage >= 1.0);
+        assert!((peak - l.fs).abs() < 1e-6 * l.fs, "{peak}");
+        assert!((w / l.gf2 - 1.0).abs() < 0.002, "{w}");
+    }
+
+    /// Under compression the shear limit is fs + μ|σ|, and on reversal friction
+    /// opposes the new slip direction.
+    #[test]
+    fn mohr_coulomb_limit_and_reversal() {
+        let l = law();
+        let h = 0.02;
+        let pt = l.point(h);
+        let o = -1e-7;
+        let sigma = 2.0 * o * l.ft / pt.op;
+        let limit = l.fs + l.mu * -sigma;
+        let s1 = 2.0 * limit * h / l.penalty;
+        let (_, tau, st) = crack_point_traction(o, s1, h, PointState::default(), &l, &pt);
+        assert!((tau - limit).abs() < 0.01 * limit, "{tau} vs {limit}");
+        // reverse: the traction drops elastically and changes sign
+        let back = s1 - 3.0 * limit * h / l.penalty;
+        let (_, tau2, _) = crack_point_traction(o, back, h, st, &l, &pt);
+        assert!(tau2 < 0.0, "{tau2}");
     }
 }

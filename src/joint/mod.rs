@@ -2,5 +2,7 @@
 mod crack;
 mod softening;
 
-pub use crack::{crack_forces, crack_point_traction, CrackLaw, CrackOutput, CrackPoint};
+pub use crack::{
+    crack_forces, crack_point_traction, CrackLaw, CrackOutput, CrackPoint, PointState,
+};
 pub use softening::{softening, SOFTENING_INTEGRAL};

@@ -28,16 +28,34 @@ pub(super) fn assemble(b: &ModelBuilder) -> Result<Model> {
     for (id, spec) in b.blocks.iter().enumerate() {
         let group: Vec<(usize, &BlockSpec)> = match &spec.group {
             None => vec![(id, spec)],
-            Some(g) if seen.insert(g.clone()) => {
-                b.blocks.iter().enumerate().filter(|(_, s)| s.group.as_deref() == Some(g)).collect()
-            }
+            Some(g) if seen.insert(g.clone()) => b
+                .blocks
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| s.group.as_deref() == Some(g))
+                .collect(),
             Some(_) => continue,
         };
-        let bond = spec.group.as_ref().and_then(|g| b.bonds.iter().find(|(n, _)| n == g)).map(|(_, s)| solid_of(s));
+        let bond = spec
+            .group
+            .as_ref()
+            .and_then(|g| b.bonds.iter().find(|(n, _)| n == g))
+            .map(|(_, s)| solid_of(s));
         let solids = group.iter().map(|(_, s)| solid_of(&s.solid)).collect();
-        add_group(&mut m, &Group { blocks: group, solids, bond })?;
+        add_group(
+            &mut m,
+            &Group {
+                blocks: group,
+                solids,
+                bond,
+            },
+        )?;
     }
-    let sup = b.supports.iter().map(|s| resolve_motion(&m, s)).collect::<Result<Vec<_>>>()?;
+    let sup = b
+        .supports
+        .iter()
+        .map(|s| resolve_motion(&m, s))
+        .collect::<Result<Vec<_>>>()?;
     for (spec, _) in &b.loads {
         let l = match spec {
             LoadSpec::Gravity(g) => Load::Gravity(*g),
@@ -45,7 +63,11 @@ pub(super) fn assemble(b: &ModelBuilder) -> Result<Model> {
             LoadSpec::Force { on, force } => {
                 let n = select(&m, on)?;
                 let k = 1.0 / n.len() as f64;
-                Load::Nodal(n.iter().map(|&i| (i, [force[0] * k, force[1] * k])).collect())
+                Load::Nodal(
+                    n.iter()
+                        .map(|&i| (i, [force[0] * k, force[1] * k]))
+                        .collect(),
+                )
             }
         };
         m.loads.push(l);
@@ -73,7 +95,10 @@ pub(super) fn assemble(b: &ModelBuilder) -> Result<Model> {
             MeasureSpec::Reaction(s, d) => MeasureKind::Reaction(select(&m, s)?, *d),
             MeasureSpec::Displacement(s, d) => MeasureKind::Displacement(select(&m, s)?, *d),
         };
-        m.measures.push(Measure { name: name.clone(), kind });
+        m.measures.push(Measure {
+            name: name.clone(),
+            kind,
+        });
     }
     Ok(m)
 }
@@ -88,11 +113,17 @@ fn check_overlaps(b: &ModelBuilder) -> Result<()> {
             }
             let a = &b.blocks[i].outline;
             let n = a.points.len() as f64;
-            let c = a.points.iter().fold([0.0, 0.0], |s, p| [s[0] + p[0] / n, s[1] + p[1] / n]);
+            let c = a
+                .points
+                .iter()
+                .fold([0.0, 0.0], |s, p| [s[0] + p[0] / n, s[1] + p[1] / n]);
             for v in &a.points {
                 let w = [v[0] + 1e-6 * (c[0] - v[0]), v[1] + 1e-6 * (c[1] - v[1])];
                 if b.blocks[j].outline.contains(w) {
-                    return Err(FdemError::Overlap { a: b.blocks[i].name.clone(), b: b.blocks[j].name.clone() });
+                    return Err(FdemError::Overlap {
+                        a: b.blocks[i].name.clone(),
+                        b: b.blocks[j].name.clone(),
+                    });
                 }
             }
         }
@@ -101,10 +132,20 @@ fn check_overlaps(b: &ModelBuilder) -> Result<()> {
 }
 
 fn body_box(m: &Model, body: usize) -> [f64; 4] {
-    let mut bb = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    let mut bb = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
     for n in m.bodies[body].nodes.clone() {
         let p = m.nodes[n as usize];
-        bb = [bb[0].min(p[0]), bb[1].min(p[1]), bb[2].max(p[0]), bb[3].max(p[1])];
+        bb = [
+            bb[0].min(p[0]),
+            bb[1].min(p[1]),
+            bb[2].max(p[0]),
+            bb[3].max(p[1]),
+        ];
     }
     bb
 }
@@ -123,7 +164,9 @@ fn on_side(p: [f64; 2], bb: [f64; 4], side: Side) -> bool {
 pub fn select(m: &Model, s: &Selector) -> Result<Vec<u32>> {
     let mut out = vec![];
     for (bi, body) in m.bodies.iter().enumerate() {
-        if s.body.as_ref().is_some_and(|n| *n != body.name) || s.tag.as_ref().is_some_and(|t| *t != body.tag) {
+        if s.body.as_ref().is_some_and(|n| *n != body.name)
+            || s.tag.as_ref().is_some_and(|t| *t != body.tag)
+        {
             continue;
         }
         let bb = body_box(m, bi);
@@ -147,7 +190,10 @@ pub fn select(m: &Model, s: &Selector) -> Result<Vec<u32>> {
 }
 
 fn resolve_motion(m: &Model, s: &super::builder::MotionSpec) -> Result<Motion> {
-    Ok(Motion { nodes: select(m, &s.nodes)?, dof: s.dof })
+    Ok(Motion {
+        nodes: select(m, &s.nodes)?,
+        dof: s.dof,
+    })
 }
 
 /// Nodal forces of a uniform pressure on the outline edges whose both nodes are selected.
@@ -182,7 +228,10 @@ fn pressure_forces(m: &Model, on: &Selector, p: f64) -> Result<Vec<(u32, [f64; 2
             }
             let (pa, pb) = (m.nodes[a as usize], m.nodes[b as usize]);
             // outward normal of a counter-clockwise edge is (dy, −dx); pressure pushes inwards
-            let (fx, fy) = (-(pb[1] - pa[1]) * p * th * 0.5, (pb[0] - pa[0]) * p * th * 0.5);
+            let (fx, fy) = (
+                -(pb[1] - pa[1]) * p * th * 0.5,
+                (pb[0] - pa[0]) * p * th * 0.5,
+            );
             for n in [a, b] {
                 let e = acc.entry(n).or_default();
                 e[0] += fx;

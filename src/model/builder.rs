@@ -72,9 +72,15 @@ pub struct MotionSpec {
 pub enum LoadSpec {
     Gravity([f64; 2]),
     /// Pressure (Pa) on the outline edges of the selected side of a block, pointing inwards.
-    Pressure { on: Selector, pressure: f64 },
+    Pressure {
+        on: Selector,
+        pressure: f64,
+    },
     /// Total force (N) shared equally by the selected nodes.
-    Force { on: Selector, force: [f64; 2] },
+    Force {
+        on: Selector,
+        force: [f64; 2],
+    },
 }
 
 /// A phase before resolution.
@@ -178,14 +184,26 @@ impl ModelBuilder {
         for s in &self.solids {
             let e = &s.elastic;
             if !(s.density > 0.0) || !(e.q11 > 0.0) || !(e.q22 > 0.0) || !(e.g > 0.0) {
-                return bad(format!("material `{}`: density and moduli must be positive", s.name));
+                return bad(format!(
+                    "material `{}`: density and moduli must be positive",
+                    s.name
+                ));
             }
             if !(e.q11 * e.q22 > e.q12 * e.q12) {
-                return bad(format!("material `{}`: Poisson ratio makes the stiffness indefinite", s.name));
+                return bad(format!(
+                    "material `{}`: Poisson ratio makes the stiffness indefinite",
+                    s.name
+                ));
             }
             let c = &s.crack;
-            if !(c.ft > 0.0 && c.fs > 0.0 && c.gf1 > 0.0 && c.gf2 > 0.0) || c.mu < 0.0 || s.friction < 0.0 {
-                return bad(format!("material `{}`: ft, fs, GfI, GfII must be positive and friction non-negative", s.name));
+            if !(c.ft > 0.0 && c.fs > 0.0 && c.gf1 > 0.0 && c.gf2 > 0.0)
+                || c.mu < 0.0
+                || s.friction < 0.0
+            {
+                return bad(format!(
+                    "material `{}`: ft, fs, GfI, GfII must be positive and friction non-negative",
+                    s.name
+                ));
             }
         }
         let mut names = std::collections::HashSet::new();
@@ -197,7 +215,10 @@ impl ModelBuilder {
                 return bad(format!("block `{}`: thickness must be positive", b.name));
             }
             if !self.solids.iter().any(|s| s.name == b.solid) {
-                return Err(FdemError::UnknownSolid { block: b.name.clone(), solid: b.solid.clone() });
+                return Err(FdemError::UnknownSolid {
+                    block: b.name.clone(),
+                    solid: b.solid.clone(),
+                });
             }
         }
         for (g, s) in &self.bonds {
@@ -217,7 +238,10 @@ impl ModelBuilder {
             }
             for r in &p.ramps {
                 if r.load >= self.loads.len() {
-                    return bad(format!("phase `{}`: load {} does not exist", p.name, r.load));
+                    return bad(format!(
+                        "phase `{}`: load {} does not exist",
+                        p.name, r.load
+                    ));
                 }
             }
             for u in &p.until {

@@ -16,7 +16,11 @@ pub(super) struct Group<'a> {
 
 fn mesh(g: &Group) -> Result<(MeshPiece, Vec<usize>)> {
     let (id, first) = g.blocks[0];
-    let fail = |source| FdemError::Mesh { block: first.name.clone(), id, source };
+    let fail = |source| FdemError::Mesh {
+        block: first.name.clone(),
+        id,
+        source,
+    };
     if g.blocks.len() == 1 {
         let piece = mesh_polygon(&first.outline, first.mesher).map_err(fail)?;
         let n = piece.tris.len();
@@ -31,7 +35,10 @@ fn mesh(g: &Group) -> Result<(MeshPiece, Vec<usize>)> {
         })
         .fold(f64::INFINITY, f64::min);
     if !size.is_finite() {
-        return Err(FdemError::Invalid(format!("bonded block `{}` needs a Delaunay mesh size, not a grid", first.name)));
+        return Err(FdemError::Invalid(format!(
+            "bonded block `{}` needs a Delaunay mesh size, not a grid",
+            first.name
+        )));
     }
     let polys: Vec<_> = g.blocks.iter().map(|(_, b)| b.outline.clone()).collect();
     mesh_group(&polys, size).map_err(fail)
@@ -47,11 +54,20 @@ pub(super) fn add_group(m: &mut Model, g: &Group) -> Result<()> {
         let (n0, t0) = (m.nodes.len() as u32, m.tris.len() as u32);
         let body = m.bodies.len() as u32;
         let mut site_node: HashMap<u32, u32> = HashMap::new();
-        for (t, tri) in piece.tris.iter().enumerate().filter(|(t, _)| labels[*t] == k) {
+        for (t, tri) in piece
+            .tris
+            .iter()
+            .enumerate()
+            .filter(|(t, _)| labels[*t] == k)
+        {
             let mut nodes = [0u32; 3];
             for (j, &v) in tri.iter().enumerate() {
                 let shared = spec.fidelity == Fidelity::Elastic;
-                let existing = if shared { site_node.get(&v).copied() } else { None };
+                let existing = if shared {
+                    site_node.get(&v).copied()
+                } else {
+                    None
+                };
                 nodes[j] = existing.unwrap_or_else(|| {
                     let n = m.nodes.len() as u32;
                     m.nodes.push(piece.points[v as usize]);
@@ -69,7 +85,10 @@ pub(super) fn add_group(m: &mut Model, g: &Group) -> Result<()> {
             m.tri_free_edges.push(0);
         }
         if m.tris.len() as u32 == t0 {
-            return Err(FdemError::Invalid(format!("block `{}` (id {id}) received no triangles", spec.name)));
+            return Err(FdemError::Invalid(format!(
+                "block `{}` (id {id}) received no triangles",
+                spec.name
+            )));
         }
         m.bodies.push(Body {
             name: spec.name.clone(),
@@ -105,7 +124,12 @@ pub(super) fn add_group(m: &mut Model, g: &Group) -> Result<()> {
                 continue;
             };
             let (ga, gb) = (global[ta] as usize, global[t] as usize);
-            let nodes = [m.tris[ga][ka], m.tris[ga][(ka + 1) % 3], m.tris[gb][k], m.tris[gb][(k + 1) % 3]];
+            let nodes = [
+                m.tris[ga][ka],
+                m.tris[ga][(ka + 1) % 3],
+                m.tris[gb][k],
+                m.tris[gb][(k + 1) % 3],
+            ];
             let (p, q) = (m.nodes[nodes[0] as usize], m.nodes[nodes[1] as usize]);
             m.joints.push(Joint {
                 nodes,

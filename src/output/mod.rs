@@ -19,7 +19,10 @@ pub const ENERGY_COLUMNS: &[&str] = &[
 ];
 
 fn io(path: &Path) -> impl Fn(std::io::Error) -> FdemError + '_ {
-    move |source| FdemError::Io { path: path.display().to_string(), source }
+    move |source| FdemError::Io {
+        path: path.display().to_string(),
+        source,
+    }
 }
 
 /// Writes `curve.csv` and `summary.json` into `dir`.
@@ -32,7 +35,11 @@ pub fn write_run(dir: &Path, r: &RunResult) -> Result<()> {
     writeln!(f, "{}", header.join(",")).map_err(io(&path))?;
     for s in &r.samples {
         let e = &s.energy;
-        let mut row = vec![s.step.to_string(), format!("{:.9e}", s.time), s.phase.to_string()];
+        let mut row = vec![
+            s.step.to_string(),
+            format!("{:.9e}", s.time),
+            s.phase.to_string(),
+        ];
         row.extend(s.values.iter().map(|v| format!("{v:.9e}")));
         for v in [
             e.kinetic,
@@ -57,8 +64,11 @@ pub fn write_run(dir: &Path, r: &RunResult) -> Result<()> {
 
 /// The summary as JSON.
 pub fn summary(r: &RunResult) -> serde_json::Value {
-    let peaks: serde_json::Map<String, serde_json::Value> =
-        r.measures.iter().map(|m| (m.clone(), serde_json::json!(r.peak(m).unwrap_or(0.0)))).collect();
+    let peaks: serde_json::Map<String, serde_json::Value> = r
+        .measures
+        .iter()
+        .map(|m| (m.clone(), serde_json::json!(r.peak(m).unwrap_or(0.0))))
+        .collect();
     let last = r.samples.last().map(|s| s.energy).unwrap_or_default();
     serde_json::json!({
         "nodes": r.counts.0,

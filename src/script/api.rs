@@ -44,11 +44,15 @@ pub const UNITS: &[(&str, f64)] = &[
 
 fn material(name: &str, m: &Map) -> RResult<Solid> {
     let keys = [
-        "E", "Ex", "Ey", "nu", "G", "density", "ft", "fs", "GfI", "GfII", "mu", "friction", "damping",
+        "E", "Ex", "Ey", "nu", "G", "density", "ft", "fs", "GfI", "GfII", "mu", "friction",
+        "damping",
     ];
     check_keys(m, &keys, &format!("material `{name}`"))?;
     let e = get_num(m, "E")?;
-    let ex = get_num(m, "Ex")?.or(e).map_or_else(|| err(format!("material `{name}`: give `E` or `Ex`/`Ey`")), Ok)?;
+    let ex = get_num(m, "Ex")?.or(e).map_or_else(
+        || err(format!("material `{name}`: give `E` or `Ex`/`Ey`")),
+        Ok,
+    )?;
     let ey = get_num(m, "Ey")?.or(e).unwrap_or(ex);
     let nu = num_or(m, "nu", 0.2)?;
     let g = get_num(m, "G")?.unwrap_or(ex.min(ey) / (2.0 * (1.0 + nu)));
@@ -72,28 +76,53 @@ fn material(name: &str, m: &Map) -> RResult<Solid> {
 }
 
 fn block(name: &str, shape: &Shape, m: &Map) -> RResult<BlockSpec> {
-    check_keys(m, &["material", "fidelity", "size", "grid", "thickness", "tag", "group"], &format!("block `{name}`"))?;
+    check_keys(
+        m,
+        &[
+            "material",
+            "fidelity",
+            "size",
+            "grid",
+            "thickness",
+            "tag",
+            "group",
+        ],
+        &format!("block `{name}`"),
+    )?;
     let fidelity = match get_str(m, "fidelity")?.as_deref().unwrap_or("fracturable") {
         "fracturable" => Fidelity::Fracturable,
         "elastic" => Fidelity::Elastic,
-        f => return err(format!("block `{name}`: fidelity `{f}` is not `fracturable` or `elastic`")),
+        f => {
+            return err(format!(
+                "block `{name}`: fidelity `{f}` is not `fracturable` or `elastic`"
+            ))
+        }
     };
     let mesher = match m.get("grid") {
         Some(g) => {
-            let a = g.clone().into_array().or_else(|_| err("`grid` must be [nx, ny]"))?;
+            let a = g
+                .clone()
+                .into_array()
+                .or_else(|_| err("`grid` must be [nx, ny]"))?;
             let n = |i: usize| num(&a[i], "grid").map(|v| v as usize);
             if a.len() != 2 {
                 return err("`grid` must be [nx, ny]");
             }
-            Mesher::Grid { nx: n(0)?, ny: n(1)? }
+            Mesher::Grid {
+                nx: n(0)?,
+                ny: n(1)?,
+            }
         }
-        None => Mesher::Delaunay { size: need_num(m, "size", &format!("block `{name}`"))? },
+        None => Mesher::Delaunay {
+            size: need_num(m, "size", &format!("block `{name}`"))?,
+        },
     };
     Ok(BlockSpec {
         name: name.into(),
         tag: get_str(m, "tag")?.unwrap_or_default(),
         outline: shape.0.clone(),
-        solid: get_str(m, "material")?.map_or_else(|| err(format!("block `{name}`: missing `material`")), Ok)?,
+        solid: get_str(m, "material")?
+            .map_or_else(|| err(format!("block `{name}`: missing `material`")), Ok)?,
         fidelity,
         mesher,
         thickness: need_num(m, "thickness", &format!("block `{name}`"))?,
@@ -107,7 +136,9 @@ fn dof(v: Option<&Dynamic>) -> RResult<Option<Dof>> {
         return match s.as_str() {
             "fixed" | "hold" => Ok(Some(Dof::Velocity(0.0))),
             "free" => Ok(Some(Dof::Free)),
-            _ => err(format!("motion `{s}`: use \"fixed\", \"hold\", \"free\" or a velocity in m/s")),
+            _ => err(format!(
+                "motion `{s}`: use \"fixed\", \"hold\", \"free\" or a velocity in m/s"
+            )),
         };
     }
     Ok(Some(Dof::Velocity(num(v, "velocity")?)))
@@ -115,20 +146,43 @@ fn dof(v: Option<&Dynamic>) -> RResult<Option<Dof>> {
 
 fn motion(m: &Map) -> RResult<MotionSpec> {
     check_keys(m, &["nodes", "x", "y"], "motion")?;
-    let sel = m.get("nodes").and_then(|v| v.clone().try_cast::<Map>()).map_or_else(|| err("motion: missing `nodes` selection map"), Ok)?;
-    Ok(MotionSpec { nodes: selector(&sel)?, dof: [dof(m.get("x"))?, dof(m.get("y"))?] })
+    let sel = m
+        .get("nodes")
+        .and_then(|v| v.clone().try_cast::<Map>())
+        .map_or_else(|| err("motion: missing `nodes` selection map"), Ok)?;
+    Ok(MotionSpec {
+        nodes: selector(&sel)?,
+        dof: [dof(m.get("x"))?, dof(m.get("y"))?],
+    })
 }
 
 fn phase(name: &str, m: &Map) -> RResult<PhaseSpec> {
-    check_keys(m, &["duration", "ramp", "move", "mass_damping", "velocity_ramp", "stop_when"], &format!("phase `{name}`"))?;
+    check_keys(
+        m,
+        &[
+            "duration",
+            "ramp",
+            "move",
+            "mass_damping",
+            "velocity_ramp",
+            "stop_when",
+        ],
+        &format!("phase `{name}`"),
+    )?;
     let mut p = PhaseSpec::new(name, need_num(m, "duration", &format!("phase `{name}`"))?);
     p.mass_damping = num_or(m, "mass_damping", 0.0)?;
     p.velocity_ramp = num_or(m, "velocity_ramp", 0.0)?;
     let list = |k: &str| -> RResult<Array> {
-        m.get(k).map_or(Ok(vec![]), |v| v.clone().into_array().or_else(|_| err(format!("`{k}` must be an array"))))
+        m.get(k).map_or(Ok(vec![]), |v| {
+            v.clone()
+                .into_array()
+                .or_else(|_| err(format!("`{k}` must be an array")))
+        })
     };
     for r in list("ramp")? {
-        let r = r.try_cast::<Map>().map_or_else(|| err("ramp entries are #{ load, to, over }"), Ok)?;
+        let r = r
+            .try_cast::<Map>()
+            .map_or_else(|| err("ramp entries are #{ load, to, over }"), Ok)?;
         check_keys(&r, &["load", "to", "over"], "ramp")?;
         p.ramps.push(LoadRamp {
             load: need_num(&r, "load", "ramp")? as usize,
@@ -137,10 +191,16 @@ fn phase(name: &str, m: &Map) -> RResult<PhaseSpec> {
         });
     }
     for mv in list("move")? {
-        p.motions.push(motion(&mv.try_cast::<Map>().map_or_else(|| err("move entries are maps"), Ok)?)?);
+        p.motions.push(motion(
+            &mv.try_cast::<Map>()
+                .map_or_else(|| err("move entries are maps"), Ok)?,
+        )?);
     }
     for u in list("stop_when")? {
-        let u = u.try_cast::<Map>().map_or_else(|| err("stop_when entries are #{ measure, reaches | drops_below }"), Ok)?;
+        let u = u.try_cast::<Map>().map_or_else(
+            || err("stop_when entries are #{ measure, reaches | drops_below }"),
+            Ok,
+        )?;
         check_keys(&u, &["measure", "reaches", "drops_below"], "stop_when")?;
         let n = get_str(&u, "measure")?.map_or_else(|| err("stop_when: missing `measure`"), Ok)?;
         if let Some(v) = get_num(&u, "reaches")? {
@@ -158,32 +218,62 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
     engine.register_type_with_name::<Scene>("Scene");
     engine.register_type_with_name::<Shape>("Shape");
     engine.register_type_with_name::<RunHandle>("RunResult");
-    engine.register_fn("scene", || Scene(Rc::new(RefCell::new(ModelBuilder::new()))));
-    engine.register_fn("rect", |x: Dynamic, y: Dynamic, w: Dynamic, h: Dynamic| -> RResult<Shape> {
-        let (x, y, w, h) = (num(&x, "x")?, num(&y, "y")?, num(&w, "width")?, num(&h, "height")?);
-        if !(w > 0.0 && h > 0.0) {
-            return err(format!("rect: width {w} and height {h} must be positive"));
-        }
-        Ok(Shape(Polygon::rectangle(x, y, w, h)))
+    engine.register_fn("scene", || {
+        Scene(Rc::new(RefCell::new(ModelBuilder::new())))
     });
-    engine.register_fn("polygon", |a: Array| -> RResult<Shape> { Ok(Shape(Polygon::new(points(&a)?))) });
-    engine.register_fn("translate", |s: &mut Shape, dx: Dynamic, dy: Dynamic| -> RResult<Shape> {
-        Ok(Shape(s.0.translated(num(&dx, "dx")?, num(&dy, "dy")?)))
+    engine.register_fn(
+        "rect",
+        |x: Dynamic, y: Dynamic, w: Dynamic, h: Dynamic| -> RResult<Shape> {
+            let (x, y, w, h) = (
+                num(&x, "x")?,
+                num(&y, "y")?,
+                num(&w, "width")?,
+                num(&h, "height")?,
+            );
+            if !(w > 0.0 && h > 0.0) {
+                return err(format!("rect: width {w} and height {h} must be positive"));
+            }
+            Ok(Shape(Polygon::rectangle(x, y, w, h)))
+        },
+    );
+    engine.register_fn("polygon", |a: Array| -> RResult<Shape> {
+        Ok(Shape(Polygon::new(points(&a)?)))
     });
-    engine.register_fn("rotate", |s: &mut Shape, deg: Dynamic, cx: Dynamic, cy: Dynamic| -> RResult<Shape> {
-        Ok(Shape(s.0.rotated(num(&deg, "angle")?.to_radians(), [num(&cx, "cx")?, num(&cy, "cy")?])))
-    });
+    engine.register_fn(
+        "translate",
+        |s: &mut Shape, dx: Dynamic, dy: Dynamic| -> RResult<Shape> {
+            Ok(Shape(s.0.translated(num(&dx, "dx")?, num(&dy, "dy")?)))
+        },
+    );
+    engine.register_fn(
+        "rotate",
+        |s: &mut Shape, deg: Dynamic, cx: Dynamic, cy: Dynamic| -> RResult<Shape> {
+            Ok(Shape(s.0.rotated(
+                num(&deg, "angle")?.to_radians(),
+                [num(&cx, "cx")?, num(&cy, "cy")?],
+            )))
+        },
+    );
     engine.register_get("area", |s: &mut Shape| s.0.area());
-    engine.register_fn("material", |s: &mut Scene, name: &str, m: Map| -> RResult<()> {
-        s.0.borrow_mut().solid(material(name, &m)?);
-        Ok(())
-    });
-    engine.register_fn("block", |s: &mut Scene, name: &str, shape: Shape, m: Map| -> RResult<i64> {
-        Ok(s.0.borrow_mut().block(block(name, &shape, &m)?) as i64)
-    });
+    engine.register_fn(
+        "material",
+        |s: &mut Scene, name: &str, m: Map| -> RResult<()> {
+            s.0.borrow_mut().solid(material(name, &m)?);
+            Ok(())
+        },
+    );
+    engine.register_fn(
+        "block",
+        |s: &mut Scene, name: &str, shape: Shape, m: Map| -> RResult<i64> {
+            Ok(s.0.borrow_mut().block(block(name, &shape, &m)?) as i64)
+        },
+    );
     engine.register_fn("fix", |s: &mut Scene, sel: Map| -> RResult<()> {
         let v = Some(Dof::Velocity(0.0));
-        s.0.borrow_mut().support(MotionSpec { nodes: selector(&sel)?, dof: [v, v] });
+        s.0.borrow_mut().support(MotionSpec {
+            nodes: selector(&sel)?,
+            dof: [v, v],
+        });
         Ok(())
     });
     engine.register_fn("support", |s: &mut Scene, m: Map| -> RResult<()> {
@@ -191,37 +281,78 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
         Ok(())
     });
     engine.register_fn("gravity", |s: &mut Scene, g: Dynamic| -> RResult<i64> {
-        Ok(s.0.borrow_mut().load(LoadSpec::Gravity([0.0, -num(&g, "g")?]), 1.0) as i64)
+        Ok(s.0
+            .borrow_mut()
+            .load(LoadSpec::Gravity([0.0, -num(&g, "g")?]), 1.0) as i64)
     });
-    engine.register_fn("pressure", |s: &mut Scene, sel: Map, p: Dynamic| -> RResult<i64> {
-        let pressure = num(&p, "pressure")?;
-        Ok(s.0.borrow_mut().load(LoadSpec::Pressure { on: selector(&sel)?, pressure }, 0.0) as i64)
-    });
-    engine.register_fn("force", |s: &mut Scene, sel: Map, fx: Dynamic, fy: Dynamic| -> RResult<i64> {
-        let force = [num(&fx, "fx")?, num(&fy, "fy")?];
-        Ok(s.0.borrow_mut().load(LoadSpec::Force { on: selector(&sel)?, force }, 0.0) as i64)
-    });
+    engine.register_fn(
+        "pressure",
+        |s: &mut Scene, sel: Map, p: Dynamic| -> RResult<i64> {
+            let pressure = num(&p, "pressure")?;
+            Ok(s.0.borrow_mut().load(
+                LoadSpec::Pressure {
+                    on: selector(&sel)?,
+                    pressure,
+                },
+                0.0,
+            ) as i64)
+        },
+    );
+    engine.register_fn(
+        "force",
+        |s: &mut Scene, sel: Map, fx: Dynamic, fy: Dynamic| -> RResult<i64> {
+            let force = [num(&fx, "fx")?, num(&fy, "fy")?];
+            Ok(s.0.borrow_mut().load(
+                LoadSpec::Force {
+                    on: selector(&sel)?,
+                    force,
+                },
+                0.0,
+            ) as i64)
+        },
+    );
     engine.register_fn("bond", |s: &mut Scene, group: &str, material: &str| {
         s.0.borrow_mut().bond(group, material);
     });
-    engine.register_fn("phase", |s: &mut Scene, name: &str, m: Map| -> RResult<()> {
-        s.0.borrow_mut().phase(phase(name, &m)?);
-        Ok(())
-    });
-    engine.register_fn("measure", |s: &mut Scene, name: &str, kind: &str, sel: Map| -> RResult<()> {
-        let sel = selector(&sel)?;
-        let spec = match kind {
-            "reaction_x" => MeasureSpec::Reaction(sel, 0),
-            "reaction_y" => MeasureSpec::Reaction(sel, 1),
-            "displacement_x" => MeasureSpec::Displacement(sel, 0),
-            "displacement_y" => MeasureSpec::Displacement(sel, 1),
-            _ => return err(format!("measure `{name}`: kind `{kind}` is not reaction_x/y or displacement_x/y")),
-        };
-        s.0.borrow_mut().measure(name, spec);
-        Ok(())
-    });
+    engine.register_fn(
+        "phase",
+        |s: &mut Scene, name: &str, m: Map| -> RResult<()> {
+            s.0.borrow_mut().phase(phase(name, &m)?);
+            Ok(())
+        },
+    );
+    engine.register_fn(
+        "measure",
+        |s: &mut Scene, name: &str, kind: &str, sel: Map| -> RResult<()> {
+            let sel = selector(&sel)?;
+            let spec =
+                match kind {
+                    "reaction_x" => MeasureSpec::Reaction(sel, 0),
+                    "reaction_y" => MeasureSpec::Reaction(sel, 1),
+                    "displacement_x" => MeasureSpec::Displacement(sel, 0),
+                    "displacement_y" => MeasureSpec::Displacement(sel, 1),
+                    _ => return err(format!(
+                        "measure `{name}`: kind `{kind}` is not reaction_x/y or displacement_x/y"
+                    )),
+                };
+            s.0.borrow_mut().measure(name, spec);
+            Ok(())
+        },
+    );
     engine.register_fn("numerics", |s: &mut Scene, m: Map| -> RResult<()> {
-        check_keys(&m, &["dt_safety", "dt", "penalty", "tangential", "contact_damping", "buffer", "samples"], "numerics")?;
+        check_keys(
+            &m,
+            &[
+                "dt_safety",
+                "dt",
+                "penalty",
+                "tangential",
+                "contact_damping",
+                "buffer",
+                "samples",
+            ],
+            "numerics",
+        )?;
         let mut b = s.0.borrow_mut();
         let n = &mut b.numerics;
         n.dt_safety = num_or(&m, "dt_safety", n.dt_safety)?;
@@ -234,15 +365,27 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
         Ok(())
     });
     let c1 = ctx.clone();
-    engine.register_fn("run", move |s: &mut Scene| -> RResult<RunHandle> { run(&c1, s, None) });
+    engine.register_fn("run", move |s: &mut Scene| -> RResult<RunHandle> {
+        run(&c1, s, None)
+    });
     let c2 = ctx;
-    engine.register_fn("run", move |s: &mut Scene, name: &str| -> RResult<RunHandle> { run(&c2, s, Some(name)) });
+    engine.register_fn(
+        "run",
+        move |s: &mut Scene, name: &str| -> RResult<RunHandle> { run(&c2, s, Some(name)) },
+    );
     engine.register_fn("peak", |r: &mut RunHandle, name: &str| -> RResult<f64> {
-        r.0.peak(name).map_or_else(|| err(format!("no measure `{name}`")), Ok)
+        r.0.peak(name)
+            .map_or_else(|| err(format!("no measure `{name}`")), Ok)
     });
-    engine.register_fn("column", |r: &mut RunHandle, name: &str| -> RResult<Array> {
-        r.0.column(name).map_or_else(|| err(format!("no measure `{name}`")), |c| Ok(c.into_iter().map(Dynamic::from).collect()))
-    });
+    engine.register_fn(
+        "column",
+        |r: &mut RunHandle, name: &str| -> RResult<Array> {
+            r.0.column(name).map_or_else(
+                || err(format!("no measure `{name}`")),
+                |c| Ok(c.into_iter().map(Dynamic::from).collect()),
+            )
+        },
+    );
     engine.register_get("state", |r: &mut RunHandle| r.0.end.label().to_string());
     engine.register_get("steps", |r: &mut RunHandle| r.0.steps as i64);
     engine.register_get("dt", |r: &mut RunHandle| r.0.limit.dt);
@@ -251,6 +394,9 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
 
 fn run(ctx: &Rc<RefCell<Context>>, s: &Scene, name: Option<&str>) -> RResult<RunHandle> {
     let model = s.0.borrow().build().or_else(|e| err(e.to_string()))?;
-    let result = ctx.borrow_mut().run_model(model, name).or_else(|e| err(e.to_string()))?;
+    let result = ctx
+        .borrow_mut()
+        .run_model(model, name)
+        .or_else(|e| err(e.to_string()))?;
     Ok(RunHandle(result))
 }

@@ -5,7 +5,10 @@ use rhai::{Dynamic, EvalAltResult, Map, Position};
 pub type RResult<T> = Result<T, Box<EvalAltResult>>;
 
 pub fn err<T>(msg: impl Into<String>) -> RResult<T> {
-    Err(Box::new(EvalAltResult::ErrorRuntime(Dynamic::from(msg.into()), Position::NONE)))
+    Err(Box::new(EvalAltResult::ErrorRuntime(
+        Dynamic::from(msg.into()),
+        Position::NONE,
+    )))
 }
 
 /// A number, integer or float.
@@ -34,7 +37,11 @@ pub fn need_num(m: &Map, key: &str, ctx: &str) -> RResult<f64> {
 pub fn get_str(m: &Map, key: &str) -> RResult<Option<String>> {
     match m.get(key) {
         None => Ok(None),
-        Some(v) => v.clone().into_string().map(Some).or_else(|_| err(format!("`{key}` must be a string"))),
+        Some(v) => v
+            .clone()
+            .into_string()
+            .map(Some)
+            .or_else(|_| err(format!("`{key}` must be a string"))),
     }
 }
 
@@ -42,7 +49,10 @@ pub fn get_str(m: &Map, key: &str) -> RResult<Option<String>> {
 pub fn check_keys(m: &Map, allowed: &[&str], ctx: &str) -> RResult<()> {
     for k in m.keys() {
         if !allowed.contains(&k.as_str()) {
-            return err(format!("{ctx}: unknown option `{k}` (expected one of: {})", allowed.join(", ")));
+            return err(format!(
+                "{ctx}: unknown option `{k}` (expected one of: {})",
+                allowed.join(", ")
+            ));
         }
     }
     Ok(())
@@ -58,21 +68,37 @@ pub fn selector(m: &Map) -> RResult<Selector> {
     let region = match m.get("region") {
         None => None,
         Some(v) => {
-            let a = v.clone().into_array().or_else(|_| err("`region` must be [xmin, ymin, xmax, ymax]"))?;
+            let a = v
+                .clone()
+                .into_array()
+                .or_else(|_| err("`region` must be [xmin, ymin, xmax, ymax]"))?;
             if a.len() != 4 {
                 return err("`region` must be [xmin, ymin, xmax, ymax]");
             }
-            Some([num(&a[0], "region")?, num(&a[1], "region")?, num(&a[2], "region")?, num(&a[3], "region")?])
+            Some([
+                num(&a[0], "region")?,
+                num(&a[1], "region")?,
+                num(&a[2], "region")?,
+                num(&a[3], "region")?,
+            ])
         }
     };
-    Ok(Selector { body: get_str(m, "body")?, tag: get_str(m, "tag")?, region, side })
+    Ok(Selector {
+        body: get_str(m, "body")?,
+        tag: get_str(m, "tag")?,
+        region,
+        side,
+    })
 }
 
 /// A list of `[x, y]` points.
 pub fn points(a: &rhai::Array) -> RResult<Vec<[f64; 2]>> {
     a.iter()
         .map(|p| {
-            let q = p.clone().into_array().or_else(|_| err("a point must be [x, y]"))?;
+            let q = p
+                .clone()
+                .into_array()
+                .or_else(|_| err("a point must be [x, y]"))?;
             if q.len() != 2 {
                 return err("a point must be [x, y]");
             }

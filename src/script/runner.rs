@@ -38,22 +38,42 @@ struct Bar(indicatif::ProgressBar);
 impl Progress for Bar {
     fn update(&mut self, fraction: f64, sim: &Simulation) {
         self.0.set_position((fraction * 1000.0) as u64);
-        self.0.set_message(format!("step {} t={:.4}s contacts={}", sim.step, sim.time, sim.contact_pairs()));
+        self.0.set_message(format!(
+            "step {} t={:.4}s contacts={}",
+            sim.step,
+            sim.time,
+            sim.contact_pairs()
+        ));
     }
 }
 
 impl Context {
     pub(super) fn run_model(&mut self, model: Model, name: Option<&str>) -> Result<Rc<RunResult>> {
-        let name = name.map(str::to_string).unwrap_or_else(|| format!("run{}", self.records.len() + 1));
-        let out = if self.records.is_empty() { self.opts.out.clone() } else { self.opts.out.join(&name) };
-        std::fs::create_dir_all(&out).map_err(|source| FdemError::Io { path: out.display().to_string(), source })?;
+        let name = name
+            .map(str::to_string)
+            .unwrap_or_else(|| format!("run{}", self.records.len() + 1));
+        let out = if self.records.is_empty() {
+            self.opts.out.clone()
+        } else {
+            self.opts.out.join(&name)
+        };
+        std::fs::create_dir_all(&out).map_err(|source| FdemError::Io {
+            path: out.display().to_string(),
+            source,
+        })?;
         let mut sim = Simulation::new(Arc::new(model))?;
         let (n, t, j) = sim.counts();
-        let bar = if self.opts.quiet { indicatif::ProgressBar::hidden() } else { indicatif::ProgressBar::new(1000) };
+        let bar = if self.opts.quiet {
+            indicatif::ProgressBar::hidden()
+        } else {
+            indicatif::ProgressBar::new(1000)
+        };
         bar.set_style(
-            indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {percent:>3}% eta {eta} {msg}")
-                .unwrap()
-                .progress_chars("=> "),
+            indicatif::ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:30}] {percent:>3}% eta {eta} {msg}",
+            )
+            .unwrap()
+            .progress_chars("=> "),
         );
         if !self.opts.quiet {
             eprintln!(
@@ -78,7 +98,11 @@ impl Context {
             );
         }
         let result = Rc::new(result);
-        self.records.push(RunRecord { name, out, result: result.clone() });
+        self.records.push(RunRecord {
+            name,
+            out,
+            result: result.clone(),
+        });
         Ok(result)
     }
 }
@@ -86,13 +110,21 @@ impl Context {
 /// Runs a script file; returns the analyses it ran.
 pub fn run_script(path: &Path, opts: ScriptOptions) -> Result<Vec<RunRecord>> {
     let file = path.display().to_string();
-    let source = std::fs::read_to_string(path).map_err(|source| FdemError::Io { path: file.clone(), source })?;
-    let ctx = Rc::new(RefCell::new(Context { opts: opts.clone(), records: vec![] }));
+    let source = std::fs::read_to_string(path).map_err(|source| FdemError::Io {
+        path: file.clone(),
+        source,
+    })?;
+    let ctx = Rc::new(RefCell::new(Context {
+        opts: opts.clone(),
+        records: vec![],
+    }));
     let mut engine = Engine::new();
     engine.set_max_operations(2_000_000_000);
     engine.set_max_call_levels(256);
     let mut resolvers = ModuleResolversCollection::new();
-    resolvers.push(FileModuleResolver::new_with_path(path.parent().unwrap_or(Path::new("."))));
+    resolvers.push(FileModuleResolver::new_with_path(
+        path.parent().unwrap_or(Path::new(".")),
+    ));
     resolvers.push(FileModuleResolver::new_with_path(&opts.stdlib));
     engine.set_module_resolver(resolvers);
     register(&mut engine, ctx.clone());
@@ -107,10 +139,19 @@ pub fn run_script(path: &Path, opts: ScriptOptions) -> Result<Vec<RunRecord>> {
         if let Some(i) = msg.rfind(" (line ") {
             msg.truncate(i);
         }
-        FdemError::Script { file: file.clone(), line: pos.line().unwrap_or(0), col: pos.position().unwrap_or(0), message: msg }
+        FdemError::Script {
+            file: file.clone(),
+            line: pos.line().unwrap_or(0),
+            col: pos.position().unwrap_or(0),
+            message: msg,
+        }
     };
-    let ast = engine.compile(&source).map_err(|e| script_error(e.into()))?;
-    engine.run_ast_with_scope(&mut scope, &ast).map_err(script_error)?;
+    let ast = engine
+        .compile(&source)
+        .map_err(|e| script_error(e.into()))?;
+    engine
+        .run_ast_with_scope(&mut scope, &ast)
+        .map_err(script_error)?;
     let records = ctx.borrow().records.clone();
     Ok(records)
 }

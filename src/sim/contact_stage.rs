@@ -15,12 +15,21 @@ impl Simulation {
         {
             let this = &*self;
             let (x, tris, tri_body) = (&this.x, &this.model.tris, &this.model.tri_body);
-            let (joined, opened, broken) = (&this.contacts.joined, &this.contacts.opened, &this.joint_broken);
+            let (joined, opened, broken) = (
+                &this.contacts.joined,
+                &this.contacts.opened,
+                &this.joint_broken,
+            );
             let bodies = &this.model.bodies;
             let tri_box = |t: u32| {
                 let n = tris[t as usize];
                 let (a, b, d) = (x[n[0] as usize], x[n[1] as usize], x[n[2] as usize]);
-                [a[0].min(b[0]).min(d[0]), a[1].min(b[1]).min(d[1]), a[0].max(b[0]).max(d[0]), a[1].max(b[1]).max(d[1])]
+                [
+                    a[0].min(b[0]).min(d[0]),
+                    a[1].min(b[1]).min(d[1]),
+                    a[0].max(b[0]).max(d[0]),
+                    a[1].max(b[1]).max(d[1]),
+                ]
             };
             // Pairs joined by an intact crack element interact through it, not by contact.
             // Within one fracturable block, pairs interact across a broken element, or when
@@ -41,7 +50,13 @@ impl Simulation {
                 bodies[body as usize].fidelity == crate::model::Fidelity::Fracturable
                     && (k > lo || opened[a as usize] && opened[b as usize])
             };
-            grid.detect(&this.contacts.list, tri_box, this.contacts.buffer, accept, &mut new_pairs);
+            grid.detect(
+                &this.contacts.list,
+                tri_box,
+                this.contacts.buffer,
+                accept,
+                &mut new_pairs,
+            );
         }
         self.grid = grid;
         let tris = &self.model.tris;
@@ -57,7 +72,11 @@ impl Simulation {
             while k < c.pairs.len() && c.pairs[k] < *p {
                 k += 1;
             }
-            c.new_slip.push(if k < c.pairs.len() && c.pairs[k] == *p { c.slip[k] } else { 0.0 });
+            c.new_slip.push(if k < c.pairs.len() && c.pairs[k] == *p {
+                c.slip[k]
+            } else {
+                0.0
+            });
         }
         std::mem::swap(&mut c.pairs, &mut new_pairs);
         std::mem::swap(&mut c.slip, &mut c.new_slip);
@@ -107,7 +126,9 @@ impl Simulation {
             .for_each(|(i, ((f, slip), fw))| {
                 let [a, b] = pairs[i];
                 let (ta, tb) = (tris[a as usize], tris[b as usize]);
-                let get = |arr: &Vec<[f64; 2]>, t: [u32; 3]| [arr[t[0] as usize], arr[t[1] as usize], arr[t[2] as usize]];
+                let get = |arr: &Vec<[f64; 2]>, t: [u32; 3]| {
+                    [arr[t[0] as usize], arr[t[1] as usize], arr[t[2] as usize]]
+                };
                 let law = &laws[solid[a as usize] as usize * ns + solid[b as usize] as usize];
                 let o = pair_forces(
                     get(x, ta),

@@ -23,7 +23,12 @@ impl Energy {
     /// Input minus stored and dissipated energy (J).
     pub fn residual(&self) -> f64 {
         self.external + self.support
-            - (self.kinetic + self.strain + self.viscous + self.mass_damping + self.joint + self.contact)
+            - (self.kinetic
+                + self.strain
+                + self.viscous
+                + self.mass_damping
+                + self.joint
+                + self.contact)
     }
 
     /// Residual relative to the largest energy term.

@@ -50,12 +50,18 @@ impl RunResult {
 
     /// Value of largest magnitude of a measure.
     pub fn peak(&self, name: &str) -> Option<f64> {
-        self.column(name).map(|c| c.into_iter().fold(0.0, |a: f64, b| if b.abs() > a.abs() { b } else { a }))
+        self.column(name).map(|c| {
+            c.into_iter()
+                .fold(0.0, |a: f64, b| if b.abs() > a.abs() { b } else { a })
+        })
     }
 
     /// Largest energy-balance error over the rows.
     pub fn energy_error(&self) -> f64 {
-        self.samples.iter().map(|s| s.energy.balance_error()).fold(0.0, f64::max)
+        self.samples
+            .iter()
+            .map(|s| s.energy.balance_error())
+            .fold(0.0, f64::max)
     }
 }
 
@@ -90,7 +96,10 @@ impl Simulation {
             .map(|(k, m)| match &m.kind {
                 MeasureKind::Reaction(..) => reaction_sum[k] / window.max(1) as f64,
                 MeasureKind::Displacement(nodes, d) => {
-                    nodes.iter().map(|&n| self.x[n as usize][*d] - self.model.nodes[n as usize][*d]).sum::<f64>()
+                    nodes
+                        .iter()
+                        .map(|&n| self.x[n as usize][*d] - self.model.nodes[n as usize][*d])
+                        .sum::<f64>()
                         / nodes.len() as f64
                 }
             })
@@ -125,11 +134,18 @@ impl Simulation {
             let mut rows = 0usize;
             for k in 1..=steps {
                 let tau = self.time - t0;
-                self.velocity_factor =
-                    if phase.velocity_ramp > 0.0 { (tau / phase.velocity_ramp).min(1.0) } else { 1.0 };
+                self.velocity_factor = if phase.velocity_ramp > 0.0 {
+                    (tau / phase.velocity_ramp).min(1.0)
+                } else {
+                    1.0
+                };
                 if !phase.ramps.is_empty() && phase.ramps.iter().any(|r| tau <= r.over + self.dt) {
                     for r in &phase.ramps {
-                        let s = if r.over > 0.0 { (tau / r.over).min(1.0) } else { 1.0 };
+                        let s = if r.over > 0.0 {
+                            (tau / r.over).min(1.0)
+                        } else {
+                            1.0
+                        };
                         self.load_factor[r.load] = from[r.load] + (r.to - from[r.load]) * s;
                     }
                     self.apply_load_factors();
@@ -137,7 +153,10 @@ impl Simulation {
                 let res = self.step();
                 for (j, m) in model.measures.iter().enumerate() {
                     if let MeasureKind::Reaction(nodes, d) = &m.kind {
-                        sums[j] += nodes.iter().map(|&n| self.reaction[n as usize][*d]).sum::<f64>();
+                        sums[j] += nodes
+                            .iter()
+                            .map(|&n| self.reaction[n as usize][*d])
+                            .sum::<f64>();
                     }
                 }
                 window += 1;
@@ -156,7 +175,8 @@ impl Simulation {
                         peak[j] = peak[j].max(v.abs());
                     }
                     for u in &phase.until {
-                        let idx = |n: &str| model.measures.iter().position(|m| m.name == n).unwrap();
+                        let idx =
+                            |n: &str| model.measures.iter().position(|m| m.name == n).unwrap();
                         stop |= match u {
                             EndCondition::Reaches(n, v) => s.values[idx(n)].abs() >= *v,
                             EndCondition::DropsBelow(n, f) => {
@@ -186,6 +206,12 @@ impl Simulation {
 
     fn sample(&mut self, phase: usize, sums: &[f64], window: u64) -> Sample {
         self.energy.strain = self.strain_energy();
-        Sample { step: self.step, time: self.time, phase, values: self.measure_values(sums, window), energy: self.energy }
+        Sample {
+            step: self.step,
+            time: self.time,
+            phase,
+            values: self.measure_values(sums, window),
+            energy: self.energy,
+        }
     }
 }

@@ -79,7 +79,7 @@ pub struct Simulation {
     // crack elements
     pub(crate) crack_laws: Vec<CrackLaw>,
     pub(crate) joint_thick: Vec<f64>,
-    pub joint_damage: Vec<[f64; 3]>,
+    pub joint_state: Vec<[crate::joint::PointState; 3]>,
     pub joint_broken: Vec<bool>,
     pub(crate) joint_new_break: Vec<bool>,
     pub(crate) joint_f: Vec<[f64; 8]>,
@@ -132,18 +132,29 @@ impl Simulation {
         let crack_laws: Vec<CrackLaw> = m
             .solids
             .iter()
-            .map(|s| CrackLaw { penalty: alpha * s.elastic.max_modulus(), ..s.crack })
+            .map(|s| CrackLaw {
+                penalty: alpha * s.elastic.max_modulus(),
+                ..s.crack
+            })
             .collect();
         let mut tri_ref = Vec::with_capacity(m.tris.len());
         let mut mass = vec![0.0; nn];
         let mut h_node = vec![f64::INFINITY; nn];
-        let (mut tri_solid, mut tri_thick, mut tri_visc, mut tri_mass) = (vec![], vec![], vec![], vec![]);
+        let (mut tri_solid, mut tri_thick, mut tri_visc, mut tri_mass) =
+            (vec![], vec![], vec![], vec![]);
         for (i, t) in m.tris.iter().enumerate() {
             let body = &m.bodies[m.tri_body[i] as usize];
             let solid = &m.solids[body.solid as usize];
-            let p = [m.nodes[t[0] as usize], m.nodes[t[1] as usize], m.nodes[t[2] as usize]];
+            let p = [
+                m.nodes[t[0] as usize],
+                m.nodes[t[1] as usize],
+                m.nodes[t[2] as usize],
+            ];
             let r = cst_reference(p).ok_or_else(|| {
-                crate::FdemError::Invalid(format!("triangle {i} of block `{}` is degenerate", body.name))
+                crate::FdemError::Invalid(format!(
+                    "triangle {i} of block `{}` is degenerate",
+                    body.name
+                ))
             })?;
             let longest = (0..3)
                 .map(|k| {
@@ -158,7 +169,11 @@ impl Simulation {
                 h_node[n as usize] = h_node[n as usize].min(h);
             }
             // η = 2 ξ h sqrt(E ρ)
-            tri_visc.push(2.0 * solid.damping_ratio * h * (solid.elastic.max_modulus() * solid.density).sqrt());
+            tri_visc.push(
+                2.0 * solid.damping_ratio
+                    * h
+                    * (solid.elastic.max_modulus() * solid.density).sqrt(),
+            );
             tri_solid.push(body.solid);
             tri_thick.push(body.thickness);
             tri_mass.push(tm);
@@ -166,11 +181,17 @@ impl Simulation {
         }
         let (tri_slot_start, tri_slots) = csr(
             nn,
-            m.tris.iter().enumerate().flat_map(|(i, t)| (0..3).map(move |k| (t[k], (3 * i + k) as u32))),
+            m.tris
+                .iter()
+                .enumerate()
+                .flat_map(|(i, t)| (0..3).map(move |k| (t[k], (3 * i + k) as u32))),
         );
         let (joint_slot_start, joint_slots) = csr(
             nn,
-            m.joints.iter().enumerate().flat_map(|(i, j)| (0..4).map(move |k| (j.nodes[k], (4 * i + k) as u32))),
+            m.joints
+                .iter()
+                .enumerate()
+                .flat_map(|(i, j)| (0..4).map(move |k| (j.nodes[k], (4 * i + k) as u32))),
         );
         let mut contact_laws = Vec::with_capacity(ns * ns);
         for a in &m.solids {
@@ -184,13 +205,25 @@ impl Simulation {
                 });
             }
         }
-        let mut joined: Vec<(u32, u32, u32)> =
-            m.joints.iter().enumerate().map(|(i, j)| (j.tris[0].min(j.tris[1]), j.tris[0].max(j.tris[1]), i as u32)).collect();
+        let mut joined: Vec<(u32, u32, u32)> = m
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| (j.tris[0].min(j.tris[1]), j.tris[0].max(j.tris[1]), i as u32))
+            .collect();
         joined.sort_unstable();
-        let n_sites = m.node_site.iter().map(|&s| s as usize + 1).max().unwrap_or(0);
+        let n_sites = m
+            .node_site
+            .iter()
+            .map(|&s| s as usize + 1)
+            .max()
+            .unwrap_or(0);
         let (site_tri_start, site_tris) = csr(
             n_sites,
-            m.tris.iter().enumerate().flat_map(|(i, t)| t.map(|n| (m.node_site[n as usize], i as u32))),
+            m.tris
+                .iter()
+                .enumerate()
+                .flat_map(|(i, t)| t.map(|n| (m.node_site[n as usize], i as u32))),
         );
         let mut surface = vec![false; n_sites];
         for (t, &mask) in m.tris.iter().zip(&m.tri_free_edges) {
@@ -202,10 +235,16 @@ impl Simulation {
             }
         }
         // a triangle touching the surface, even at one vertex, can be a contact target
-        let candidate: Vec<bool> = m.tris.iter().map(|t| t.iter().any(|&n| surface[m.node_site[n as usize] as usize])).collect();
+        let candidate: Vec<bool> = m
+            .tris
+            .iter()
+            .map(|t| t.iter().any(|&n| surface[m.node_site[n as usize] as usize]))
+            .collect();
         let h_min = h_node.iter().copied().fold(f64::INFINITY, f64::min);
         let contacts = Contacts {
-            list: (0..m.tris.len() as u32).filter(|&i| candidate[i as usize]).collect(),
+            list: (0..m.tris.len() as u32)
+                .filter(|&i| candidate[i as usize])
+                .collect(),
             opened: vec![false; candidate.len()],
             free_edges: m.tri_free_edges.clone(),
             site_tri_start,
@@ -237,8 +276,12 @@ impl Simulation {
             tri_power: vec![0.0; nt],
             laws,
             crack_laws,
-            joint_thick: m.joints.iter().map(|j| m.bodies[m.tri_body[j.tris[0] as usize] as usize].thickness).collect(),
-            joint_damage: vec![[0.0; 3]; nj],
+            joint_thick: m
+                .joints
+                .iter()
+                .map(|j| m.bodies[m.tri_body[j.tris[0] as usize] as usize].thickness)
+                .collect(),
+            joint_state: vec![[Default::default(); 3]; nj],
             joint_broken: vec![false; nj],
             joint_new_break: vec![false; nj],
             joint_f: vec![[0.0; 8]; nj],
@@ -262,7 +305,10 @@ impl Simulation {
         };
         sim.apply_load_factors();
         sim.limit = sim.critical_step();
-        sim.dt = m.numerics.dt.unwrap_or(m.numerics.dt_safety * sim.limit.dt_crit);
+        sim.dt = m
+            .numerics
+            .dt
+            .unwrap_or(m.numerics.dt_safety * sim.limit.dt_crit);
         sim.limit.dt = sim.dt;
         Ok(sim)
     }
@@ -340,8 +386,19 @@ impl Simulation {
         (0..self.tri_ref.len())
             .map(|i| {
                 let t = m.tris[i];
-                let x = [self.x[t[0] as usize], self.x[t[1] as usize], self.x[t[2] as usize]];
-                let o = crate::fem::cst_forces(x, [[0.0; 2]; 3], &self.tri_ref[i], &self.laws[self.tri_solid[i] as usize], self.tri_thick[i], 0.0);
+                let x = [
+                    self.x[t[0] as usize],
+                    self.x[t[1] as usize],
+                    self.x[t[2] as usize],
+                ];
+                let o = crate::fem::cst_forces(
+                    x,
+                    [[0.0; 2]; 3],
+                    &self.tri_ref[i],
+                    &self.laws[self.tri_solid[i] as usize],
+                    self.tri_thick[i],
+                    0.0,
+                );
                 (o.stress, o.strain_energy)
             })
             .collect()
@@ -368,6 +425,11 @@ impl Simulation {
 impl Simulation {
     /// Contact pairs and their last forces, for diagnostics.
     pub fn contact_pair_forces(&self) -> Vec<([u32; 2], [f64; 12])> {
-        self.contacts.pairs.iter().copied().zip(self.contacts.forces.iter().copied()).collect()
+        self.contacts
+            .pairs
+            .iter()
+            .copied()
+            .zip(self.contacts.forces.iter().copied())
+            .collect()
     }
 }

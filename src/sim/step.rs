@@ -26,25 +26,45 @@ impl Simulation {
     /// Stage 1: co-rotational CST forces into per-triangle buffers.
     pub(crate) fn triangle_forces(&mut self, damping: bool) {
         let (x, v, tris) = (&self.x, &self.v, &self.model.tris);
-        let (refs, solid, thick, visc, laws) = (&self.tri_ref, &self.tri_solid, &self.tri_thick, &self.tri_visc, &self.laws);
-        self.tri_f.par_iter_mut().zip(self.tri_power.par_iter_mut()).enumerate().with_min_len(MIN_LEN).for_each(|(i, (f, pw))| {
-            let t = tris[i];
-            let xs = [x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]];
-            let vs = [v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]];
-            let eta = if damping { visc[i] } else { 0.0 };
-            let o = cst_forces(xs, vs, &refs[i], &laws[solid[i] as usize], thick[i], eta);
-            *f = o.forces;
-            *pw = o.damping_power;
-        });
+        let (refs, solid, thick, visc, laws) = (
+            &self.tri_ref,
+            &self.tri_solid,
+            &self.tri_thick,
+            &self.tri_visc,
+            &self.laws,
+        );
+        self.tri_f
+            .par_iter_mut()
+            .zip(self.tri_power.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_LEN)
+            .for_each(|(i, (f, pw))| {
+                let t = tris[i];
+                let xs = [x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]];
+                let vs = [v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]];
+                let eta = if damping { visc[i] } else { 0.0 };
+                let o = cst_forces(xs, vs, &refs[i], &laws[solid[i] as usize], thick[i], eta);
+                *f = o.forces;
+                *pw = o.damping_power;
+            });
     }
 
     /// Stage 2: crack elements, with irreversible damage and breakage.
     pub(crate) fn joint_forces(&mut self) {
-        let (x, joints, laws, thick) = (&self.x, &self.model.joints, &self.crack_laws, &self.joint_thick);
+        let (x, joints, laws, thick) = (
+            &self.x,
+            &self.model.joints,
+            &self.crack_laws,
+            &self.joint_thick,
+        );
         self.joint_f
             .par_iter_mut()
-            .zip(self.joint_damage.par_iter_mut())
-            .zip(self.joint_broken.par_iter_mut().zip(self.joint_new_break.par_iter_mut()))
+            .zip(self.joint_state.par_iter_mut())
+            .zip(
+                self.joint_broken
+                    .par_iter_mut()
+                    .zip(self.joint_new_break.par_iter_mut()),
+            )
             .enumerate()
             .with_min_len(MIN_LEN)
             .for_each(|(i, ((f, d), (broken, fresh)))| {
@@ -55,10 +75,15 @@ impl Simulation {
                 }
                 let j = &joints[i];
                 let n = j.nodes;
-                let xs = [x[n[0] as usize], x[n[1] as usize], x[n[2] as usize], x[n[3] as usize]];
+                let xs = [
+                    x[n[0] as usize],
+                    x[n[1] as usize],
+                    x[n[2] as usize],
+                    x[n[3] as usize],
+                ];
                 let o = crack_forces(xs, *d, j.length, thick[i], &laws[j.solid as usize]);
-                *d = o.damage;
-                let failed = o.damage.iter().filter(|&&q| q >= 1.0).count();
+                *d = o.state;
+                let failed = o.state.iter().filter(|q| q.damage >= 1.0).count();
                 if failed >= 2 {
                     *broken = true;
                     *fresh = true;
@@ -79,12 +104,17 @@ impl Simulation {
                 let j = &self.model.joints[i];
                 let c = &mut self.contacts;
                 for (t, first) in [(j.tris[0], j.nodes[0]), (j.tris[1], j.nodes[2])] {
-                    let local = self.model.tris[t as usize].iter().position(|&n| n == first).unwrap();
+                    let local = self.model.tris[t as usize]
+                        .iter()
+                        .position(|&n| n == first)
+                        .unwrap();
                     c.free_edges[t as usize] |= 1 << local;
                 }
                 for n in [j.nodes[0], j.nodes[1]] {
                     let s = self.model.node_site[n as usize] as usize;
-                    for &t in &c.site_tris[c.site_tri_start[s] as usize..c.site_tri_start[s + 1] as usize] {
+                    for &t in
+                        &c.site_tris[c.site_tri_start[s] as usize..c.site_tri_start[s + 1] as usize]
+                    {
                         c.candidate[t as usize] = true;
                         c.opened[t as usize] = true;
                     }
@@ -93,7 +123,9 @@ impl Simulation {
         }
         let c = &self.contacts.candidate;
         self.contacts.list.clear();
-        self.contacts.list.extend((0..c.len() as u32).filter(|&i| c[i as usize]));
+        self.contacts
+            .list
+            .extend((0..c.len() as u32).filter(|&i| c[i as usize]));
         self.contacts.dirty = true;
     }
 
@@ -167,7 +199,8 @@ impl Simulation {
                             avg[d] = 0.5 * (v0 + vn[d]);
                             p.w_sup += rc[k][d] * avg[d] * dt;
                         } else {
-                            vn[d] = ((1.0 - 0.5 * alpha * dt) * v0 + dt * f / m) / (1.0 + 0.5 * alpha * dt);
+                            vn[d] = ((1.0 - 0.5 * alpha * dt) * v0 + dt * f / m)
+                                / (1.0 + 0.5 * alpha * dt);
                             rc[k][d] = 0.0;
                             avg[d] = 0.5 * (v0 + vn[d]);
                             p.w_mass += alpha * m * avg[d] * avg[d] * dt;
@@ -183,7 +216,11 @@ impl Simulation {
                     p.kinetic += 0.5 * m * speed * speed;
                     p.vmax = p.vmax.max(speed);
                     let ratio = speed * dt / hn[i];
-                    let ratio = if ratio.is_finite() { ratio } else { f64::INFINITY };
+                    let ratio = if ratio.is_finite() {
+                        ratio
+                    } else {
+                        f64::INFINITY
+                    };
                     if ratio > p.worst {
                         p.worst = ratio;
                         p.worst_node = i as u32;
@@ -195,8 +232,14 @@ impl Simulation {
 
     /// Elastic energy stored in the triangles (J), summed in fixed chunks.
     pub fn strain_energy(&self) -> f64 {
-        let (x, tris, refs, laws, solid, thick) =
-            (&self.x, &self.model.tris, &self.tri_ref, &self.laws, &self.tri_solid, &self.tri_thick);
+        let (x, tris, refs, laws, solid, thick) = (
+            &self.x,
+            &self.model.tris,
+            &self.tri_ref,
+            &self.laws,
+            &self.tri_solid,
+            &self.tri_thick,
+        );
         let per_chunk: Vec<f64> = (0..tris.len())
             .collect::<Vec<_>>()
             .par_chunks(CHUNK)
@@ -205,7 +248,15 @@ impl Simulation {
                     .map(|&i| {
                         let t = tris[i];
                         let xs = [x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]];
-                        cst_forces(xs, [[0.0; 2]; 3], &refs[i], &laws[solid[i] as usize], thick[i], 0.0).strain_energy
+                        cst_forces(
+                            xs,
+                            [[0.0; 2]; 3],
+                            &refs[i],
+                            &laws[solid[i] as usize],
+                            thick[i],
+                            0.0,
+                        )
+                        .strain_energy
                     })
                     .sum::<f64>()
             })
@@ -239,7 +290,13 @@ impl Simulation {
         e.joint -= s.w_joint;
         e.contact -= s.w_contact;
         // viscous dissipation: per-triangle powers summed in fixed chunks
-        let visc: f64 = self.tri_power.par_chunks(CHUNK).map(|c| c.iter().sum::<f64>()).collect::<Vec<_>>().iter().sum();
+        let visc: f64 = self
+            .tri_power
+            .par_chunks(CHUNK)
+            .map(|c| c.iter().sum::<f64>())
+            .collect::<Vec<_>>()
+            .iter()
+            .sum();
         e.viscous += visc * dt;
         e.friction += self.contacts.friction.iter().sum::<f64>();
         self.contacts.drift += 2.0 * s.vmax * dt;

@@ -24,7 +24,11 @@ impl Simulation {
     /// forces at the reference state (supported directions held).
     pub(crate) fn critical_step(&self) -> StepLimit {
         let dt_triangles = 2.0 / self.omega_max(false).sqrt();
-        let dt_elements = if self.joint_f.is_empty() { dt_triangles } else { 2.0 / self.omega_max(true).sqrt() };
+        let dt_elements = if self.joint_f.is_empty() {
+            dt_triangles
+        } else {
+            2.0 / self.omega_max(true).sqrt()
+        };
         let mut dt_contact = f64::INFINITY;
         for (t, &c) in self.contacts.candidate.iter().enumerate() {
             if c {
@@ -32,7 +36,10 @@ impl Simulation {
                 let p = self.contacts.laws[s * self.laws.len() + s].penalty;
                 let rho = self.model.solids[s].density;
                 let n = self.model.tris[t];
-                let h = n.iter().map(|&k| self.h_node[k as usize]).fold(f64::INFINITY, f64::min);
+                let h = n
+                    .iter()
+                    .map(|&k| self.h_node[k as usize])
+                    .fold(f64::INFINITY, f64::min);
                 dt_contact = dt_contact.min(0.35 * h * (rho / p).sqrt());
             }
         }
@@ -44,7 +51,14 @@ impl Simulation {
         } else {
             "triangles"
         };
-        StepLimit { dt: 0.0, dt_crit, dt_triangles, dt_elements, dt_contact, limited_by: limited_by.into() }
+        StepLimit {
+            dt: 0.0,
+            dt_crit,
+            dt_triangles,
+            dt_elements,
+            dt_contact,
+            limited_by: limited_by.into(),
+        }
     }
 
     fn omega_max(&self, with_joints: bool) -> f64 {
@@ -81,19 +95,29 @@ impl Simulation {
                     seed ^= seed << 13;
                     seed ^= seed >> 7;
                     seed ^= seed << 17;
-                    *rd = if free(i, d) { (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5 } else { 0.0 };
+                    *rd = if free(i, d) {
+                        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+                    } else {
+                        0.0
+                    };
                 }
                 r
             })
             .collect();
         let (mut lambda, mut prev, mut calm) = (0.0, 0.0, 0);
         for _ in 0..300 {
-            let umax = u.iter().flat_map(|p| p.iter()).fold(0.0_f64, |a, b| a.max(b.abs()));
+            let umax = u
+                .iter()
+                .flat_map(|p| p.iter())
+                .fold(0.0_f64, |a, b| a.max(b.abs()));
             if umax == 0.0 {
                 break;
             }
             for i in 0..nn {
-                s.x[i] = [x0[i][0] + eps * u[i][0] / umax, x0[i][1] + eps * u[i][1] / umax];
+                s.x[i] = [
+                    x0[i][0] + eps * u[i][0] / umax,
+                    x0[i][1] + eps * u[i][1] / umax,
+                ];
             }
             force(&mut s, &mut f);
             let (mut uku, mut umu) = (0.0, 0.0);
@@ -110,7 +134,10 @@ impl Simulation {
                 }
             }
             lambda = uku / umu;
-            let norm = u.iter().flat_map(|p| p.iter()).fold(0.0_f64, |a, b| a.max(b.abs()));
+            let norm = u
+                .iter()
+                .flat_map(|p| p.iter())
+                .fold(0.0_f64, |a, b| a.max(b.abs()));
             if norm > 0.0 {
                 u.iter_mut().for_each(|p| *p = [p[0] / norm, p[1] / norm]);
             }
@@ -131,13 +158,17 @@ impl Simulation {
     pub(crate) fn gather_internal(&self, with_joints: bool, out: &mut [[f64; 2]]) {
         for (i, o) in out.iter_mut().enumerate() {
             let mut f = [0.0; 2];
-            for &s in &self.tri_slots[self.tri_slot_start[i] as usize..self.tri_slot_start[i + 1] as usize] {
+            for &s in &self.tri_slots
+                [self.tri_slot_start[i] as usize..self.tri_slot_start[i + 1] as usize]
+            {
                 let e = &self.tri_f[(s / 3) as usize];
                 f[0] += e[2 * (s % 3) as usize];
                 f[1] += e[2 * (s % 3) as usize + 1];
             }
             if with_joints {
-                for &s in &self.joint_slots[self.joint_slot_start[i] as usize..self.joint_slot_start[i + 1] as usize] {
+                for &s in &self.joint_slots
+                    [self.joint_slot_start[i] as usize..self.joint_slot_start[i + 1] as usize]
+                {
                     let e = &self.joint_f[(s / 4) as usize];
                     f[0] += e[2 * (s % 4) as usize];
                     f[1] += e[2 * (s % 4) as usize + 1];

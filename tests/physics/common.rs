@@ -12,26 +12,58 @@ pub fn solid(name: &str, e: f64, nu: f64, rho: f64) -> Solid {
         name: name.into(),
         density: rho,
         elastic: Orthotropic::isotropic(e, nu),
-        crack: CrackLaw { ft: 1e6, fs: 1e6, gf1: 50.0, gf2: 50.0, mu: 0.5, penalty: 1.0 },
+        crack: CrackLaw {
+            ft: 1e6,
+            fs: 1e6,
+            gf1: 50.0,
+            gf2: 50.0,
+            mu: 0.5,
+            penalty: 1.0,
+        },
         friction: 0.5,
         damping_ratio: 0.0,
     }
 }
 
-pub fn block(name: &str, outline: Polygon, solid: &str, fidelity: Fidelity, mesher: Mesher) -> BlockSpec {
-    BlockSpec { name: name.into(), tag: String::new(), outline, solid: solid.into(), fidelity, mesher, thickness: 0.1, group: None }
+pub fn block(
+    name: &str,
+    outline: Polygon,
+    solid: &str,
+    fidelity: Fidelity,
+    mesher: Mesher,
+) -> BlockSpec {
+    BlockSpec {
+        name: name.into(),
+        tag: String::new(),
+        outline,
+        solid: solid.into(),
+        fidelity,
+        mesher,
+        thickness: 0.1,
+        group: None,
+    }
 }
 
 pub fn on(body: &str) -> Selector {
-    Selector { body: Some(body.into()), ..Default::default() }
+    Selector {
+        body: Some(body.into()),
+        ..Default::default()
+    }
 }
 
 pub fn side(body: &str, s: Side) -> Selector {
-    Selector { body: Some(body.into()), side: Some(s), ..Default::default() }
+    Selector {
+        body: Some(body.into()),
+        side: Some(s),
+        ..Default::default()
+    }
 }
 
 pub fn hold(sel: Selector) -> MotionSpec {
-    MotionSpec { nodes: sel, dof: [Some(Dof::Velocity(0.0)), Some(Dof::Velocity(0.0))] }
+    MotionSpec {
+        nodes: sel,
+        dof: [Some(Dof::Velocity(0.0)), Some(Dof::Velocity(0.0))],
+    }
 }
 
 pub fn sim(b: &ModelBuilder) -> Simulation {

@@ -9,9 +9,21 @@ fn on_base(mu: f64, blocks: &[(&str, [f64; 4])]) -> ModelBuilder {
     let mut s = solid("s", 1e9, 0.2, 2000.0);
     s.friction = mu;
     b.solid(s);
-    b.block(block("base", Polygon::rectangle(-0.1, -0.05, 0.6, 0.05), "s", Fidelity::Elastic, Mesher::Grid { nx: 24, ny: 2 }));
+    b.block(block(
+        "base",
+        Polygon::rectangle(-0.1, -0.05, 0.6, 0.05),
+        "s",
+        Fidelity::Elastic,
+        Mesher::Grid { nx: 24, ny: 2 },
+    ));
     for (name, r) in blocks {
-        b.block(block(name, Polygon::rectangle(r[0], r[1], r[2], r[3]), "s", Fidelity::Elastic, Mesher::Grid { nx: 4, ny: 2 }));
+        b.block(block(
+            name,
+            Polygon::rectangle(r[0], r[1], r[2], r[3]),
+            "s",
+            Fidelity::Elastic,
+            Mesher::Grid { nx: 4, ny: 2 },
+        ));
     }
     b.support(hold(on("base")));
     b.load(LoadSpec::Gravity([0.0, -9.81]), 1.0);
@@ -42,7 +54,10 @@ fn sliding_block_stops_after_coulomb_distance() {
     }
     let d = mean(&s, nodes.clone(), 0) - x0;
     let expect = v0 * v0 / (2.0 * mu * g);
-    assert!((d / expect - 1.0).abs() < 0.03, "slid {d:.5} m, expected {expect:.5} m");
+    assert!(
+        (d / expect - 1.0).abs() < 0.03,
+        "slid {d:.5} m, expected {expect:.5} m"
+    );
     let vmax = nodes.map(|i| s.v[i][0].abs()).fold(0.0, f64::max);
     assert!(vmax < 0.01 * v0, "still moving at {vmax} m/s");
 }
@@ -51,7 +66,13 @@ fn sliding_block_stops_after_coulomb_distance() {
 /// carries their weight.
 #[test]
 fn stacked_blocks_rest_without_drift() {
-    let b = on_base(0.6, &[("low", [0.1, 0.0, 0.2, 0.1]), ("high", [0.15, 0.1, 0.1, 0.05])]);
+    let b = on_base(
+        0.6,
+        &[
+            ("low", [0.1, 0.0, 0.2, 0.1]),
+            ("high", [0.15, 0.1, 0.1, 0.05]),
+        ],
+    );
     let mut s = sim(&b);
     s.begin_phase(0);
     s.set_mass_damping(100.0);
@@ -70,14 +91,19 @@ fn stacked_blocks_rest_without_drift() {
         reaction += base.clone().map(|i| s.reaction[i][1]).sum::<f64>() / n as f64;
     }
     let drift = (mean(&s, hi.clone(), 1) - y1).hypot(mean(&s, hi.clone(), 0) - x1);
-    let vmax = (0..s.x.len()).map(|i| s.v[i][0].hypot(s.v[i][1])).fold(0.0, f64::max);
+    let vmax = (0..s.x.len())
+        .map(|i| s.v[i][0].hypot(s.v[i][1]))
+        .fold(0.0, f64::max);
     assert!(drift < 1e-7, "drift {drift:e} m");
     assert!(vmax < 1e-4, "jitter {vmax:e} m/s");
     // the held base carries its own weight plus the blocks'
     let weight = 2000.0 * 0.1 * (0.2 * 0.1 + 0.1 * 0.05) * 9.81;
     let base_weight = 2000.0 * 0.1 * 0.6 * 0.05 * 9.81;
     let carried = reaction - base_weight;
-    assert!((carried / weight - 1.0).abs() < 0.005, "blocks' weight carried {carried} N vs {weight} N");
+    assert!(
+        (carried / weight - 1.0).abs() < 0.005,
+        "blocks' weight carried {carried} N vs {weight} N"
+    );
     // the upper block stays where it was put: penetration ≪ its height
     assert!((y1 - 0.125).abs() < 1e-4, "upper block centre at {y1}");
 }
@@ -96,5 +122,9 @@ fn energy_balances_in_an_impact() {
     // the block has landed (it fell most of its 10 mm) and bounced
     let mgh = 2000.0 * 0.1 * 0.005 * 9.81 * 0.01;
     assert!(e.external > 0.5 * mgh && e.contact > 0.1 * mgh, "{e:?}");
-    assert!(e.balance_error() < 0.02, "{e:?} error {}", e.balance_error());
+    assert!(
+        e.balance_error() < 0.02,
+        "{e:?} error {}",
+        e.balance_error()
+    );
 }

@@ -15,11 +15,20 @@ fn mode_one_crack_peaks_at_ft_and_absorbs_gf1() {
     m.crack.gf1 = gf1;
     m.crack.gf2 = 10.0 * gf1;
     b.solid(m);
-    b.block(block("bar", Polygon::rectangle(0.0, 0.0, w, 0.2), "s", Fidelity::Fracturable, Mesher::Grid { nx: 1, ny: 2 }));
+    b.block(block(
+        "bar",
+        Polygon::rectangle(0.0, 0.0, w, 0.2),
+        "s",
+        Fidelity::Fracturable,
+        Mesher::Grid { nx: 1, ny: 2 },
+    ));
     let ot = gf1 / (fdem::joint::SOFTENING_INTEGRAL * ft);
     let speed = 0.02;
     b.support(hold(side("bar", Side::Bottom)));
-    b.support(MotionSpec { nodes: side("bar", Side::Top), dof: [Some(Dof::Velocity(0.0)), Some(Dof::Velocity(speed))] });
+    b.support(MotionSpec {
+        nodes: side("bar", Side::Top),
+        dof: [Some(Dof::Velocity(0.0)), Some(Dof::Velocity(speed))],
+    });
     let mut pull = PhaseSpec::new("pull", 1.2 * ot / speed);
     pull.velocity_ramp = 0.1 * ot / speed;
     pull.mass_damping = 1000.0;
@@ -32,7 +41,102 @@ fn mode_one_crack_peaks_at_ft_and_absorbs_gf1() {
     let peak = r.peak("force_N").unwrap();
     let area = w * t;
     assert!(s.joint_broken.iter().any(|&b| b), "the crack must break");
-    assert!((peak / (ft * area) - 1.0).abs() < 0.02, "peak traction {:.4e} Pa vs ft {ft:e}", peak / area);
+    assert!(
+        (peak / (ft * area) - 1.0).abs() < 0.02,
+        "peak traction {:.4e} Pa vs ft {ft:e}",
+        peak / area
+    );
     let absorbed = s.energy.joint / area;
-    assert!((absorbed / gf1 - 1.0).abs() < 0.02, "absorbed {absorbed:.3} N/m vs GfI {gf1}");
+    assert!(
+        (absorbed / gf1 - 1.0).abs() < 0.02,
+        "absorbed {absorbed:.3} N/m vs GfI {gf1}"
+    );
+}
+
+/// A unit bonded to a base by a mortar bed joint, pre-compressed and slid: the peak
+/// is the Mohr–Coulomb strength (c + μσ)·A, the residual the friction μσ·A.
+#[test]
+fn bed_joint_slides_at_mohr_coulomb_then_friction() {
+    use fdem::model::builder::LoadSpec;
+    let (c, mu, sigma, l, t) = (0.35e6, 0.75, 0.3e6, 0.2, 0.1);
+    let mut b = ModelBuilder::new();
+    let mut unit = solid("unit", 7.5e9, 0.1, 1800.0);
+    unit.friction = mu;
+    unit.damping_ratio = 0.05;
+    b.solid(unit);
+    let mut mortar = solid("mortar", 7.5e9, 0.1, 1800.0);
+    mortar.crack.ft = 0.25e6;
+    mortar.crack.fs = c;
+    mortar.crack.gf1 = 18.0;
+    mortar.crack.gf2 = 125.0;
+    mortar.crack.mu = mu;
+    b.solid(mortar);
+    let mut base = block(
+        "base",
+        Polygon::rectangle(-0.05, -0.05, 0.3, 0.05),
+        "unit",
+        Fidelity::Elastic,
+        Mesher::Delaunay { size: 0.025 },
+    );
+    base.group = Some("wall".into());
+    let mut brick = block(
+        "brick",
+        Polygon::rectangle(0.0, 0.0, l, 0.05),
+        "unit",
+        Fidelity::Elastic,
+        Mesher::Delaunay { size: 0.025 },
+    );
+    brick.group = Some("wall".into());
+    b.block(base);
+    b.block(brick);
+    b.bond("wall", "mortar");
+    b.support(hold(on("base")));
+    let p = b.load(
+        LoadSpec::Pressure {
+            on: side("brick", Side::Top),
+            pressure: sigma,
+        },
+        0.0,
+    );
+    let mut pre = PhaseSpec::new("precompress", 0.004);
+    pre.ramps.push(fdem::model::LoadRamp {
+        load: p,
+        to: 1.0,
+        over: 0.002,
+    });
+    pre.mass_damping = 500.0;
+    b.phase(pre);
+    let mut push = PhaseSpec::new("slide", 0.02);
+    push.motions.push(MotionSpec {
+        nodes: on("brick"),
+        dof: [Some(Dof::Velocity(0.1)), None],
+    });
+    push.velocity_ramp = 0.002;
+    push.mass_damping = 100.0;
+    b.phase(push);
+    b.measure("force_N", MeasureSpec::Reaction(on("brick"), 0));
+    b.measure("slip_m", MeasureSpec::Displacement(on("brick"), 0));
+    b.numerics.samples_per_phase = 400;
+    let mut s = sim(&b);
+    let r = s.run(&mut ());
+    assert_eq!(r.end, fdem::sim::EndState::Completed);
+    let area = l * t;
+    let peak = r.peak("force_N").unwrap().abs();
+    let expect = (c + mu * sigma) * area;
+    assert!(
+        (peak / expect - 1.0).abs() < 0.05,
+        "peak {peak:.0} N vs (c + μσ)A = {expect:.0} N"
+    );
+    let f = r.column("force_N").unwrap();
+    let tail: Vec<f64> = f[f.len() - 100..].iter().map(|v| v.abs()).collect();
+    let residual = tail.iter().sum::<f64>() / tail.len() as f64;
+    let friction = mu * sigma * area;
+    assert!(
+        (residual / friction - 1.0).abs() < 0.05,
+        "residual {residual:.0} N vs μσA = {friction:.0} N"
+    );
+    assert!(
+        s.joint_broken.iter().all(|&b| b),
+        "the bed joint has failed along its length"
+    );
 }

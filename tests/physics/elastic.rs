@@ -7,8 +7,20 @@ use fdem::model::{Fidelity, ModelBuilder};
 fn square(fidelity: Fidelity) -> ModelBuilder {
     let mut b = ModelBuilder::new();
     b.solid(solid("s", 10e9, 0.25, 2000.0));
-    let poly = Polygon::new(vec![[0.0, 0.0], [0.3, 0.0], [0.35, 0.2], [0.1, 0.3], [-0.05, 0.15]]);
-    b.block(block("p", poly, "s", fidelity, Mesher::Delaunay { size: 0.05 }));
+    let poly = Polygon::new(vec![
+        [0.0, 0.0],
+        [0.3, 0.0],
+        [0.35, 0.2],
+        [0.1, 0.3],
+        [-0.05, 0.15],
+    ]);
+    b.block(block(
+        "p",
+        poly,
+        "s",
+        fidelity,
+        Mesher::Delaunay { size: 0.05 },
+    ));
     b
 }
 
@@ -19,23 +31,38 @@ fn patch_test_reproduces_uniform_strain() {
     let mut s = sim(&square(Fidelity::Elastic));
     let (ex, ey, gxy) = (1e-4, -3e-5, 4e-5);
     for (x, x0) in s.x.iter_mut().zip(&s.model.nodes) {
-        *x = [x0[0] * (1.0 + ex) + 0.5 * gxy * x0[1], x0[1] * (1.0 + ey) + 0.5 * gxy * x0[0]];
+        *x = [
+            x0[0] * (1.0 + ex) + 0.5 * gxy * x0[1],
+            x0[1] * (1.0 + ey) + 0.5 * gxy * x0[0],
+        ];
     }
     let law = fdem::fem::Orthotropic::isotropic(10e9, 0.25);
     let expect = law.stress([ex, ey, 0.5 * gxy]);
     // small-strain stress of the co-rotational element differs from Hooke's at second order
     for (st, _) in s.triangle_stress() {
         for k in 0..3 {
-            assert!((st[k] - expect[k]).abs() < 2e-4 * expect[0].abs(), "{st:?} vs {expect:?}");
+            assert!(
+                (st[k] - expect[k]).abs() < 2e-4 * expect[0].abs(),
+                "{st:?} vs {expect:?}"
+            );
         }
     }
     let f = s.internal_forces();
     let scale = expect[0].abs() * 0.05 * 0.1;
     let outline = s.model.nodes.iter().enumerate().filter(|(_, p)| {
-        let poly = Polygon::new(vec![[0.0, 0.0], [0.3, 0.0], [0.35, 0.2], [0.1, 0.3], [-0.05, 0.15]]);
+        let poly = Polygon::new(vec![
+            [0.0, 0.0],
+            [0.3, 0.0],
+            [0.35, 0.2],
+            [0.1, 0.3],
+            [-0.05, 0.15],
+        ]);
         let inset = |q: [f64; 2]| poly.contains(q);
         let d = 1e-3;
-        !(inset([p[0] + d, p[1]]) && inset([p[0] - d, p[1]]) && inset([p[0], p[1] + d]) && inset([p[0], p[1] - d]))
+        !(inset([p[0] + d, p[1]])
+            && inset([p[0] - d, p[1]])
+            && inset([p[0], p[1] + d])
+            && inset([p[0], p[1] - d]))
     });
     let boundary: std::collections::HashSet<usize> = outline.map(|(i, _)| i).collect();
     let mut interior = 0;
@@ -54,7 +81,10 @@ fn rigid_rotation_is_stress_free() {
     let mut s = sim(&square(Fidelity::Fracturable));
     let th: f64 = 1.1;
     for (x, x0) in s.x.iter_mut().zip(&s.model.nodes) {
-        *x = [th.cos() * x0[0] - th.sin() * x0[1] + 2.0, th.sin() * x0[0] + th.cos() * x0[1] - 1.0];
+        *x = [
+            th.cos() * x0[0] - th.sin() * x0[1] + 2.0,
+            th.sin() * x0[0] + th.cos() * x0[1] - 1.0,
+        ];
     }
     let f = s.internal_forces();
     // a force scale: E · thickness · 1e-9 m of stretch
@@ -63,7 +93,10 @@ fn rigid_rotation_is_stress_free() {
         assert!(fi[0].hypot(fi[1]) < scale, "node {i}: {fi:?}");
     }
     for (st, e) in s.triangle_stress() {
-        assert!(st.iter().all(|v| v.abs() < 1.0) && e.abs() < 1e-12, "{st:?}");
+        assert!(
+            st.iter().all(|v| v.abs() < 1.0) && e.abs() < 1e-12,
+            "{st:?}"
+        );
     }
 }
 
@@ -71,7 +104,13 @@ fn bar_period(fidelity: Fidelity, penalty: f64) -> (f64, f64) {
     let (l, e, rho) = (1.0, 1e9, 1000.0);
     let mut b = ModelBuilder::new();
     b.solid(solid("s", e, 0.0, rho));
-    b.block(block("bar", Polygon::rectangle(0.0, 0.0, l, 0.05), "s", fidelity, Mesher::Grid { nx: 40, ny: 2 }));
+    b.block(block(
+        "bar",
+        Polygon::rectangle(0.0, 0.0, l, 0.05),
+        "s",
+        fidelity,
+        Mesher::Grid { nx: 40, ny: 2 },
+    ));
     b.support(hold(side("bar", Side::Left)));
     b.phase(fdem::model::builder::PhaseSpec::new("free", 1.0));
     b.numerics.penalty_factor = penalty;
@@ -83,8 +122,11 @@ fn bar_period(fidelity: Fidelity, penalty: f64) -> (f64, f64) {
     for (x, x0) in s.x.iter_mut().zip(&s.model.nodes) {
         x[0] = x0[0] + a * (std::f64::consts::PI * x0[0] / (2.0 * l)).sin();
     }
-    let tip: Vec<usize> = (0..s.x.len()).filter(|&i| (s.model.nodes[i][0] - l).abs() < 1e-9).collect();
-    let u = |s: &fdem::Simulation| tip.iter().map(|&i| s.x[i][0] - l).sum::<f64>() / tip.len() as f64;
+    let tip: Vec<usize> = (0..s.x.len())
+        .filter(|&i| (s.model.nodes[i][0] - l).abs() < 1e-9)
+        .collect();
+    let u =
+        |s: &fdem::Simulation| tip.iter().map(|&i| s.x[i][0] - l).sum::<f64>() / tip.len() as f64;
     let mut crossings = vec![];
     let mut prev = u(&s);
     let expected = 4.0 * l / (e / rho).sqrt();
@@ -104,7 +146,10 @@ fn bar_period(fidelity: Fidelity, penalty: f64) -> (f64, f64) {
 #[test]
 fn bar_first_mode_period_matches_4l_over_c() {
     let (t, expect) = bar_period(Fidelity::Elastic, 10.0);
-    assert!((t / expect - 1.0).abs() < 0.01, "period {t:.6e} s, expected {expect:.6e} s");
+    assert!(
+        (t / expect - 1.0).abs() < 0.01,
+        "period {t:.6e} s, expected {expect:.6e} s"
+    );
 }
 
 /// With crack elements in every edge the bar is softened by the joint penalty only:
@@ -112,5 +157,8 @@ fn bar_first_mode_period_matches_4l_over_c() {
 #[test]
 fn fracturable_bar_period_with_stiff_penalty() {
     let (t, expect) = bar_period(Fidelity::Fracturable, 1000.0);
-    assert!((t / expect - 1.0).abs() < 0.01, "period {t:.6e} s, expected {expect:.6e} s");
+    assert!(
+        (t / expect - 1.0).abs() < 0.01,
+        "period {t:.6e} s, expected {expect:.6e} s"
+    );
 }

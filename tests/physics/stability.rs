@@ -7,7 +7,13 @@ use fdem::model::{Fidelity, ModelBuilder};
 fn clamped_block(dt_factor: Option<f64>) -> (fdem::Simulation, f64) {
     let mut b = ModelBuilder::new();
     b.solid(solid("s", 10e9, 0.2, 2000.0));
-    b.block(block("w", Polygon::rectangle(0.0, 0.0, 0.4, 0.2), "s", Fidelity::Fracturable, Mesher::Delaunay { size: 0.05 }));
+    b.block(block(
+        "w",
+        Polygon::rectangle(0.0, 0.0, 0.4, 0.2),
+        "s",
+        Fidelity::Fracturable,
+        Mesher::Delaunay { size: 0.05 },
+    ));
     b.support(hold(side("w", Side::Bottom)));
     b.load(LoadSpec::Gravity([0.0, -9.81]), 1.0);
     b.phase(PhaseSpec::new("hold", 1.0));
@@ -33,7 +39,8 @@ fn steps_until_unstable(s: &mut fdem::Simulation, n: usize) -> Option<(usize, St
 #[test]
 fn above_critical_step_is_detected() {
     let (mut s, _) = clamped_block(Some(1.5));
-    let (k, msg) = steps_until_unstable(&mut s, 3000).expect("1.5 × Δt_crit must be detected as unstable");
+    let (k, msg) =
+        steps_until_unstable(&mut s, 3000).expect("1.5 × Δt_crit must be detected as unstable");
     assert!(msg.contains("node") && msg.contains("block `w`"), "{msg}");
     assert!(k < 3000);
 }
@@ -41,7 +48,11 @@ fn above_critical_step_is_detected() {
 #[test]
 fn below_critical_step_is_stable() {
     let (mut s, crit) = clamped_block(Some(0.9));
-    assert!(steps_until_unstable(&mut s, 20_000).is_none(), "0.9 × Δt_crit = {:.3e} s went unstable", 0.9 * crit);
+    assert!(
+        steps_until_unstable(&mut s, 20_000).is_none(),
+        "0.9 × Δt_crit = {:.3e} s went unstable",
+        0.9 * crit
+    );
     assert!(s.v.iter().all(|v| v[0].hypot(v[1]) < 1.0));
 }
 
@@ -50,22 +61,55 @@ fn critical_step_is_reported_with_its_limit() {
     let (s, _) = clamped_block(None);
     let l = &s.limit;
     assert_eq!(l.limited_by, "contact");
-    assert!(l.dt_elements < l.dt_triangles, "crack elements are stiffer than triangles: {l:?}");
+    assert!(
+        l.dt_elements < l.dt_triangles,
+        "crack elements are stiffer than triangles: {l:?}"
+    );
     assert!((s.dt / l.dt_crit - 0.5).abs() < 1e-12);
     // a CST bound: Δt ≤ h_min / c for the triangles alone, within a factor of 2
     let c = (10e9 / (2000.0 * (1.0 - 0.04)) as f64).sqrt();
-    assert!(l.dt_triangles > 0.2 * 0.05 / c && l.dt_triangles < 2.0 * 0.05 / c, "{l:?}");
+    assert!(
+        l.dt_triangles > 0.2 * 0.05 / c && l.dt_triangles < 2.0 * 0.05 / c,
+        "{l:?}"
+    );
 }
 
 fn run_with_threads(threads: usize) -> Vec<[f64; 2]> {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
     pool.install(|| {
         let mut b = ModelBuilder::new();
         b.solid(solid("s", 5e9, 0.2, 2000.0));
-        b.block(block("base", Polygon::rectangle(-0.2, -0.05, 0.8, 0.05), "s", Fidelity::Elastic, Mesher::Grid { nx: 16, ny: 1 }));
-        b.block(block("a", Polygon::rectangle(0.0, 0.0, 0.2, 0.1), "s", Fidelity::Fracturable, Mesher::Delaunay { size: 0.04 }));
-        b.block(block("b", Polygon::rectangle(0.2, 0.0, 0.2, 0.1), "s", Fidelity::Fracturable, Mesher::Delaunay { size: 0.04 }));
-        b.block(block("c", Polygon::rectangle(0.1, 0.1, 0.2, 0.1), "s", Fidelity::Fracturable, Mesher::Delaunay { size: 0.04 }));
+        b.block(block(
+            "base",
+            Polygon::rectangle(-0.2, -0.05, 0.8, 0.05),
+            "s",
+            Fidelity::Elastic,
+            Mesher::Grid { nx: 16, ny: 1 },
+        ));
+        b.block(block(
+            "a",
+            Polygon::rectangle(0.0, 0.0, 0.2, 0.1),
+            "s",
+            Fidelity::Fracturable,
+            Mesher::Delaunay { size: 0.04 },
+        ));
+        b.block(block(
+            "b",
+            Polygon::rectangle(0.2, 0.0, 0.2, 0.1),
+            "s",
+            Fidelity::Fracturable,
+            Mesher::Delaunay { size: 0.04 },
+        ));
+        b.block(block(
+            "c",
+            Polygon::rectangle(0.1, 0.1, 0.2, 0.1),
+            "s",
+            Fidelity::Fracturable,
+            Mesher::Delaunay { size: 0.04 },
+        ));
         b.support(hold(on("base")));
         b.load(LoadSpec::Gravity([3.0, -9.81]), 1.0);
         b.phase(PhaseSpec::new("fall", 1.0));

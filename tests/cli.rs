@@ -1,0 +1,4 @@
+//! The `fdem` command line and the Rhai scene API, end to end.
+mod cli {
+    mod scripts;
+}

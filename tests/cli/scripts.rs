@@ -1,0 +1,150 @@
+//! Scripts run through the binary: outputs, error positions and exit codes.
+use std::path::PathBuf;
+use std::process::Command;
+
+fn write_script(name: &str, body: &str) -> (PathBuf, PathBuf) {
+    let dir = std::env::temp_dir().join(format!("fdem-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join(format!("{name}.rhai"));
+    std::fs::write(&file, body).unwrap();
+    (file, dir.join("out"))
+}
+
+fn fdem(file: &PathBuf, out: &PathBuf) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_fdem"))
+        .args([
+            "script",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap()
+}
+
+const PRESSED_BLOCK: &str = r#"
+let s = scene();
+s.material("stone", #{ E: 10*GPa, nu: 0.2, density: 2500*kg_m3, ft: 3*MPa, GfI: 100*N_m, friction: 0.6, damping: 0.1 });
+s.block("base", rect(0, -0.05, 0.4, 0.05), #{ material: "stone", fidelity: "elastic", grid: [8, 1], thickness: 0.1 });
+s.block("stone", rect(0.1, 0, 0.2, 0.1), #{ material: "stone", fidelity: "fracturable", size: 40*mm, thickness: 0.1 });
+s.fix(#{ body: "base" });
+let p = s.pressure(#{ body: "stone", side: "top" }, 0.5*MPa);
+s.measure("base_force_N", "reaction_y", #{ body: "base" });
+s.measure("settlement_m", "displacement_y", #{ body: "stone", side: "top" });
+s.phase("load", #{ duration: 6*ms, ramp: [#{ load: p, to: 1.0, over: 3*ms }], mass_damping: 400.0 });
+let r = s.run();
+print(`peak ${r.peak("base_force_N")}`);
+"#;
+
+/// A block pressed onto a held base: the base carries the applied pressure.
+#[test]
+fn pressed_block_writes_curve_and_summary() {
+    let (file, out) = write_script("pressed", PRESSED_BLOCK);
+    let o = fdem(&file, &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let curve = std::fs::read_to_string(out.join("curve.csv")).unwrap();
+    let header: Vec<&str> = curve.lines().next().unwrap().split(',').collect();
+    for col in [
+        "step",
+        "time_s",
+        "phase",
+        "base_force_N",
+        "settlement_m",
+        "kinetic_J",
+        "energy_error",
+    ] {
+        assert!(header.contains(&col), "missing column {col}: {header:?}");
+    }
+    let last: Vec<f64> = curve
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let force = last[header.iter().position(|c| *c == "base_force_N").unwrap()];
+    let settlement = last[header.iter().position(|c| *c == "settlement_m").unwrap()];
+    // no gravity: the held base carries exactly the pressure on 0.2 m × 0.1 m
+    let expect = 0.5e6 * 0.2 * 0.1;
+    assert!(
+        (force / expect - 1.0).abs() < 0.01,
+        "base reaction {force} N, expected {expect} N"
+    );
+    assert!(settlement < 0.0, "the stone settles: {settlement}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "nodes",
+        "triangles",
+        "crack_elements",
+        "interface_elements",
+        "steps",
+        "dt_s",
+        "wall_time_s",
+        "energy_balance_error",
+    ] {
+        assert!(summary.get(key).is_some(), "summary lacks {key}");
+    }
+    assert_eq!(summary["end_state"], "completed");
+    assert!(summary["energy_balance_error"].as_f64().unwrap() < 0.02);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("peak"));
+}
+
+#[test]
+fn syntax_error_reports_file_line_col() {
+    let (file, out) = write_script("syntax", "let s = scene();\nlet x = ;\n");
+    let o = fdem(&file, &out);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains(&format!("{}:2:", file.display())), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "one line: {err}");
+}
+
+#[test]
+fn bad_option_reports_its_position() {
+    let (file, out) = write_script("badopt", "let s = scene();\n\ns.material(\"m\", #{ E: 1e9, density: 1000, ft: 1e6, GfI: 10, colour: 3 });\n");
+    let o = fdem(&file, &out);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains(":3:") && err.contains("unknown option `colour`"),
+        "{err}"
+    );
+}
+
+#[test]
+fn unknown_material_is_a_clear_error() {
+    let (file, out) = write_script(
+        "nomat",
+        "let s = scene();\ns.block(\"b\", rect(0, 0, 1, 1), #{ material: \"granite\", size: 0.2, thickness: 0.1 });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n",
+    );
+    let o = fdem(&file, &out);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("unknown material `granite`") && err.contains(":4:"),
+        "{err}"
+    );
+}
+
+#[test]
+fn too_large_step_stops_as_unstable() {
+    let body = PRESSED_BLOCK.replace(
+        "let r = s.run();",
+        "s.numerics(#{ dt: 2e-5 });\nlet r = s.run();\nprint(r.state);",
+    );
+    let (file, out) = write_script("unstable", &body);
+    let o = fdem(&file, &out);
+    assert_eq!(
+        o.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("unstable") && err.contains("node"), "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["end_state"], "unstable");
+}
