@@ -1,6 +1,9 @@
-//! Files a run leaves behind: `curve.csv` and `summary.json`.
+//! Files a run leaves behind: `curve.csv`, `curve.png` and `summary.json`.
+mod plot;
+
 use crate::error::{FdemError, Result};
 use crate::sim::RunResult;
+pub use plot::write_curve_png;
 use std::io::Write;
 use std::path::Path;
 

@@ -325,16 +325,17 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
         "measure",
         |s: &mut Scene, name: &str, kind: &str, sel: Map| -> RResult<()> {
             let sel = selector(&sel)?;
-            let spec =
-                match kind {
-                    "reaction_x" => MeasureSpec::Reaction(sel, 0),
-                    "reaction_y" => MeasureSpec::Reaction(sel, 1),
-                    "displacement_x" => MeasureSpec::Displacement(sel, 0),
-                    "displacement_y" => MeasureSpec::Displacement(sel, 1),
-                    _ => return err(format!(
+            let spec = match kind {
+                "reaction_x" => MeasureSpec::Reaction(sel, 0),
+                "reaction_y" => MeasureSpec::Reaction(sel, 1),
+                "displacement_x" => MeasureSpec::Displacement(sel, 0),
+                "displacement_y" => MeasureSpec::Displacement(sel, 1),
+                _ => {
+                    return err(format!(
                         "measure `{name}`: kind `{kind}` is not reaction_x/y or displacement_x/y"
-                    )),
-                };
+                    ))
+                }
+            };
             s.0.borrow_mut().measure(name, spec);
             Ok(())
         },

@@ -88,6 +88,8 @@ impl Context {
         let result = sim.run(&mut progress);
         progress.0.finish_and_clear();
         crate::output::write_run(&out, &result)?;
+        let kinds: Vec<_> = sim.model.measures.iter().map(|m| m.kind.clone()).collect();
+        crate::output::write_curve_png(&out, &result, &kinds)?;
         if !self.opts.quiet {
             eprintln!(
                 "{name}: {} after {} steps in {:.1} s; wrote {}",

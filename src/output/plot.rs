@@ -1,0 +1,141 @@
+//! `curve.png`: load–displacement and energy histories of a run, drawn with plotters.
+use crate::error::{FdemError, Result};
+use crate::model::MeasureKind;
+use crate::sim::RunResult;
+use plotters::prelude::*;
+use std::path::Path;
+
+static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+type Series = (String, Vec<(f64, f64)>);
+
+fn panel(
+    area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+    title: &str,
+    xlabel: &str,
+    ylabel: &str,
+    series: &[Series],
+) -> std::result::Result<(), Box<dyn std::error::Error>> {
+    let pts = series.iter().flat_map(|s| s.1.iter());
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for &(x, y) in pts {
+        if x.is_finite() && y.is_finite() {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+    }
+    if !(x1 > x0) {
+        x1 = x0 + 1.0;
+    }
+    if !(y1 > y0) {
+        y1 = y0 + 1.0;
+    }
+    let pad = 0.05 * (y1 - y0);
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))?;
+    chart
+        .configure_mesh()
+        .x_desc(xlabel)
+        .y_desc(ylabel)
+        .label_style(("sans-serif", 14))
+        .draw()?;
+    for (i, (name, data)) in series.iter().enumerate() {
+        let color = Palette99::pick(i).to_rgba();
+        chart
+            .draw_series(LineSeries::new(data.iter().copied(), color.stroke_width(2)))?
+            .label(name.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()?;
+    Ok(())
+}
+
+/// Draws the reactions against the first displacement measure (or time), and the
+/// energy ledger against time, into `dir/curve.png`.
+pub fn write_curve_png(dir: &Path, r: &RunResult, kinds: &[MeasureKind]) -> Result<()> {
+    register_font();
+    let path = dir.join("curve.png");
+    let fail = |e: Box<dyn std::error::Error>| FdemError::Io {
+        path: path.display().to_string(),
+        source: std::io::Error::other(e.to_string()),
+    };
+    let disp = kinds
+        .iter()
+        .position(|k| matches!(k, MeasureKind::Displacement(..)));
+    let (xlabel, x): (String, Vec<f64>) = match disp {
+        Some(i) => (
+            format!("{} (mm)", r.measures[i]),
+            r.samples.iter().map(|s| s.values[i] * 1e3).collect(),
+        ),
+        None => (
+            "time (s)".into(),
+            r.samples.iter().map(|s| s.time).collect(),
+        ),
+    };
+    let forces: Vec<Series> = kinds
+        .iter()
+        .enumerate()
+        .filter(|(_, k)| matches!(k, MeasureKind::Reaction(..)))
+        .map(|(i, _)| {
+            (
+                format!("{} (kN)", r.measures[i]),
+                x.iter()
+                    .zip(&r.samples)
+                    .map(|(x, s)| (*x, s.values[i] * 1e-3))
+                    .collect(),
+            )
+        })
+        .collect();
+    let t: Vec<f64> = r.samples.iter().map(|s| s.time).collect();
+    let energy = |name: &str, f: fn(&crate::sim::Energy) -> f64| -> Series {
+        (
+            name.into(),
+            t.iter()
+                .zip(&r.samples)
+                .map(|(t, s)| (*t, f(&s.energy)))
+                .collect(),
+        )
+    };
+    let energies = vec![
+        energy("input (external + support)", |e| e.external + e.support),
+        energy("kinetic", |e| e.kinetic),
+        energy("strain", |e| e.strain),
+        energy("crack elements", |e| e.joint),
+        energy("contact", |e| e.contact),
+        energy("damping", |e| e.viscous + e.mass_damping),
+    ];
+    let root = BitMapBackend::new(&path, (1400, 560)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(Box::new(e)))?;
+    let (left, right) = root.split_horizontally(700);
+    if !forces.is_empty() {
+        panel(&left, "Load–displacement", &xlabel, "force (kN)", &forces).map_err(fail)?;
+    }
+    panel(&right, "Energy", "time (s)", "energy (J)", &energies).map_err(fail)?;
+    root.present().map_err(|e| fail(Box::new(e)))?;
+    Ok(())
+}
