@@ -39,6 +39,11 @@ pub struct RunResult {
     pub wall_time: f64,
     pub limit: StepLimit,
     pub counts: (usize, usize, usize),
+    /// Crack elements broken by the end of the run.
+    pub broken: usize,
+    /// Contact pairs in the last broad-phase list, and how many detections ran.
+    pub contact_pairs: usize,
+    pub detections: u64,
 }
 
 impl RunResult {
@@ -201,6 +206,9 @@ impl Simulation {
             wall_time: clock.elapsed().as_secs_f64(),
             limit: self.limit.clone(),
             counts: self.counts(),
+            broken: self.joint_broken.iter().filter(|&&b| b).count(),
+            contact_pairs: self.contact_pairs(),
+            detections: self.detections(),
         }
     }
 
