@@ -109,8 +109,23 @@ fn delaunay(poly: &Polygon, size: f64) -> Result<MeshPiece, MeshError> {
         .with_max_allowed_area(area_target * 1.5)
         .with_max_additional_vertices(budget);
     cdt.refine(params);
+    let (m, _) = collect_faces(&cdt, |c| poly.contains(c).then_some(0));
+    if m.tris.is_empty() {
+        return Err(MeshError::Triangulation(
+            "no triangles inside the polygon".into(),
+        ));
+    }
+    Ok(m)
+}
+
+/// The faces whose centroid `owner` places in a polygon, as a counter-clockwise mesh
+/// of the vertices they use, with each face's owner.
+fn collect_faces(
+    cdt: &ConstrainedDelaunayTriangulation<Point2<f64>>,
+    owner: impl Fn([f64; 2]) -> Option<usize>,
+) -> (MeshPiece, Vec<usize>) {
     let mut map = vec![u32::MAX; cdt.num_vertices()];
-    let mut m = MeshPiece::default();
+    let (mut m, mut labels) = (MeshPiece::default(), vec![]);
     for f in cdt.inner_faces() {
         let vs = f.vertices();
         let p: Vec<[f64; 2]> = vs
@@ -121,9 +136,7 @@ fn delaunay(poly: &Polygon, size: f64) -> Result<MeshPiece, MeshError> {
             (p[0][0] + p[1][0] + p[2][0]) / 3.0,
             (p[0][1] + p[1][1] + p[2][1]) / 3.0,
         ];
-        if !poly.contains(c) {
-            continue;
-        }
+        let Some(label) = owner(c) else { continue };
         let mut tri = [0u32; 3];
         for (k, v) in vs.iter().enumerate() {
             let i = v.fix().index();
@@ -142,13 +155,9 @@ fn delaunay(poly: &Polygon, size: f64) -> Result<MeshPiece, MeshError> {
             tri.swap(1, 2);
         }
         m.tris.push(tri);
+        labels.push(label);
     }
-    if m.tris.is_empty() {
-        return Err(MeshError::Triangulation(
-            "no triangles inside the polygon".into(),
-        ));
-    }
-    Ok(m)
+    (m, labels)
 }
 
 /// Smallest interior angle of a mesh (degrees).
@@ -299,47 +308,11 @@ pub fn mesh_group(polys: &[Polygon], size: f64) -> Result<(MeshPiece, Vec<usize>
         .with_max_additional_vertices((6.0 * area / area_target) as usize + 8 * all.len() + 100);
     cdt.refine(params);
     let boxes: Vec<[f64; 4]> = polys.iter().map(|p| p.bounds()).collect();
-    let mut map = vec![u32::MAX; cdt.num_vertices()];
-    let (mut m, mut labels) = (MeshPiece::default(), vec![]);
-    for f in cdt.inner_faces() {
-        let vs = f.vertices();
-        let p: Vec<[f64; 2]> = vs
-            .iter()
-            .map(|v| [v.position().x, v.position().y])
-            .collect();
-        let c = [
-            (p[0][0] + p[1][0] + p[2][0]) / 3.0,
-            (p[0][1] + p[1][1] + p[2][1]) / 3.0,
-        ];
-        let Some(owner) = (0..polys.len()).find(|&i| {
-            c[0] >= boxes[i][0]
-                && c[0] <= boxes[i][2]
-                && c[1] >= boxes[i][1]
-                && c[1] <= boxes[i][3]
-                && polys[i].contains(c)
-        }) else {
-            continue;
-        };
-        let mut tri = [0u32; 3];
-        for (k, v) in vs.iter().enumerate() {
-            let i = v.fix().index();
-            if map[i] == u32::MAX {
-                map[i] = m.points.len() as u32;
-                m.points.push(p[k]);
-            }
-            tri[k] = map[i];
-        }
-        let (a, b, c) = (
-            m.points[tri[0] as usize],
-            m.points[tri[1] as usize],
-            m.points[tri[2] as usize],
-        );
-        if (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]) < 0.0 {
-            tri.swap(1, 2);
-        }
-        m.tris.push(tri);
-        labels.push(owner);
-    }
+    let inside = |i: usize, c: [f64; 2]| {
+        let b = boxes[i];
+        c[0] >= b[0] && c[0] <= b[2] && c[1] >= b[1] && c[1] <= b[3] && polys[i].contains(c)
+    };
+    let (m, labels) = collect_faces(&cdt, |c| (0..polys.len()).find(|&i| inside(i, c)));
     Ok((m, labels))
 }
 

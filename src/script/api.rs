@@ -391,6 +391,20 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
     engine.register_get("steps", |r: &mut RunHandle| r.0.steps as i64);
     engine.register_get("dt", |r: &mut RunHandle| r.0.limit.dt);
     engine.register_get("energy_error", |r: &mut RunHandle| r.0.energy_error());
+    engine.register_get("energy", |r: &mut RunHandle| -> Map {
+        let e = r.0.samples.last().map(|s| s.energy).unwrap_or_default();
+        let v = serde_json::to_value(e).unwrap_or_default();
+        let mut m = Map::new();
+        if let serde_json::Value::Object(o) = v {
+            for (k, x) in o {
+                m.insert(
+                    format!("{k}_J").into(),
+                    Dynamic::from(x.as_f64().unwrap_or(0.0)),
+                );
+            }
+        }
+        m
+    });
 }
 
 fn run(ctx: &Rc<RefCell<Context>>, s: &Scene, name: Option<&str>) -> RResult<RunHandle> {

@@ -104,6 +104,29 @@ pub struct Simulation {
     pub limit: super::StepLimit,
 }
 
+/// Sum over one node's slots of a per-element force buffer: slot `s` is local node
+/// `s % (W/2)` of element `s / (W/2)`.
+#[inline(always)]
+pub(crate) fn gather<const W: usize>(
+    start: &[u32],
+    slots: &[u32],
+    buf: &[[f64; W]],
+    node: usize,
+) -> [f64; 2] {
+    let mut f = [0.0; 2];
+    if start.is_empty() {
+        return f;
+    }
+    let per = (W / 2) as u32;
+    for &s in &slots[start[node] as usize..start[node + 1] as usize] {
+        let e = &buf[(s / per) as usize];
+        let l = 2 * (s % per) as usize;
+        f[0] += e[l];
+        f[1] += e[l + 1];
+    }
+    f
+}
+
 fn csr(n: usize, items: impl Iterator<Item = (u32, u32)> + Clone) -> (Vec<u32>, Vec<u32>) {
     let mut start = vec![0u32; n + 1];
     for (node, _) in items.clone() {
@@ -409,16 +432,7 @@ impl Simulation {
     /// Contact force gathered on each node from the last step (N), for diagnostics and tests.
     pub fn contact_force_on(&self, node: usize) -> [f64; 2] {
         let c = &self.contacts;
-        let mut f = [0.0; 2];
-        if c.slot_start.is_empty() {
-            return f;
-        }
-        for &s in &c.slots[c.slot_start[node] as usize..c.slot_start[node + 1] as usize] {
-            let e = &c.forces[(s / 6) as usize];
-            f[0] += e[2 * (s % 6) as usize];
-            f[1] += e[2 * (s % 6) as usize + 1];
-        }
-        f
+        gather(&c.slot_start, &c.slots, &c.forces, node)
     }
 }
 

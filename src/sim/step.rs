@@ -1,5 +1,5 @@
 //! One explicit step: every stage is one call.
-use super::state::{Partial, Simulation, CHUNK};
+use super::state::{gather, Partial, Simulation, CHUNK};
 use crate::fem::cst_forces;
 use crate::joint::crack_forces;
 use rayon::prelude::*;
@@ -163,29 +163,9 @@ impl Simulation {
                 let mut p = Partial::default();
                 for k in 0..xc.len() {
                     let i = c * CHUNK + k;
-                    let mut ft = [0.0; 2];
-                    for &s in &tl[ts[i] as usize..ts[i + 1] as usize] {
-                        let f = &tri_f[(s / 3) as usize];
-                        let l = 2 * (s % 3) as usize;
-                        ft[0] += f[l];
-                        ft[1] += f[l + 1];
-                    }
-                    let mut fj = [0.0; 2];
-                    for &s in &jl[js[i] as usize..js[i + 1] as usize] {
-                        let f = &joint_f[(s / 4) as usize];
-                        let l = 2 * (s % 4) as usize;
-                        fj[0] += f[l];
-                        fj[1] += f[l + 1];
-                    }
-                    let mut fc = [0.0; 2];
-                    if !cs.is_empty() {
-                        for &s in &cl[cs[i] as usize..cs[i + 1] as usize] {
-                            let f = &pair_f[(s / 6) as usize];
-                            let l = 2 * (s % 6) as usize;
-                            fc[0] += f[l];
-                            fc[1] += f[l + 1];
-                        }
-                    }
+                    let ft = gather(ts, tl, tri_f, i);
+                    let fj = gather(js, jl, joint_f, i);
+                    let fc = gather(cs, cl, pair_f, i);
                     let m = mass[i];
                     let fe = [fext[i][0] + m * g[0], fext[i][1] + m * g[1]];
                     let mut vn = [0.0; 2];

@@ -1,5 +1,5 @@
 //! The critical time step: power iteration on the linearised system plus a contact bound.
-use super::state::Simulation;
+use super::state::{gather, Simulation};
 
 /// What limits the time step, as reported to the user.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
@@ -157,22 +157,10 @@ impl Simulation {
     /// Sums the triangle (and optionally crack-element) forces per node.
     pub(crate) fn gather_internal(&self, with_joints: bool, out: &mut [[f64; 2]]) {
         for (i, o) in out.iter_mut().enumerate() {
-            let mut f = [0.0; 2];
-            for &s in &self.tri_slots
-                [self.tri_slot_start[i] as usize..self.tri_slot_start[i + 1] as usize]
-            {
-                let e = &self.tri_f[(s / 3) as usize];
-                f[0] += e[2 * (s % 3) as usize];
-                f[1] += e[2 * (s % 3) as usize + 1];
-            }
+            let mut f = gather(&self.tri_slot_start, &self.tri_slots, &self.tri_f, i);
             if with_joints {
-                for &s in &self.joint_slots
-                    [self.joint_slot_start[i] as usize..self.joint_slot_start[i + 1] as usize]
-                {
-                    let e = &self.joint_f[(s / 4) as usize];
-                    f[0] += e[2 * (s % 4) as usize];
-                    f[1] += e[2 * (s % 4) as usize + 1];
-                }
+                let j = gather(&self.joint_slot_start, &self.joint_slots, &self.joint_f, i);
+                f = [f[0] + j[0], f[1] + j[1]];
             }
             *o = f;
         }

@@ -162,3 +162,74 @@ fn fracturable_bar_period_with_stiff_penalty() {
         "period {t:.6e} s, expected {expect:.6e} s"
     );
 }
+
+/// Golden check of the co-rotational CST against an independent nalgebra formulation
+/// (polar decomposition by SVD), on random triangles and large deformations.
+#[test]
+fn cst_matches_svd_polar_decomposition() {
+    use nalgebra::{Matrix2, Vector2};
+    let law = fdem::fem::Orthotropic::new(7.52e9, 3.96e9, 0.09, 2.0e9);
+    let mut seed = 7u64;
+    let mut rnd = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let mut checked = 0;
+    for _ in 0..200 {
+        let x0 = [[rnd(), rnd()], [1.0 + rnd(), rnd()], [rnd(), 1.0 + rnd()]];
+        let Some(r) = fdem::fem::cst_reference(x0) else {
+            continue;
+        };
+        checked += 1;
+        let th = 3.0 * rnd();
+        let stretch = Matrix2::new(1.0 + 0.01 * rnd(), 0.01 * rnd(), 0.0, 1.0 + 0.01 * rnd());
+        let rot = Matrix2::new(th.cos(), -th.sin(), th.sin(), th.cos());
+        let f = rot * stretch;
+        let x: Vec<[f64; 2]> = x0
+            .iter()
+            .map(|p| {
+                let q = f * Vector2::new(p[0], p[1]);
+                [q.x + 0.3, q.y - 0.2]
+            })
+            .collect();
+        let out = fdem::fem::cst_forces([x[0], x[1], x[2]], [[0.0; 2]; 3], &r, &law, 0.1, 0.0);
+        // reference: F = U Σ Vᵀ, R = U Vᵀ, U_s = V Σ Vᵀ
+        let svd = f.svd(true, true);
+        let (u, vt) = (svd.u.unwrap(), svd.v_t.unwrap());
+        let mut rr = u * vt;
+        let mut us = vt.transpose() * Matrix2::from_diagonal(&svd.singular_values) * vt;
+        if rr.determinant() < 0.0 {
+            let flip = Matrix2::new(1.0, 0.0, 0.0, -1.0);
+            rr = u * flip * vt;
+            us = vt.transpose() * flip * Matrix2::from_diagonal(&svd.singular_values) * vt;
+        }
+        let eps = us - Matrix2::identity();
+        let t = law.stress([eps[(0, 0)], eps[(1, 1)], eps[(0, 1)]]);
+        let tm = Matrix2::new(t[0], t[2], t[2], t[1]);
+        let p = rr * tm;
+        let dm = Matrix2::new(
+            x0[1][0] - x0[0][0],
+            x0[2][0] - x0[0][0],
+            x0[1][1] - x0[0][1],
+            x0[2][1] - x0[0][1],
+        );
+        let dmi = dm.try_inverse().unwrap();
+        let g1 = Vector2::new(dmi[(0, 0)], dmi[(0, 1)]);
+        let g2 = Vector2::new(dmi[(1, 0)], dmi[(1, 1)]);
+        let a0 = 0.5 * dm.determinant();
+        let f1 = -0.1 * a0 * p * g1;
+        let f2 = -0.1 * a0 * p * g2;
+        let scale = 1e-2 * 7.52e9 * 0.1 * a0;
+        for (got, want) in [
+            (out.forces[2], f1.x),
+            (out.forces[3], f1.y),
+            (out.forces[4], f2.x),
+            (out.forces[5], f2.y),
+        ] {
+            assert!((got - want).abs() < 1e-9 * scale, "{got} vs {want}");
+        }
+    }
+    assert!(checked > 150, "{checked}");
+}
