@@ -24,6 +24,7 @@ pub fn reference_scene(n: usize, steps: u64) -> ModelBuilder {
         },
         friction: 0.6,
         damping_ratio: 0.0,
+        compression: None,
     });
     let h = 1.0 / n as f64;
     b.block(BlockSpec {

@@ -1,5 +1,5 @@
 //! Co-rotational constant-strain triangle in plane stress.
-use super::Orthotropic;
+use super::{CompressionCurve, Orthotropic};
 
 /// Reference data of one triangle: inverse reference edge matrix and area.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -33,8 +33,10 @@ pub struct CstOutput {
     pub stress: [f64; 3],
     /// Power dissipated by the viscous stress (W).
     pub damping_power: f64,
-    /// Stored elastic energy `½ T:ε A0 t` (J).
+    /// Stored elastic energy `½ T:(ε − ε_p) A0 t` (J).
     pub strain_energy: f64,
+    /// Largest compressive strain reached along x and y (the compression law's history).
+    pub history: [f64; 2],
 }
 
 /// Forces of a co-rotational CST.
@@ -48,6 +50,11 @@ pub struct CstOutput {
 /// ```
 ///
 /// A rigid motion gives `U = I` and `D = 0`, hence zero force.
+///
+/// With a compression law, each normal component of `T` is replaced by the law's stress
+/// at the equivalent uniaxial strain `e_i = −T_i / E_i` (compression positive), given the
+/// largest compression reached, `history`.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn cst_forces(
     x: [[f64; 2]; 3],
@@ -56,6 +63,8 @@ pub fn cst_forces(
     law: &Orthotropic,
     thickness: f64,
     viscosity: f64,
+    compression: Option<&[CompressionCurve; 2]>,
+    history: [f64; 2],
 ) -> CstOutput {
     let m = r.dm_inv;
     let (e1, e2) = (
@@ -77,8 +86,18 @@ pub fn cst_forces(
     let u01 = c * f[1] + s * f[3];
     let u10 = -s * f[0] + c * f[2];
     let u11 = -s * f[1] + c * f[3];
-    let eps = [u00 - 1.0, u11 - 1.0, 0.5 * (u01 + u10)];
-    let t = law.stress(eps);
+    let mut eps = [u00 - 1.0, u11 - 1.0, 0.5 * (u01 + u10)];
+    let mut t = law.stress(eps);
+    let mut hist = history;
+    if let Some(curves) = compression {
+        for (i, c) in curves.iter().enumerate() {
+            let (s, m) = c.stress(-t[i] / c.e, history[i]);
+            t[i] = -s;
+            hist[i] = m;
+            // elastic part of the strain, for the stored energy
+            eps[i] += c.plastic_strain(m);
+        }
+    }
     // P = R T
     let mut p = [
         c * t[0] - s * t[2],
@@ -143,6 +162,7 @@ pub fn cst_forces(
         stress: t,
         damping_power,
         strain_energy,
+        history: hist,
     }
 }
 
@@ -163,7 +183,7 @@ mod tests {
             ]
         };
         let x = [rot(x0[0]), rot(x0[1]), rot(x0[2])];
-        let out = cst_forces(x, [[0.0; 2]; 3], &r, &law, 0.1, 0.0);
+        let out = cst_forces(x, [[0.0; 2]; 3], &r, &law, 0.1, 0.0, None, [0.0; 2]);
         for f in out.forces {
             assert!(f.abs() < 1e-3, "{f}");
         }
@@ -176,7 +196,7 @@ mod tests {
         let law = Orthotropic::isotropic(1e9, 0.25);
         let e = 1e-4;
         let x = [[0.0, 0.0], [1.0 + e, 0.0], [0.0, 1.0]];
-        let out = cst_forces(x, [[0.0; 2]; 3], &r, &law, 1.0, 0.0);
+        let out = cst_forces(x, [[0.0; 2]; 3], &r, &law, 1.0, 0.0, None, [0.0; 2]);
         let expect = 1e9 / (1.0 - 0.0625) * e;
         assert!((out.stress[0] - expect).abs() < 1e-6 * expect);
     }

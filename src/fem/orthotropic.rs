@@ -47,6 +47,12 @@ impl Orthotropic {
         ]
     }
 
+    /// Engineering moduli `(E_x, E_y)` (Pa).
+    pub fn moduli(&self) -> (f64, f64) {
+        let d = 1.0 - self.q12 * self.q12 / (self.q11 * self.q22);
+        (self.q11 * d, self.q22 * d)
+    }
+
     /// Largest plane-stress modulus, used for wave speeds and penalties.
     pub fn max_modulus(&self) -> f64 {
         self.q11.max(self.q22)

@@ -1,7 +1,7 @@
 //! Functions registered with Rhai. They only fill the builder; `run()` hands it over once.
 use super::convert::*;
 use super::runner::Context;
-use crate::fem::Orthotropic;
+use crate::fem::{CompressionSpec, Orthotropic};
 use crate::geometry::{Mesher, Polygon};
 use crate::joint::CrackLaw;
 use crate::model::builder::{BlockSpec, LoadSpec, MeasureSpec, MotionSpec, PhaseSpec};
@@ -45,7 +45,8 @@ pub const UNITS: &[(&str, f64)] = &[
 fn material(name: &str, m: &Map) -> RResult<Solid> {
     let keys = [
         "E", "Ex", "Ey", "nu", "G", "density", "ft", "fs", "GfI", "GfII", "mu", "friction",
-        "damping",
+        "damping", "law", "fc", "fcx", "fcy", "Gfc", "Gfcx", "Gfcy", "eps_c", "eps_cx", "eps_cy",
+        "kt_kc",
     ];
     check_keys(m, &keys, &format!("material `{name}`"))?;
     let e = get_num(m, "E")?;
@@ -72,7 +73,48 @@ fn material(name: &str, m: &Map) -> RResult<Solid> {
         },
         friction: num_or(m, "friction", 0.6)?,
         damping_ratio: num_or(m, "damping", 0.0)?,
+        compression: compression(name, m, ex, ey)?,
     })
+}
+
+/// The unit compression law: `fcx`/`fcy` (or `fc`), `Gfcx`/`Gfcy` (or `Gfc`), peak strains
+/// `eps_cx`/`eps_cy` (or `eps_c`, default 2 fc/E) and `kt_kc`; `law: "linear"` switches it off.
+fn compression(name: &str, m: &Map, ex: f64, ey: f64) -> RResult<Option<[CompressionSpec; 2]>> {
+    let law = get_str(m, "law")?;
+    let fc = get_num(m, "fc")?;
+    let any = ["fc", "fcx", "fcy"].iter().any(|k| m.contains_key(*k));
+    match law.as_deref() {
+        Some("linear") => return Ok(None),
+        None if !any => return Ok(None),
+        Some("nonlinear") | None => {}
+        Some(l) => {
+            return err(format!(
+                "material `{name}`: law `{l}` is not `linear` or `nonlinear`"
+            ))
+        }
+    }
+    let ctx = format!("material `{name}`");
+    let axis = |suffix: &str, e: f64| -> RResult<CompressionSpec> {
+        let fc = get_num(m, &format!("fc{suffix}"))?
+            .or(fc)
+            .map_or_else(|| err(format!("{ctx}: missing `fc{suffix}` (or `fc`)")), Ok)?;
+        let gfc = get_num(m, &format!("Gfc{suffix}"))?
+            .or(get_num(m, "Gfc")?)
+            .map_or_else(
+                || err(format!("{ctx}: missing `Gfc{suffix}` (or `Gfc`)")),
+                Ok,
+            )?;
+        let peak = get_num(m, &format!("eps_c{suffix}"))?
+            .or(get_num(m, "eps_c")?)
+            .unwrap_or(2.0 * fc / e);
+        let mut s = CompressionSpec::new(fc, peak, gfc);
+        s.unload_ratio = num_or(m, "kt_kc", s.unload_ratio)?;
+        // checked with a nominal 1 mm element here; each element's own size is checked at run
+        crate::fem::CompressionCurve::new(&s, e, 1e-3)
+            .or_else(|e| err(format!("{ctx}, compression along {suffix}: {e}")))?;
+        Ok(s)
+    };
+    Ok(Some([axis("x", ex)?, axis("y", ey)?]))
 }
 
 fn block(name: &str, shape: &Shape, m: &Map) -> RResult<BlockSpec> {

@@ -17,6 +17,9 @@ pub struct Energy {
     pub contact: f64,
     /// Part of `contact` dissipated by Coulomb friction.
     pub friction: f64,
+    /// Dissipated by compression crushing of the units: the work absorbed by the
+    /// triangles less their stored strain energy and viscous dissipation (0 for linear units).
+    pub crushing: f64,
 }
 
 impl Energy {

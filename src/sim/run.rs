@@ -214,6 +214,12 @@ impl Simulation {
 
     fn sample(&mut self, phase: usize, sums: &[f64], window: u64) -> Sample {
         self.energy.strain = self.strain_energy();
+        let nonlinear = !self.curves.is_empty();
+        self.energy.crushing = if nonlinear {
+            self.tri_work - self.energy.strain - self.energy.viscous
+        } else {
+            0.0
+        };
         Sample {
             step: self.step,
             time: self.time,

@@ -75,6 +75,13 @@ pub struct Simulation {
     pub(crate) tri_mass: Vec<f64>,
     pub(crate) tri_f: Vec<[f64; 6]>,
     pub(crate) tri_power: Vec<f64>,
+    /// Index into `curves` of each triangle's compression law, `u32::MAX` for linear units.
+    pub(crate) tri_curve: Vec<u32>,
+    pub(crate) curves: Vec<[crate::fem::CompressionCurve; 2]>,
+    /// Largest compressive strain reached along x and y, per triangle.
+    pub tri_history: Vec<[f64; 2]>,
+    /// Work absorbed by the triangles (J): strain energy plus viscous and crushing dissipation.
+    pub(crate) tri_work: f64,
     pub(crate) laws: Vec<Orthotropic>,
     // crack elements
     pub(crate) crack_laws: Vec<CrackLaw>,
@@ -165,6 +172,7 @@ impl Simulation {
         let mut h_node = vec![f64::INFINITY; nn];
         let (mut tri_solid, mut tri_thick, mut tri_visc, mut tri_mass) =
             (vec![], vec![], vec![], vec![]);
+        let (mut tri_curve, mut curves) = (vec![], vec![]);
         for (i, t) in m.tris.iter().enumerate() {
             let body = &m.bodies[m.tri_body[i] as usize];
             let solid = &m.solids[body.solid as usize];
@@ -197,6 +205,23 @@ impl Simulation {
                     * h
                     * (solid.elastic.max_modulus() * solid.density).sqrt(),
             );
+            match &solid.compression {
+                Some(spec) => {
+                    let (ex, ey) = solid.elastic.moduli();
+                    let size = (2.0 * r.area).sqrt();
+                    let curve = |s, e, axis| {
+                        crate::fem::CompressionCurve::new(s, e, size).map_err(|msg| {
+                            crate::FdemError::Invalid(format!(
+                                "material `{}`, compression along {axis}: {msg}",
+                                solid.name
+                            ))
+                        })
+                    };
+                    tri_curve.push(curves.len() as u32);
+                    curves.push([curve(&spec[0], ex, "x")?, curve(&spec[1], ey, "y")?]);
+                }
+                None => tri_curve.push(u32::MAX),
+            }
             tri_solid.push(body.solid);
             tri_thick.push(body.thickness);
             tri_mass.push(tm);
@@ -297,6 +322,10 @@ impl Simulation {
             tri_mass,
             tri_f: vec![[0.0; 6]; nt],
             tri_power: vec![0.0; nt],
+            tri_curve,
+            curves,
+            tri_history: vec![[0.0; 2]; nt],
+            tri_work: 0.0,
             laws,
             crack_laws,
             joint_thick: m
@@ -403,6 +432,20 @@ impl Simulation {
         }
     }
 
+    /// Evaluates triangle `i` at positions `x`, at rest, without changing its history.
+    pub(crate) fn triangle_at(&self, i: usize, x: [[f64; 2]; 3]) -> crate::fem::CstOutput {
+        crate::fem::cst_forces(
+            x,
+            [[0.0; 2]; 3],
+            &self.tri_ref[i],
+            &self.laws[self.tri_solid[i] as usize],
+            self.tri_thick[i],
+            0.0,
+            self.curves.get(self.tri_curve[i] as usize),
+            self.tri_history[i],
+        )
+    }
+
     /// Current Biot stress `[σx, σy, τxy]` of every triangle (Pa) and its elastic energy (J).
     pub fn triangle_stress(&self) -> Vec<([f64; 3], f64)> {
         let m = &self.model;
@@ -414,14 +457,7 @@ impl Simulation {
                     self.x[t[1] as usize],
                     self.x[t[2] as usize],
                 ];
-                let o = crate::fem::cst_forces(
-                    x,
-                    [[0.0; 2]; 3],
-                    &self.tri_ref[i],
-                    &self.laws[self.tri_solid[i] as usize],
-                    self.tri_thick[i],
-                    0.0,
-                );
+                let o = self.triangle_at(i, x);
                 (o.stress, o.strain_energy)
             })
             .collect()

@@ -33,19 +33,32 @@ impl Simulation {
             &self.tri_visc,
             &self.laws,
         );
+        let (curve, curves) = (&self.tri_curve, &self.curves);
         self.tri_f
             .par_iter_mut()
             .zip(self.tri_power.par_iter_mut())
+            .zip(self.tri_history.par_iter_mut())
             .enumerate()
             .with_min_len(MIN_LEN)
-            .for_each(|(i, (f, pw))| {
+            .for_each(|(i, ((f, pw), hist))| {
                 let t = tris[i];
                 let xs = [x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]];
                 let vs = [v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]];
                 let eta = if damping { visc[i] } else { 0.0 };
-                let o = cst_forces(xs, vs, &refs[i], &laws[solid[i] as usize], thick[i], eta);
+                let law = &laws[solid[i] as usize];
+                let o = cst_forces(
+                    xs,
+                    vs,
+                    &refs[i],
+                    law,
+                    thick[i],
+                    eta,
+                    curves.get(curve[i] as usize),
+                    *hist,
+                );
                 *f = o.forces;
                 *pw = o.damping_power;
+                *hist = o.history;
             });
     }
 
@@ -212,14 +225,7 @@ impl Simulation {
 
     /// Elastic energy stored in the triangles (J), summed in fixed chunks.
     pub fn strain_energy(&self) -> f64 {
-        let (x, tris, refs, laws, solid, thick) = (
-            &self.x,
-            &self.model.tris,
-            &self.tri_ref,
-            &self.laws,
-            &self.tri_solid,
-            &self.tri_thick,
-        );
+        let (x, tris) = (&self.x, &self.model.tris);
         let per_chunk: Vec<f64> = (0..tris.len())
             .collect::<Vec<_>>()
             .par_chunks(CHUNK)
@@ -228,15 +234,7 @@ impl Simulation {
                     .map(|&i| {
                         let t = tris[i];
                         let xs = [x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]];
-                        cst_forces(
-                            xs,
-                            [[0.0; 2]; 3],
-                            &refs[i],
-                            &laws[solid[i] as usize],
-                            thick[i],
-                            0.0,
-                        )
-                        .strain_energy
+                        self.triangle_at(i, xs).strain_energy
                     })
                     .sum::<f64>()
             })
@@ -268,6 +266,7 @@ impl Simulation {
         e.support += s.w_sup;
         e.mass_damping += s.w_mass;
         e.joint -= s.w_joint;
+        self.tri_work -= s.w_tri;
         e.contact -= s.w_contact;
         // viscous dissipation: per-triangle powers summed in fixed chunks
         let visc: f64 = self

@@ -22,6 +22,7 @@ pub fn solid(name: &str, e: f64, nu: f64, rho: f64) -> Solid {
         },
         friction: 0.5,
         damping_ratio: 0.0,
+        compression: None,
     }
 }
 
