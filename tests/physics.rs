@@ -1,6 +1,7 @@
 //! Physics tests: every mechanism against a closed form.
 mod physics {
     pub mod common;
+    mod compression;
     mod contact;
     mod crack;
     mod elastic;

@@ -2,7 +2,7 @@
 
 /// Energies and works since the start of the run (J).
 ///
-/// Balance: `external + support = kinetic + strain + viscous + mass_damping + joint + contact`,
+/// Balance: `external + support = kinetic + strain + viscous + mass_damping + joint + contact + crushing`,
 /// where `joint` and `contact` are the works absorbed by crack elements and contacts
 /// (stored penalty energy plus fracture and friction dissipation).
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
@@ -31,7 +31,8 @@ impl Energy {
                 + self.viscous
                 + self.mass_damping
                 + self.joint
-                + self.contact)
+                + self.contact
+                + self.crushing)
     }
 
     /// Residual relative to the largest energy term.
@@ -45,6 +46,7 @@ impl Energy {
             self.mass_damping,
             self.joint.abs(),
             self.contact.abs(),
+            self.crushing.abs(),
         ]
         .into_iter()
         .fold(0.0, f64::max);

@@ -212,14 +212,15 @@ impl Simulation {
         }
     }
 
-    fn sample(&mut self, phase: usize, sums: &[f64], window: u64) -> Sample {
+    /// Recomputes the state parts of the ledger: strain energy, and crushing as the
+    /// triangles' absorbed work less strain and viscous energy (near zero for linear units).
+    pub fn refresh_energy(&mut self) {
         self.energy.strain = self.strain_energy();
-        let nonlinear = !self.curves.is_empty();
-        self.energy.crushing = if nonlinear {
-            self.tri_work - self.energy.strain - self.energy.viscous
-        } else {
-            0.0
-        };
+        self.energy.crushing = self.tri_work - self.energy.strain - self.energy.viscous;
+    }
+
+    fn sample(&mut self, phase: usize, sums: &[f64], window: u64) -> Sample {
+        self.refresh_energy();
         Sample {
             step: self.step,
             time: self.time,

@@ -127,4 +127,12 @@ fn energy_balances_in_an_impact() {
         "{e:?} error {}",
         e.balance_error()
     );
+    // linear units: the work absorbed by the triangles is their strain energy plus
+    // viscous dissipation, so nothing is booked as crushing
+    s.refresh_energy();
+    assert!(
+        s.energy.crushing.abs() < 0.01 * e.external,
+        "{:?}",
+        s.energy
+    );
 }

@@ -194,7 +194,16 @@ fn cst_matches_svd_polar_decomposition() {
                 [q.x + 0.3, q.y - 0.2]
             })
             .collect();
-        let out = fdem::fem::cst_forces([x[0], x[1], x[2]], [[0.0; 2]; 3], &r, &law, 0.1, 0.0, None, [0.0; 2]);
+        let out = fdem::fem::cst_forces(
+            [x[0], x[1], x[2]],
+            [[0.0; 2]; 3],
+            &r,
+            &law,
+            0.1,
+            0.0,
+            None,
+            [0.0; 2],
+        );
         // reference: F = U Σ Vᵀ, R = U Vᵀ, U_s = V Σ Vᵀ
         let svd = f.svd(true, true);
         let (u, vt) = (svd.u.unwrap(), svd.v_t.unwrap());

@@ -1,0 +1,199 @@
+//! Units crushing in compression: one element through peak and softening, unloading,
+//! orthotropy and mesh objectivity.
+use super::common::*;
+use fdem::fem::CompressionSpec;
+use fdem::geometry::{Mesher, Polygon};
+use fdem::model::builder::{MeasureSpec, MotionSpec, PhaseSpec, Selector, Side};
+use fdem::model::{Dof, Fidelity, ModelBuilder};
+
+const E: f64 = 7.5e9;
+const FC: f64 = 10.5e6;
+const GFC: f64 = 5000.0;
+
+/// A prism of `w × h` pressed along `dir` (0 = x, 1 = y) at `speed`, ν = 0 so the
+/// stress is uniaxial. `steps` lists (duration, velocity sign) legs.
+fn press(
+    fcx: f64,
+    fcy: f64,
+    mesher: Mesher,
+    size: [f64; 2],
+    dir: usize,
+    legs: &[(f64, f64)],
+) -> (Vec<f64>, Vec<f64>, fdem::Simulation) {
+    let mut b = ModelBuilder::new();
+    let mut m = solid("brick", E, 0.0, 1800.0);
+    m.compression = Some([
+        CompressionSpec::new(fcx, 2.0 * fcx / E, GFC),
+        CompressionSpec::new(fcy, 2.0 * fcy / E, GFC),
+    ]);
+    m.damping_ratio = 0.05;
+    b.solid(m);
+    b.block(block(
+        "p",
+        Polygon::rectangle(0.0, 0.0, size[0], size[1]),
+        "brick",
+        Fidelity::Elastic,
+        mesher,
+    ));
+    let (fixed_side, moving_side) = if dir == 1 {
+        (Side::Bottom, Side::Top)
+    } else {
+        (Side::Left, Side::Right)
+    };
+    let along = |v: f64| {
+        if dir == 1 {
+            [None, Some(Dof::Velocity(v))]
+        } else {
+            [Some(Dof::Velocity(v)), None]
+        }
+    };
+    b.support(MotionSpec {
+        nodes: side("p", fixed_side),
+        dof: along(0.0),
+    });
+    // hold one corner in the other direction against rigid motion
+    let corner = Selector {
+        body: Some("p".into()),
+        region: Some([-1e-9, -1e-9, 1e-9, 1e-9]),
+        ..Default::default()
+    };
+    b.support(MotionSpec {
+        nodes: corner,
+        dof: [Some(Dof::Velocity(0.0)), Some(Dof::Velocity(0.0))],
+    });
+    for (k, (dur, v)) in legs.iter().enumerate() {
+        let mut ph = PhaseSpec::new(&format!("leg{k}"), *dur);
+        ph.motions.push(MotionSpec {
+            nodes: side("p", moving_side),
+            dof: along(*v),
+        });
+        ph.velocity_ramp = 0.05 * dur;
+        ph.mass_damping = 2000.0;
+        b.phase(ph);
+    }
+    b.measure("force", MeasureSpec::Reaction(side("p", moving_side), dir));
+    b.measure(
+        "disp",
+        MeasureSpec::Displacement(side("p", moving_side), dir),
+    );
+    b.numerics.samples_per_phase = 2000;
+    let mut s = sim(&b);
+    let r = s.run(&mut ());
+    assert_eq!(r.end, fdem::sim::EndState::Completed);
+    // compression positive
+    (
+        r.column("disp").unwrap().iter().map(|v| -v).collect(),
+        r.column("force").unwrap().iter().map(|v| v.abs()).collect(),
+        s,
+    )
+}
+
+/// One element pair through peak and softening: peak fc, post-peak energy above the
+/// residual Gfc · V / h.
+#[test]
+fn prism_crushes_through_peak_and_dissipates_gfc() {
+    let (a, t) = (0.05, 0.1);
+    let h = a; // √(2A) of each right triangle
+    let span = GFC / h / (0.9 * FC - 0.5 * FC / 3.0 + (0.4 * FC).powi(2) / FC);
+    let strain_end = 2.0 * FC / E + span + 8.0 * span;
+    let speed = 0.05;
+    let (d, f, s) = press(
+        FC,
+        FC,
+        Mesher::Grid { nx: 1, ny: 1 },
+        [a, a],
+        1,
+        &[(strain_end * a / speed, -speed)],
+    );
+    let area = a * t;
+    let peak = f.iter().cloned().fold(0.0, f64::max);
+    assert!(
+        (peak / (FC * area) - 1.0).abs() < 0.02,
+        "peak stress {:.4e} vs fc",
+        peak / area
+    );
+    let ipk = f.iter().position(|&x| x == peak).unwrap();
+    let residual = 0.1 * FC * area;
+    let mut work = 0.0;
+    for k in ipk + 1..d.len() {
+        work += 0.5 * (f[k] + f[k - 1] - 2.0 * residual) * (d[k] - d[k - 1]);
+    }
+    let expect = GFC * a * t; // Gfc · V / h with V = a² t, h = a
+    assert!(
+        (work / expect - 1.0).abs() < 0.02,
+        "post-peak work {work:.3} J vs Gfc V/h = {expect:.3} J"
+    );
+    assert!(s.energy.crushing > 0.5 * expect, "ledger: {:?}", s.energy);
+    assert!(
+        s.energy.balance_error() < 0.02,
+        "{:?} error {}",
+        s.energy,
+        s.energy.balance_error()
+    );
+}
+
+/// Unloading after the peak and reloading follow a slope of 0.935 E.
+#[test]
+fn unload_reload_slope_is_kt_over_kc() {
+    let a = 0.05;
+    let speed = 0.02;
+    let e_peak = 2.0 * FC / E;
+    let load = 1.3 * e_peak * a / speed;
+    let (d, f, _) = press(
+        FC,
+        FC,
+        Mesher::Grid { nx: 1, ny: 1 },
+        [a, a],
+        1,
+        &[(load, -speed), (0.2 * load, speed), (0.2 * load, -speed)],
+    );
+    let top = d.iter().cloned().fold(0.0, f64::max);
+    let i_top = d.iter().position(|&x| x == top).unwrap();
+    // a clean stretch of the unloading leg
+    let (i0, i1) = (i_top + 200, i_top + 500);
+    let slope = (f[i0] - f[i1]) / (d[i0] - d[i1]) * a / (a * 0.1);
+    assert!(
+        (slope / E - 0.935).abs() < 0.02,
+        "unloading slope {:.3} E",
+        slope / E
+    );
+}
+
+/// Orthotropy: a prism with fcx = fc/2 peaks at half the stress along x.
+#[test]
+fn orthotropic_strengths_differ_by_axis() {
+    let a = 0.05;
+    let speed = 0.05;
+    let dur = 3.0 * FC / E * a / speed;
+    let (_, fy, _) = press(
+        FC / 2.0,
+        FC,
+        Mesher::Grid { nx: 1, ny: 1 },
+        [a, a],
+        1,
+        &[(dur, -speed)],
+    );
+    let (_, fx, _) = press(
+        FC / 2.0,
+        FC,
+        Mesher::Grid { nx: 1, ny: 1 },
+        [a, a],
+        0,
+        &[(dur, -speed)],
+    );
+    let (py, px) = (
+        fy.iter().cloned().fold(0.0, f64::max),
+        fx.iter().cloned().fold(0.0, f64::max),
+    );
+    let area = a * 0.1;
+    assert!(
+        (py / (FC * area) - 1.0).abs() < 0.02,
+        "y peak {:.4e}",
+        py / area
+    );
+    assert!(
+        (px / (0.5 * FC * area) - 1.0).abs() < 0.02,
+        "x peak {:.4e}",
+        px / area
+    );
+}
