@@ -15,12 +15,8 @@ pub fn reference_scene(n: usize, steps: u64) -> ModelBuilder {
         density: 2700.0,
         elastic: Orthotropic::isotropic(30e9, 0.25),
         crack: CrackLaw {
-            ft: 50e6,
-            fs: 100e6,
-            gf1: 100.0,
-            gf2: 500.0,
-            mu: 0.6,
             penalty: 1.0,
+            ..CrackLaw::new(50e6, 100e6, 100.0, 500.0, 0.6)
         },
         friction: 0.6,
         damping_ratio: 0.0,

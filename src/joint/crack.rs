@@ -12,10 +12,31 @@ pub struct CrackLaw {
     pub gf1: f64,
     /// Mode II fracture energy `GfII` (N/m).
     pub gf2: f64,
-    /// Friction coefficient in the Mohr–Coulomb shear strength.
+    /// Friction coefficient of the intact joint, μ0, in the Mohr–Coulomb shear strength.
     pub mu: f64,
+    /// Residual friction coefficient μr, reached as the damage goes to 1.
+    pub mu_residual: f64,
+    /// Growth of GfII with compression (N/m per Pa): van der Pluijm's 106.31 N/m per MPa
+    /// is `1.0631e-4`; 0 keeps GfII constant.
+    pub gf2_per_pa: f64,
     /// Joint penalty `p` (Pa).
     pub penalty: f64,
+}
+
+impl CrackLaw {
+    /// A law with constant GfII and friction (μr = μ0).
+    pub fn new(ft: f64, fs: f64, gf1: f64, gf2: f64, mu: f64) -> Self {
+        Self {
+            ft,
+            fs,
+            gf1,
+            gf2,
+            mu,
+            mu_residual: mu,
+            gf2_per_pa: 0.0,
+            penalty: 1.0,
+        }
+    }
 }
 
 /// Limits of one integration point for an element of length `h`.
@@ -64,14 +85,16 @@ pub struct PointState {
 /// elastic–plastic with a Mohr–Coulomb limit whose cohesion softens with the same z(D):
 ///
 /// ```text
+/// GfII = GfII0 + g (−σ)⁺,  st = GfII / (∫z · fs)        (van der Pluijm, g = 106.31 N/m/MPa)
 /// D   = max(D_prev, ‖((o − op)⁺/ot, κ/st)‖), clamped to 1
 /// σ   = p o / h                          o < 0
 /// σ   = (2 o/op − (o/op)²) z(D) ft       0 ≤ o ≤ op
 /// σ   = z(D) ft                          o > op
+/// μ   = μ0 − (μ0 − μr) D
 /// τ   = (p/h)(s − s_p),  |τ| ≤ τ_y = z(D) fs + μ (−σ)⁺
 /// ```
-/// On yield the plastic slip `s_p` follows and `κ` accumulates. With `st = GfII/(∫z · fs)`
-/// a full mode-II crack without compression dissipates `GfII`; friction adds `μ|σ| κ`.
+/// On yield the plastic slip `s_p` follows and `κ` accumulates. A full mode-II crack
+/// dissipates `GfII` in cohesion; friction adds `μ|σ| κ`.
 #[inline(always)]
 pub fn crack_point_traction(
     o: f64,
@@ -82,7 +105,17 @@ pub fn crack_point_traction(
     pt: &CrackPoint,
 ) -> (f64, f64, PointState) {
     let dn = ((o - pt.op) / pt.ot).max(0.0);
-    let d0 = (dn * dn + (st.kappa / pt.st).powi(2))
+    let compression = if o < 0.0 {
+        -2.0 * o * law.ft / pt.op
+    } else {
+        0.0
+    };
+    let slip_length = if law.gf2_per_pa > 0.0 {
+        pt.st * (1.0 + law.gf2_per_pa * compression / law.gf2)
+    } else {
+        pt.st
+    };
+    let d0 = (dn * dn + (st.kappa / slip_length).powi(2))
         .sqrt()
         .max(st.damage)
         .min(1.0);
@@ -91,7 +124,7 @@ pub fn crack_point_traction(
     }
     let z = if d0 > 0.0 { softening(d0) } else { 1.0 };
     let sigma = if o < 0.0 {
-        2.0 * o * law.ft / pt.op
+        -compression
     } else if o <= pt.op {
         let r = o / pt.op;
         (2.0 * r - r * r) * z * law.ft
@@ -99,7 +132,8 @@ pub fn crack_point_traction(
         z * law.ft
     };
     let k = law.penalty / h;
-    let yield_ = z * law.fs + law.mu * (-sigma).max(0.0);
+    let mu = law.mu - (law.mu - law.mu_residual) * d0;
+    let yield_ = z * law.fs + mu * compression;
     let trial = k * (s - st.slip);
     let mut next = st;
     let tau = if trial.abs() > yield_ {
@@ -110,7 +144,7 @@ pub fn crack_point_traction(
     } else {
         trial
     };
-    next.damage = (dn * dn + (next.kappa / pt.st).powi(2))
+    next.damage = (dn * dn + (next.kappa / slip_length).powi(2))
         .sqrt()
         .max(d0)
         .min(1.0);
@@ -175,12 +209,8 @@ mod tests {
 
     fn law() -> CrackLaw {
         CrackLaw {
-            ft: 2e6,
-            fs: 2.8e6,
-            gf1: 80.0,
-            gf2: 500.0,
-            mu: 0.75,
             penalty: 1e11,
+            ..CrackLaw::new(2e6, 2.8e6, 80.0, 500.0, 0.75)
         }
     }
 
@@ -251,5 +281,51 @@ mod tests {
         let back = s1 - 3.0 * limit * h / l.penalty;
         let (_, tau2, _) = crack_point_traction(o, back, h, st, &l, &pt);
         assert!(tau2 < 0.0, "{tau2}");
+    }
+
+    /// Under constant compression σ, the cohesion dissipates GfII0 + 106.31 N/m/MPa · |σ|,
+    /// and friction decays from μ0 to μr.
+    #[test]
+    fn pluijm_growth_and_friction_decay() {
+        let l = CrackLaw {
+            mu_residual: 0.5,
+            gf2_per_pa: 106.31e-6,
+            penalty: 1e11,
+            ..CrackLaw::new(0.25e6, 0.35e6, 18.0, 50.0, 0.9)
+        };
+        let h = 0.02;
+        let pt = l.point(h);
+        let sigma = -0.5e6;
+        let o = sigma * pt.op / (2.0 * l.ft);
+        let (mut st, mut w, mut prev_s, mut prev_t) = (PointState::default(), 0.0, 0.0, 0.0);
+        let mut s = 0.0;
+        let mut first_mu = None;
+        while st.damage < 1.0 && s < 1.0 {
+            s += 1e-7;
+            let (_, tau, new) = crack_point_traction(o, s, h, st, &l, &pt);
+            // cohesive part of the work: traction above the current friction
+            let mu = l.mu - (l.mu - l.mu_residual) * new.damage;
+            first_mu.get_or_insert(mu);
+            w += (0.5 * (tau + prev_t) - mu * -sigma).max(0.0) * (s - prev_s);
+            st = new;
+            prev_s = s;
+            prev_t = tau;
+        }
+        let expect = 50.0 + 106.31 * 0.5;
+        assert!(
+            (w / expect - 1.0).abs() < 0.02,
+            "cohesive work {w:.2} N/m vs {expect:.2}"
+        );
+        assert!((first_mu.unwrap() - 0.9).abs() < 1e-3);
+        let worn = PointState {
+            damage: 0.999_999,
+            slip: 0.0,
+            kappa: 0.0,
+        };
+        let (_, tau_end, _) = crack_point_traction(o, 1e-3, h, worn, &l, &pt);
+        assert!(
+            (tau_end / (0.5 * -sigma) - 1.0).abs() < 0.01,
+            "residual friction {tau_end}"
+        );
     }
 }

@@ -182,28 +182,30 @@ impl ModelBuilder {
     fn validate(&self) -> Result<()> {
         let bad = |m: String| Err(FdemError::Invalid(m));
         for s in &self.solids {
-            let e = &s.elastic;
-            if !(s.density > 0.0) || !(e.q11 > 0.0) || !(e.q22 > 0.0) || !(e.g > 0.0) {
-                return bad(format!(
-                    "material `{}`: density and moduli must be positive",
-                    s.name
-                ));
-            }
-            if !(e.q11 * e.q22 > e.q12 * e.q12) {
-                return bad(format!(
-                    "material `{}`: Poisson ratio makes the stiffness indefinite",
-                    s.name
-                ));
-            }
-            let c = &s.crack;
-            if !(c.ft > 0.0 && c.fs > 0.0 && c.gf1 > 0.0 && c.gf2 > 0.0)
-                || c.mu < 0.0
-                || s.friction < 0.0
-            {
-                return bad(format!(
-                    "material `{}`: ft, fs, GfI, GfII must be positive and friction non-negative",
-                    s.name
-                ));
+            let (e, c) = (&s.elastic, &s.crack);
+            let checks = [
+                ("density", s.density > 0.0),
+                ("E (Ex, Ey)", e.q11 > 0.0 && e.q22 > 0.0),
+                ("G", e.g > 0.0),
+                (
+                    "nu (the stiffness must stay positive definite)",
+                    e.q11 * e.q22 > e.q12 * e.q12,
+                ),
+                ("ft", c.ft > 0.0),
+                ("fs", c.fs > 0.0),
+                ("GfI", c.gf1 > 0.0),
+                ("GfII", c.gf2 > 0.0),
+                ("mu", c.mu >= 0.0),
+                (
+                    "mu_r (0 ≤ mu_r ≤ mu)",
+                    c.mu_residual >= 0.0 && c.mu_residual <= c.mu,
+                ),
+                ("GfII_per_MPa", c.gf2_per_pa >= 0.0),
+                ("friction", s.friction >= 0.0),
+                ("damping", s.damping_ratio >= 0.0),
+            ];
+            if let Some((field, _)) = checks.iter().find(|(_, ok)| !ok) {
+                return bad(format!("material `{}`: `{field}` is out of range", s.name));
             }
         }
         let mut names = std::collections::HashSet::new();

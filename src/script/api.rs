@@ -44,9 +44,32 @@ pub const UNITS: &[(&str, f64)] = &[
 
 fn material(name: &str, m: &Map) -> RResult<Solid> {
     let keys = [
-        "E", "Ex", "Ey", "nu", "G", "density", "ft", "fs", "GfI", "GfII", "mu", "friction",
-        "damping", "law", "fc", "fcx", "fcy", "Gfc", "Gfcx", "Gfcy", "eps_c", "eps_cx", "eps_cy",
+        "E",
+        "Ex",
+        "Ey",
+        "nu",
+        "G",
+        "density",
+        "ft",
+        "fs",
+        "GfI",
+        "GfII",
+        "mu",
+        "friction",
+        "damping",
+        "law",
+        "fc",
+        "fcx",
+        "fcy",
+        "Gfc",
+        "Gfcx",
+        "Gfcy",
+        "eps_c",
+        "eps_cx",
+        "eps_cy",
         "kt_kc",
+        "mu_r",
+        "GfII_per_MPa",
     ];
     check_keys(m, &keys, &format!("material `{name}`"))?;
     let e = get_num(m, "E")?;
@@ -69,6 +92,8 @@ fn material(name: &str, m: &Map) -> RResult<Solid> {
             gf1: need_num(m, "GfI", &format!("material `{name}`"))?,
             gf2: num_or(m, "GfII", 10.0 * need_num(m, "GfI", "")?)?,
             mu: num_or(m, "mu", 0.75)?,
+            mu_residual: num_or(m, "mu_r", num_or(m, "mu", 0.75)?)?,
+            gf2_per_pa: num_or(m, "GfII_per_MPa", 0.0)? * 1e-6,
             penalty: 1.0,
         },
         friction: num_or(m, "friction", 0.6)?,

@@ -227,6 +227,18 @@ impl Simulation {
             tri_mass.push(tm);
             tri_ref.push(r);
         }
+        for (i, j) in m.joints.iter().enumerate() {
+            let law = &crack_laws[j.solid as usize];
+            let pt = law.point(j.length);
+            if law.gf1 - 2.0 / 3.0 * law.ft * pt.op
+                <= crate::joint::SOFTENING_INTEGRAL * law.ft * pt.op
+            {
+                return Err(crate::FdemError::Invalid(format!(
+                    "material `{}`: `GfI` = {} N/m is too small for crack element {i} of length {:.3e} m (snap-back); raise GfI or lower the penalty",
+                    m.solids[j.solid as usize].name, law.gf1, j.length
+                )));
+            }
+        }
         let (tri_slot_start, tri_slots) = csr(
             nn,
             m.tris

@@ -148,3 +148,25 @@ fn too_large_step_stops_as_unstable() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["end_state"], "unstable");
 }
+
+#[test]
+fn bad_material_values_name_the_field() {
+    for (bad, field) in [
+        ("ft: -1.0", "`ft`"),
+        ("ft: 1e6, Ey: -5.0", "`E (Ex, Ey)`"),
+        ("ft: 1e6, mu: -0.2", "`mu`"),
+        ("ft: 1e6, fc: 1e7, Gfc: 1e-3", "snap back"),
+    ] {
+        let body = format!(
+            "let s = scene();\ns.material(\"brick\", #{{ E: 1e9, density: 1000, GfI: 10, {bad} }});\ns.block(\"b\", rect(0, 0, 1, 1), #{{ material: \"brick\", size: 0.3, thickness: 0.1 }});\ns.phase(\"p\", #{{ duration: 0.001 }});\ns.run();\n"
+        );
+        let (file, out) = write_script("badvalue", &body);
+        let o = fdem(&file, &out);
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("material `brick`") && err.contains(field),
+            "{bad}: {err}"
+        );
+    }
+}

@@ -13,12 +13,8 @@ pub fn solid(name: &str, e: f64, nu: f64, rho: f64) -> Solid {
         density: rho,
         elastic: Orthotropic::isotropic(e, nu),
         crack: CrackLaw {
-            ft: 1e6,
-            fs: 1e6,
-            gf1: 50.0,
-            gf2: 50.0,
-            mu: 0.5,
             penalty: 1.0,
+            ..CrackLaw::new(1e6, 1e6, 50.0, 50.0, 0.5)
         },
         friction: 0.5,
         damping_ratio: 0.0,
