@@ -2,17 +2,13 @@
 // at 0.30 MPa, then pushed horizontally at its top beam until the force has dropped
 // well past its peak. The beam's horizontal motion is prescribed on all its nodes, so it
 // cannot rotate; it stays free vertically and keeps carrying the pre-compression.
-// Materials after Lourenço (1996) for the TU Eindhoven walls, see fdem-formulas §7.
+// Materials: the J4D presets of stdlib/materials.rhai (paper Table 1, Lourenço 1996).
 import "bonds" as bonds;
+import "materials" as materials;
 
 let s = scene();
-s.material("brick", #{ Ex: 7520*MPa, Ey: 3960*MPa, nu: 0.09, density: 1800*kg_m3,
-                       ft: 2.0*MPa, fs: 2.8*MPa, GfI: 80*N_m, GfII: 500*N_m, mu: 1.0,
-                       friction: 0.75, damping: 0.05 });
-s.material("mortar", #{ E: 7520*MPa, nu: 0.09, density: 1800*kg_m3,
-                        ft: 0.25*MPa, fs: 0.35*MPa, GfI: 18*N_m, GfII: 125*N_m, mu: 0.75 });
-s.material("steel", #{ E: 210*GPa, nu: 0.3, density: 7850*kg_m3, ft: 400*MPa, GfI: 1e5,
-                       friction: 0.75, damping: 0.05 });
+materials::tu_eindhoven(s, "J4D", "nonlinear");
+materials::steel(s);
 
 let L = 660*mm;        // three units long
 let courses = 6;

@@ -39,8 +39,8 @@ pub(super) fn assemble(b: &ModelBuilder) -> Result<Model> {
         let bond = spec
             .group
             .as_ref()
-            .and_then(|g| b.bonds.iter().find(|(n, _)| n == g))
-            .map(|(_, s)| solid_of(s));
+            .and_then(|g| b.bonds.iter().find(|(n, _, _)| n == g))
+            .map(|(_, bed, head)| [solid_of(bed), solid_of(head)]);
         let solids = group.iter().map(|(_, s)| solid_of(&s.solid)).collect();
         add_group(
             &mut m,

@@ -126,8 +126,9 @@ pub struct ModelBuilder {
     pub phases: Vec<PhaseSpec>,
     pub measures: Vec<(String, MeasureSpec)>,
     pub numerics: Numerics,
-    /// `(group, material)`: joints between blocks of the group use the material's crack law.
-    pub bonds: Vec<(String, String)>,
+    /// `(group, bed, head)`: joints between blocks of the group use these materials'
+    /// crack laws, `bed` for joints closer to horizontal, `head` for the others.
+    pub bonds: Vec<(String, String, String)>,
 }
 
 impl ModelBuilder {
@@ -159,10 +160,11 @@ impl ModelBuilder {
         self.loads.len() - 1
     }
 
-    /// Bonds the blocks of `group` with crack elements of material `solid` (mortar).
-    pub fn bond(&mut self, group: &str, solid: &str) {
-        self.bonds.retain(|(g, _)| g != group);
-        self.bonds.push((group.into(), solid.into()));
+    /// Bonds the blocks of `group` with crack elements of material `bed` on joints closer
+    /// to horizontal and `head` on the others (mortar).
+    pub fn bond(&mut self, group: &str, bed: &str, head: &str) {
+        self.bonds.retain(|(g, _, _)| g != group);
+        self.bonds.push((group.into(), bed.into(), head.into()));
     }
 
     pub fn phase(&mut self, p: PhaseSpec) {
@@ -223,9 +225,11 @@ impl ModelBuilder {
                 });
             }
         }
-        for (g, s) in &self.bonds {
-            if !self.solids.iter().any(|o| o.name == *s) {
-                return bad(format!("bond of group `{g}`: unknown material `{s}`"));
+        for (g, bed, head) in &self.bonds {
+            for s in [bed, head] {
+                if !self.solids.iter().any(|o| o.name == *s) {
+                    return bad(format!("bond of group `{g}`: unknown material `{s}`"));
+                }
             }
             if !self.blocks.iter().any(|b| b.group.as_deref() == Some(g)) {
                 return bad(format!("bond of group `{g}`: no block is in that group"));

@@ -10,8 +10,8 @@ use std::collections::HashMap;
 pub(super) struct Group<'a> {
     pub blocks: Vec<(usize, &'a BlockSpec)>,
     pub solids: Vec<u32>,
-    /// Material of the joints between different blocks (a bonded group).
-    pub bond: Option<u32>,
+    /// Materials of the bed and head joints between different blocks (a bonded group).
+    pub bond: Option<[u32; 2]>,
 }
 
 fn mesh(g: &Group) -> Result<(MeshPiece, Vec<usize>)> {
@@ -114,9 +114,12 @@ pub(super) fn add_group(m: &mut Model, g: &Group) -> Result<()> {
             paired[ta][ka] = true;
             let (la, lb) = (labels[ta], labels[t]);
             let solid = if la != lb {
-                match g.bond {
-                    Some(s) => s,
-                    None => continue,
+                let Some([bed, head]) = g.bond else { continue };
+                let (p, q) = (piece.points[a as usize], piece.points[b as usize]);
+                if (q[0] - p[0]).abs() >= (q[1] - p[1]).abs() {
+                    bed
+                } else {
+                    head
                 }
             } else if g.blocks[la].1.fidelity == Fidelity::Fracturable {
                 g.solids[la]

@@ -379,8 +379,14 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
         },
     );
     engine.register_fn("bond", |s: &mut Scene, group: &str, material: &str| {
-        s.0.borrow_mut().bond(group, material);
+        s.0.borrow_mut().bond(group, material, material);
     });
+    engine.register_fn(
+        "bond",
+        |s: &mut Scene, group: &str, bed: &str, head: &str| {
+            s.0.borrow_mut().bond(group, bed, head);
+        },
+    );
     engine.register_fn(
         "phase",
         |s: &mut Scene, name: &str, m: Map| -> RResult<()> {

@@ -89,7 +89,7 @@ fn bed_joint_slides_at_mohr_coulomb_then_friction() {
     brick.group = Some("wall".into());
     b.block(base);
     b.block(brick);
-    b.bond("wall", "mortar");
+    b.bond("wall", "mortar", "mortar");
     b.support(hold(on("base")));
     let p = b.load(
         LoadSpec::Pressure {
@@ -138,5 +138,52 @@ fn bed_joint_slides_at_mohr_coulomb_then_friction() {
     assert!(
         s.joint_broken.iter().all(|&b| b),
         "the bed joint has failed along its length"
+    );
+}
+
+/// Bed joints (horizontal) and head joints (vertical) of a bond take their own materials.
+#[test]
+fn bed_and_head_joints_take_their_own_materials() {
+    let mut b = ModelBuilder::new();
+    for name in ["unit", "bed", "head"] {
+        b.solid(solid(name, 7.5e9, 0.1, 1800.0));
+    }
+    for (name, x, y) in [("a", 0.0, 0.0), ("b", 0.2, 0.0), ("c", 0.1, 0.05)] {
+        let mut blk = block(
+            name,
+            Polygon::rectangle(x, y, 0.2, 0.05),
+            "unit",
+            Fidelity::Fracturable,
+            Mesher::Delaunay { size: 0.03 },
+        );
+        blk.group = Some("wall".into());
+        b.block(blk);
+    }
+    b.bond("wall", "bed", "head");
+    let m = b.build().unwrap();
+    let id = |n: &str| m.solids.iter().position(|s| s.name == n).unwrap() as u32;
+    let (mut bed, mut head) = (0.0, 0.0);
+    for j in &m.joints {
+        let (ba, bb) = (
+            m.tri_body[j.tris[0] as usize],
+            m.tri_body[j.tris[1] as usize],
+        );
+        if ba == bb {
+            assert_eq!(j.solid, id("unit"));
+            continue;
+        }
+        let (p, q) = (m.nodes[j.nodes[0] as usize], m.nodes[j.nodes[1] as usize]);
+        if (q[1] - p[1]).abs() < 1e-12 {
+            assert_eq!(j.solid, id("bed"));
+            bed += j.length;
+        } else {
+            assert_eq!(j.solid, id("head"));
+            head += j.length;
+        }
+    }
+    // the bed joint under c spans 0.2 m, the head joint between a and b 0.05 m
+    assert!(
+        (bed - 0.2).abs() < 1e-9 && (head - 0.05).abs() < 1e-9,
+        "bed {bed} head {head}"
     );
 }
