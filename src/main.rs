@@ -31,6 +31,11 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Draws the stress paths of the material laws (compression.png, crack.png).
+    Laws {
+        #[arg(long, default_value = "docs/img")]
+        out: PathBuf,
+    },
     /// Runs the reference benchmark scene and prints triangle-steps per second last.
     Bench {
         /// Cells per side: 50 (5,000 triangles) or 100 (20,000).
@@ -79,6 +84,13 @@ fn main() -> ExitCode {
             }
         }
         Command::Bench { size, steps } => bench(size, steps),
+        Command::Laws { out } => match fdem::output::write_law_pngs(&out) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(1)
+            }
+        },
     }
 }
 

@@ -19,6 +19,9 @@ pub struct CrackLaw {
     /// Growth of GfII with compression (N/m per Pa): van der Pluijm's 106.31 N/m per MPa
     /// is `1.0631e-4`; 0 keeps GfII constant.
     pub gf2_per_pa: f64,
+    /// Unloading/reloading slope after softening began, over the penalty slope `p/h`
+    /// (`kt/kc`, Reinhardt; 0.73 in the reference paper).
+    pub unload_ratio: f64,
     /// Joint penalty `p` (Pa).
     pub penalty: f64,
 }
@@ -34,6 +37,7 @@ impl CrackLaw {
             mu,
             mu_residual: mu,
             gf2_per_pa: 0.0,
+            unload_ratio: 0.73,
             penalty: 1.0,
         }
     }
@@ -76,6 +80,34 @@ pub struct PointState {
     pub slip: f64,
     /// Accumulated plastic slip `κ = Σ|Δs_p|` (m).
     pub kappa: f64,
+    /// Largest opening reached (m).
+    pub o_max: f64,
+}
+
+/// Normal traction at opening `o`, given the largest opening `o_max` and softening `z`.
+///
+/// ```text
+/// σ = p o / h                          o < 0, before softening
+/// σ = (2 o/op − (o/op)²) z ft          0 ≤ o ≤ op
+/// σ = z ft                             o > op, loading
+/// σ = k_u (o − o_p)                    o < o_max once o_max > op: unloading/reloading
+/// k_u = (kt/kc) p/h,  o_p = o_max − σ_env(o_max)/k_u
+/// ```
+#[inline(always)]
+fn normal_traction(o: f64, o_max: f64, z: f64, h: f64, law: &CrackLaw, pt: &CrackPoint) -> f64 {
+    if o_max > pt.op && o < o_max {
+        let k = law.unload_ratio * law.penalty / h;
+        let o_p = o_max - z * law.ft / k;
+        return k * (o - o_p);
+    }
+    if o < 0.0 {
+        2.0 * o * law.ft / pt.op
+    } else if o <= pt.op {
+        let r = o / pt.op;
+        (2.0 * r - r * r) * z * law.ft
+    } else {
+        z * law.ft
+    }
 }
 
 /// Traction `(σ, τ)` and the new state at one integration point with opening `o` and
@@ -87,9 +119,7 @@ pub struct PointState {
 /// ```text
 /// GfII = GfII0 + g (−σ)⁺,  st = GfII / (∫z · fs)        (van der Pluijm, g = 106.31 N/m/MPa)
 /// D   = max(D_prev, ‖((o − op)⁺/ot, κ/st)‖), clamped to 1
-/// σ   = p o / h                          o < 0
-/// σ   = (2 o/op − (o/op)²) z(D) ft       0 ≤ o ≤ op
-/// σ   = z(D) ft                          o > op
+/// σ   = normal_traction(o, o_max, z(D)): Munjiza's curve, unloading at (kt/kc) p/h
 /// μ   = μ0 − (μ0 − μr) D
 /// τ   = (p/h)(s − s_p),  |τ| ≤ τ_y = z(D) fs + μ (−σ)⁺
 /// ```
@@ -105,11 +135,10 @@ pub fn crack_point_traction(
     pt: &CrackPoint,
 ) -> (f64, f64, PointState) {
     let dn = ((o - pt.op) / pt.ot).max(0.0);
-    let compression = if o < 0.0 {
-        -2.0 * o * law.ft / pt.op
-    } else {
-        0.0
-    };
+    let sigma_at = |z: f64| normal_traction(o, st.o_max, z, h, law, pt);
+    // the compression that sets GfII comes from the damage reached so far
+    let z_prev = softening(st.damage);
+    let compression = (-sigma_at(z_prev)).max(0.0);
     let slip_length = if law.gf2_per_pa > 0.0 {
         pt.st * (1.0 + law.gf2_per_pa * compression / law.gf2)
     } else {
@@ -122,15 +151,13 @@ pub fn crack_point_traction(
     if d0 >= 1.0 {
         return (0.0, 0.0, PointState { damage: 1.0, ..st });
     }
-    let z = if d0 > 0.0 { softening(d0) } else { 1.0 };
-    let sigma = if o < 0.0 {
-        -compression
-    } else if o <= pt.op {
-        let r = o / pt.op;
-        (2.0 * r - r * r) * z * law.ft
+    let z = if d0 > st.damage {
+        softening(d0)
     } else {
-        z * law.ft
+        z_prev
     };
+    let sigma = sigma_at(z);
+    let compression = (-sigma).max(0.0);
     let k = law.penalty / h;
     let mu = law.mu - (law.mu - law.mu_residual) * d0;
     let yield_ = z * law.fs + mu * compression;
@@ -144,6 +171,7 @@ pub fn crack_point_traction(
     } else {
         trial
     };
+    next.o_max = st.o_max.max(o);
     next.damage = (dn * dn + (next.kappa / slip_length).powi(2))
         .sqrt()
         .max(d0)
@@ -321,11 +349,34 @@ mod tests {
             damage: 0.999_999,
             slip: 0.0,
             kappa: 0.0,
+            o_max: 0.0,
         };
         let (_, tau_end, _) = crack_point_traction(o, 1e-3, h, worn, &l, &pt);
         assert!(
             (tau_end / (0.5 * -sigma) - 1.0).abs() < 0.01,
             "residual friction {tau_end}"
         );
+    }
+
+    /// After softening began, unloading and reloading in opening follow a slope of
+    /// 0.73 p/h, and reloading returns to the envelope.
+    #[test]
+    fn opening_unloads_at_kt_over_kc() {
+        let l = law();
+        let h = 0.02;
+        let pt = l.point(h);
+        let mut st = PointState::default();
+        let o1 = pt.op + 0.3 * pt.ot;
+        let n = 1000;
+        for k in 1..=n {
+            st = crack_point_traction(o1 * k as f64 / n as f64, 0.0, h, st, &l, &pt).2;
+        }
+        let (s1, _, st1) = crack_point_traction(o1, 0.0, h, st, &l, &pt);
+        let d = 0.2 * s1 / (l.penalty / h);
+        let (s2, _, st2) = crack_point_traction(o1 - d, 0.0, h, st1, &l, &pt);
+        assert!((((s1 - s2) / d) / (l.penalty / h) - 0.73).abs() < 1e-6);
+        let (s3, _, _) = crack_point_traction(o1, 0.0, h, st2, &l, &pt);
+        assert!((s3 - s1).abs() < 1e-6 * s1, "reload returns to {s1}: {s3}");
+        assert_eq!(st2.damage, st1.damage);
     }
 }

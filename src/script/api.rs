@@ -69,6 +69,7 @@ fn material(name: &str, m: &Map) -> RResult<Solid> {
         "eps_cy",
         "kt_kc",
         "mu_r",
+        "kt_kc_crack",
         "GfII_per_MPa",
     ];
     check_keys(m, &keys, &format!("material `{name}`"))?;
@@ -94,6 +95,7 @@ fn material(name: &str, m: &Map) -> RResult<Solid> {
             mu: num_or(m, "mu", 0.75)?,
             mu_residual: num_or(m, "mu_r", num_or(m, "mu", 0.75)?)?,
             gf2_per_pa: num_or(m, "GfII_per_MPa", 0.0)? * 1e-6,
+            unload_ratio: num_or(m, "kt_kc_crack", 0.73)?,
             penalty: 1.0,
         },
         friction: num_or(m, "friction", 0.6)?,
