@@ -197,3 +197,102 @@ fn orthotropic_strengths_differ_by_axis() {
         px / area
     );
 }
+
+/// Mesh objectivity: a prism whose weaker bottom row of elements crushes dissipates the
+/// same energy with rows of 25 mm and of 12.5 mm (within 5 %).
+#[test]
+fn crushing_energy_does_not_depend_on_the_mesh() {
+    let w = 0.05;
+    let energy = |n: usize| {
+        let h = w / n as f64;
+        let mut b = ModelBuilder::new();
+        for (name, fc) in [("weak", FC), ("strong", 1.3 * FC)] {
+            let mut m = solid(name, E, 0.0, 1800.0);
+            m.compression = Some([
+                CompressionSpec::new(fc, 2.0 * fc / E, GFC),
+                CompressionSpec::new(fc, 2.0 * fc / E, GFC),
+            ]);
+            m.damping_ratio = 0.05;
+            m.friction = 0.0;
+            b.solid(m);
+        }
+        b.block(block(
+            "base",
+            Polygon::rectangle(-0.01, -0.01, w + 0.02, 0.01),
+            "strong",
+            Fidelity::Elastic,
+            Mesher::Grid { nx: 2 * n, ny: 1 },
+        ));
+        b.block(block(
+            "weak",
+            Polygon::rectangle(0.0, 0.0, w, h),
+            "weak",
+            Fidelity::Elastic,
+            Mesher::Grid { nx: n, ny: 1 },
+        ));
+        b.block(block(
+            "top",
+            Polygon::rectangle(0.0, h, w, w),
+            "strong",
+            Fidelity::Elastic,
+            Mesher::Grid { nx: n, ny: n },
+        ));
+        b.support(hold(on("base")));
+        let corner = Selector {
+            body: Some("weak".into()),
+            region: Some([-1e-9, -1e-9, 1e-9, 1e-9]),
+            ..Default::default()
+        };
+        b.support(MotionSpec {
+            nodes: corner,
+            dof: [Some(Dof::Velocity(0.0)), None],
+        });
+        let corner_top = Selector {
+            body: Some("top".into()),
+            region: Some([-1e-9, h - 1e-9, 1e-9, h + 1e-9]),
+            ..Default::default()
+        };
+        b.support(MotionSpec {
+            nodes: corner_top,
+            dof: [Some(Dof::Velocity(0.0)), None],
+        });
+        // squeeze the weak row to 6 times its strain at peak and then some
+        let travel = 0.03 * 0.025;
+        let speed = 0.02;
+        let mut ph = PhaseSpec::new("press", travel / speed);
+        ph.motions.push(MotionSpec {
+            nodes: side("top", Side::Top),
+            dof: [Some(Dof::Velocity(0.0)), Some(Dof::Velocity(-speed))],
+        });
+        ph.velocity_ramp = 0.05 * travel / speed;
+        ph.mass_damping = 2000.0;
+        b.phase(ph);
+        b.numerics.samples_per_phase = 200;
+        let mut s = sim(&b);
+        let r = s.run(&mut ());
+        assert_eq!(r.end, fdem::sim::EndState::Completed);
+        // the strong part must not have crushed
+        let top = s
+            .model
+            .bodies
+            .iter()
+            .find(|b| b.name == "top")
+            .unwrap()
+            .tris
+            .clone();
+        let peak_strain_strong = 2.0 * 1.3 * FC / E;
+        assert!(
+            top.clone()
+                .all(|t| s.tri_history[t as usize][1] < peak_strain_strong),
+            "the strong block crushed"
+        );
+        s.energy.crushing
+    };
+    let (coarse, fine) = (energy(2), energy(4));
+    eprintln!("crushing energy: {coarse:.3} J (25 mm rows), {fine:.3} J (12.5 mm rows)");
+    assert!(coarse > 0.5 * GFC * w * 0.1, "crushing {coarse} J");
+    assert!(
+        (fine / coarse - 1.0).abs() < 0.05,
+        "crushing {coarse:.3} J at 25 mm vs {fine:.3} J at 12.5 mm"
+    );
+}

@@ -187,3 +187,52 @@ fn bed_and_head_joints_take_their_own_materials() {
         "bed {bed} head {head}"
     );
 }
+
+/// A mortar bed joint between two bonded units, pulled apart: it absorbs GfI per area.
+#[test]
+fn bonded_interface_in_tension_absorbs_gf1() {
+    let (ft, gf1, w, t) = (0.25e6, 18.0, 0.1, 0.1);
+    let mut b = ModelBuilder::new();
+    b.solid(solid("unit", 7.5e9, 0.0, 1800.0));
+    let mut mortar = solid("mortar", 7.5e9, 0.0, 1800.0);
+    mortar.crack = fdem::joint::CrackLaw::new(ft, 0.35e6, gf1, 125.0, 0.75);
+    b.solid(mortar);
+    for (name, y) in [("low", 0.0), ("high", 0.05)] {
+        let mut blk = block(
+            name,
+            Polygon::rectangle(0.0, y, w, 0.05),
+            "unit",
+            Fidelity::Elastic,
+            Mesher::Delaunay { size: 0.03 },
+        );
+        blk.group = Some("wall".into());
+        b.block(blk);
+    }
+    b.bond("wall", "mortar", "mortar");
+    let ot = gf1 / (fdem::joint::SOFTENING_INTEGRAL * ft);
+    let speed = 0.01;
+    b.support(hold(on("low")));
+    b.support(MotionSpec {
+        nodes: on("high"),
+        dof: [Some(Dof::Velocity(0.0)), Some(Dof::Velocity(speed))],
+    });
+    let mut pull = PhaseSpec::new("pull", 1.2 * ot / speed);
+    pull.velocity_ramp = 0.1 * ot / speed;
+    b.phase(pull);
+    b.measure("force_N", MeasureSpec::Reaction(on("high"), 1));
+    let mut s = sim(&b);
+    let r = s.run(&mut ());
+    assert_eq!(r.end, fdem::sim::EndState::Completed);
+    assert!(s.joint_broken.iter().all(|&b| b));
+    let peak = r.peak("force_N").unwrap();
+    assert!(
+        (peak / (ft * w * t) - 1.0).abs() < 0.02,
+        "peak {:.4e} Pa",
+        peak / (w * t)
+    );
+    let absorbed = s.energy.joint / (w * t);
+    assert!(
+        (absorbed / gf1 - 1.0).abs() < 0.02,
+        "absorbed {absorbed:.3} N/m vs GfI {gf1}"
+    );
+}
