@@ -212,11 +212,15 @@ impl Simulation {
         }
     }
 
-    /// Recomputes the state parts of the ledger: strain energy, and crushing as the
-    /// triangles' absorbed work less strain and viscous energy (near zero for linear units).
+    /// Recomputes the state parts of the ledger: the strain energy, and the crushing
+    /// dissipation as the work absorbed by units with a compression law less their strain
+    /// and viscous energy. Linear units book no crushing, so their balance stays a check.
     pub fn refresh_energy(&mut self) {
         self.energy.strain = self.strain_energy();
-        self.energy.crushing = self.tri_work - self.energy.strain - self.energy.viscous;
+        if !self.curves.is_empty() {
+            self.energy.crushing =
+                self.crush_work - self.strain_energy_split(true) - self.crush_viscous;
+        }
     }
 
     fn sample(&mut self, phase: usize, sums: &[f64], window: u64) -> Sample {

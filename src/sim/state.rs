@@ -14,6 +14,8 @@ pub(crate) const CHUNK: usize = 1024;
 pub(crate) struct Partial {
     pub kinetic: f64,
     pub w_tri: f64,
+    /// Part of `w_tri` on nodes of units with a compression law.
+    pub w_crush: f64,
     pub w_joint: f64,
     pub w_contact: f64,
     pub w_ext: f64,
@@ -80,8 +82,11 @@ pub struct Simulation {
     pub(crate) curves: Vec<[crate::fem::CompressionCurve; 2]>,
     /// Largest compressive strain reached along x and y, per triangle.
     pub tri_history: Vec<[f64; 2]>,
-    /// Work absorbed by the triangles (J): strain energy plus viscous and crushing dissipation.
-    pub(crate) tri_work: f64,
+    /// Work absorbed by the triangles of units with a compression law (J), their viscous
+    /// dissipation (J), and which nodes belong to them.
+    pub(crate) crush_work: f64,
+    pub(crate) crush_viscous: f64,
+    pub(crate) node_crushes: Vec<bool>,
     pub(crate) laws: Vec<Orthotropic>,
     // crack elements
     pub(crate) crack_laws: Vec<CrackLaw>,
@@ -337,7 +342,9 @@ impl Simulation {
             tri_curve,
             curves,
             tri_history: vec![[0.0; 2]; nt],
-            tri_work: 0.0,
+            crush_work: 0.0,
+            crush_viscous: 0.0,
+            node_crushes: vec![false; nn],
             laws,
             crack_laws,
             joint_thick: m
@@ -367,6 +374,11 @@ impl Simulation {
             limit: Default::default(),
             model: model.clone(),
         };
+        for (t, &c) in sim.model.tris.iter().zip(&sim.tri_curve) {
+            if c != u32::MAX {
+                t.iter().for_each(|&n| sim.node_crushes[n as usize] = true);
+            }
+        }
         sim.apply_load_factors();
         sim.limit = sim.critical_step();
         sim.dt = m

@@ -164,6 +164,7 @@ impl Simulation {
             prescribed: pres,
             target_v: tv,
             h_node: hn,
+            node_crushes: crushes,
             ..
         } = self;
         let (pair_f, cs, cl) = (&contacts.forces, &contacts.slot_start, &contacts.slots);
@@ -199,6 +200,9 @@ impl Simulation {
                             p.w_mass += alpha * m * avg[d] * avg[d] * dt;
                         }
                         p.w_tri += ft[d] * avg[d] * dt;
+                        if crushes[i] {
+                            p.w_crush += ft[d] * avg[d] * dt;
+                        }
                         p.w_joint += fj[d] * avg[d] * dt;
                         p.w_contact += fc[d] * avg[d] * dt;
                         p.w_ext += fe[d] * avg[d] * dt;
@@ -225,12 +229,18 @@ impl Simulation {
 
     /// Elastic energy stored in the triangles (J), summed in fixed chunks.
     pub fn strain_energy(&self) -> f64 {
+        self.strain_energy_split(false)
+    }
+
+    /// Strain energy of all triangles, or only of those with a compression law.
+    pub(crate) fn strain_energy_split(&self, crushing_only: bool) -> f64 {
         let (x, tris) = (&self.x, &self.model.tris);
         let per_chunk: Vec<f64> = (0..tris.len())
             .collect::<Vec<_>>()
             .par_chunks(CHUNK)
             .map(|c| {
                 c.iter()
+                    .filter(|&&i| !crushing_only || self.tri_curve[i] != u32::MAX)
                     .map(|&i| {
                         let t = tris[i];
                         let xs = [x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]];
@@ -248,6 +258,7 @@ impl Simulation {
         for p in &self.partials {
             s.kinetic += p.kinetic;
             s.w_tri += p.w_tri;
+            s.w_crush += p.w_crush;
             s.w_joint += p.w_joint;
             s.w_contact += p.w_contact;
             s.w_ext += p.w_ext;
@@ -266,7 +277,7 @@ impl Simulation {
         e.support += s.w_sup;
         e.mass_damping += s.w_mass;
         e.joint -= s.w_joint;
-        self.tri_work -= s.w_tri;
+        self.crush_work -= s.w_crush;
         e.contact -= s.w_contact;
         // viscous dissipation: per-triangle powers summed in fixed chunks
         let visc: f64 = self
@@ -277,6 +288,14 @@ impl Simulation {
             .iter()
             .sum();
         e.viscous += visc * dt;
+        if !self.curves.is_empty() {
+            let (power, curve) = (&self.tri_power, &self.tri_curve);
+            let nl: f64 = (0..power.len())
+                .filter(|&i| curve[i] != u32::MAX)
+                .map(|i| power[i])
+                .sum();
+            self.crush_viscous += nl * dt;
+        }
         e.friction += self.contacts.friction.iter().sum::<f64>();
         self.contacts.drift += 2.0 * s.vmax * dt;
         self.time += dt;

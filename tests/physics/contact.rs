@@ -127,12 +127,7 @@ fn energy_balances_in_an_impact() {
         "{e:?} error {}",
         e.balance_error()
     );
-    // linear units: the work absorbed by the triangles is their strain energy plus
-    // viscous dissipation, so nothing is booked as crushing
+    // linear units book no crushing, so the balance above checked the triangles too
     s.refresh_energy();
-    assert!(
-        s.energy.crushing.abs() < 0.01 * e.external,
-        "{:?}",
-        s.energy
-    );
+    assert_eq!(s.energy.crushing, 0.0);
 }
