@@ -30,6 +30,15 @@ enum Command {
         /// No progress bar or messages.
         #[arg(long)]
         quiet: bool,
+        /// Stop every run after this many steps.
+        #[arg(long)]
+        max_steps: Option<u64>,
+    },
+    /// Builds the script's models without running them: counts, time step, cost, mesh.png.
+    Check {
+        file: PathBuf,
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Draws the stress paths of the material laws (compression.png, crack.png).
     Laws {
@@ -58,31 +67,13 @@ fn main() -> ExitCode {
         }
     }
     match cli.command {
-        Command::Script { file, out, quiet } => {
-            let stem = file
-                .file_stem()
-                .map(|s| s.to_string_lossy().to_string())
-                .unwrap_or_else(|| "run".into());
-            let out = out.unwrap_or_else(|| PathBuf::from("out").join(stem));
-            let stdlib = std::env::var_os("FDEM_STDLIB")
-                .map(PathBuf::from)
-                .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("stdlib"));
-            match run_script(&file, ScriptOptions { out, quiet, stdlib }) {
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(2)
-                }
-                Ok(records) => {
-                    for r in &records {
-                        if let EndState::Unstable(reason) = &r.result.end {
-                            eprintln!("error: run `{}` unstable: {reason}", r.name);
-                            return ExitCode::from(3);
-                        }
-                    }
-                    ExitCode::SUCCESS
-                }
-            }
-        }
+        Command::Script {
+            file,
+            out,
+            quiet,
+            max_steps,
+        } => script(file, out, quiet, false, max_steps),
+        Command::Check { file, out } => script(file, out, true, true, None),
         Command::Bench { size, steps } => bench(size, steps),
         Command::Laws { out } => match fdem::output::write_law_pngs(&out) {
             Ok(()) => ExitCode::SUCCESS,
@@ -91,6 +82,47 @@ fn main() -> ExitCode {
                 ExitCode::from(1)
             }
         },
+    }
+}
+
+fn script(
+    file: PathBuf,
+    out: Option<PathBuf>,
+    quiet: bool,
+    check: bool,
+    max_steps: Option<u64>,
+) -> ExitCode {
+    let stem = file
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "run".into());
+    let out = out.unwrap_or_else(|| PathBuf::from("out").join(stem));
+    let stdlib = std::env::var_os("FDEM_STDLIB")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("stdlib"));
+    match run_script(
+        &file,
+        ScriptOptions {
+            out,
+            quiet,
+            stdlib,
+            check,
+            max_steps,
+        },
+    ) {
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+        Ok(records) => {
+            for r in &records {
+                if let EndState::Unstable(reason) = &r.result.end {
+                    eprintln!("error: run `{}` unstable: {reason}", r.name);
+                    return ExitCode::from(3);
+                }
+            }
+            ExitCode::SUCCESS
+        }
     }
 }
 

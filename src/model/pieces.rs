@@ -142,6 +142,28 @@ pub(super) fn add_group(m: &mut Model, g: &Group) -> Result<()> {
             });
         }
     }
+    if g.bond.is_some() && g.blocks.len() > 1 {
+        let mut bonded = vec![false; g.blocks.len()];
+        let first_body = m.bodies.len() - g.blocks.len();
+        for j in &m.joints {
+            let (a, b) = (
+                m.tri_body[j.tris[0] as usize] as usize,
+                m.tri_body[j.tris[1] as usize] as usize,
+            );
+            if a != b && a >= first_body && b >= first_body {
+                bonded[a - first_body] = true;
+                bonded[b - first_body] = true;
+            }
+        }
+        if let Some(k) = bonded.iter().position(|&b| !b) {
+            let (id, spec) = g.blocks[k];
+            return Err(FdemError::Invalid(format!(
+                "block `{}` (id {id}) is in bonded group `{}` but touches no other block of it: move it, or leave it out of the group",
+                spec.name,
+                spec.group.as_deref().unwrap_or("")
+            )));
+        }
+    }
     for (t, p) in paired.iter().enumerate() {
         let mask: u8 = (0..3).map(|k| ((!p[k]) as u8) << k).sum();
         m.tri_free_edges[global[t] as usize] = mask;

@@ -1,9 +1,11 @@
 //! Files a run leaves behind: `curve.csv`, `curve.png` and `summary.json`.
+mod check;
 mod laws;
 mod plot;
 
 use crate::error::{FdemError, Result};
 use crate::sim::RunResult;
+pub use check::{check_report, write_mesh_png};
 pub use laws::{compression_paths, crack_paths, write_law_pngs};
 pub use plot::write_curve_png;
 use std::io::Write;

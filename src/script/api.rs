@@ -484,6 +484,16 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
 
 fn run(ctx: &Rc<RefCell<Context>>, s: &Scene, name: Option<&str>) -> RResult<RunHandle> {
     let model = s.0.borrow().build().or_else(|e| err(e.to_string()))?;
+    if model.phases.is_empty() {
+        return err("the analysis has no phase, so it would never end: add s.phase(name, #{ duration: ... })");
+    }
+    if model.phases.iter().all(|p| {
+        p.motions
+            .iter()
+            .all(|m| m.dof.iter().all(|d| !matches!(d, Some(Dof::Velocity(_)))))
+    }) {
+        return err("nothing is supported, so the model is a mechanism: hold a base with s.fix(#{ body: ... }) or a phase's `move`");
+    }
     let result = ctx
         .borrow_mut()
         .run_model(model, name)

@@ -18,6 +18,10 @@ pub struct ScriptOptions {
     pub quiet: bool,
     /// Folder of the stdlib modules.
     pub stdlib: PathBuf,
+    /// Build each model and report it, with a mesh picture, instead of running it.
+    pub check: bool,
+    /// Stop every run after this many steps (to try a script quickly).
+    pub max_steps: Option<u64>,
 }
 
 /// One analysis a script ran.
@@ -62,7 +66,21 @@ impl Context {
             source,
         })?;
         let mut sim = Simulation::new(Arc::new(model))?;
+        sim.max_steps = self.opts.max_steps;
         let (n, t, j) = sim.counts();
+        if self.opts.check {
+            let report = crate::output::check_report(&name, &sim);
+            println!("{report}");
+            crate::output::write_mesh_png(&out.join("mesh.png"), &sim)?;
+            println!("{name}: wrote {}", out.join("mesh.png").display());
+            let result = Rc::new(sim.unrun_result());
+            self.records.push(RunRecord {
+                name,
+                out,
+                result: result.clone(),
+            });
+            return Ok(result);
+        }
         let bar = if self.opts.quiet {
             indicatif::ProgressBar::hidden()
         } else {

@@ -17,6 +17,8 @@ pub struct Sample {
 #[derive(Clone, Debug, PartialEq)]
 pub enum EndState {
     Completed,
+    /// Stopped at the step limit of the run options.
+    Stopped,
     Unstable(String),
 }
 
@@ -24,6 +26,7 @@ impl EndState {
     pub fn label(&self) -> &'static str {
         match self {
             EndState::Completed => "completed",
+            EndState::Stopped => "stopped",
             EndState::Unstable(_) => "unstable",
         }
     }
@@ -155,6 +158,11 @@ impl Simulation {
                     }
                     self.apply_load_factors();
                 }
+                if self.max_steps.is_some_and(|m| self.step >= m) {
+                    end = EndState::Stopped;
+                    samples.push(self.sample(pi, &sums, window));
+                    break 'phases;
+                }
                 let res = self.step();
                 for (j, m) in model.measures.iter().enumerate() {
                     if let MeasureKind::Reaction(nodes, d) = &m.kind {
@@ -220,6 +228,22 @@ impl Simulation {
         if !self.curves.is_empty() {
             self.energy.crushing =
                 self.crush_work - self.strain_energy_split(true) - self.crush_viscous;
+        }
+    }
+
+    /// The result of a model that was built but not run (`fdem check`).
+    pub fn unrun_result(&self) -> RunResult {
+        RunResult {
+            measures: self.model.measures.iter().map(|m| m.name.clone()).collect(),
+            samples: vec![],
+            end: EndState::Stopped,
+            steps: 0,
+            wall_time: 0.0,
+            limit: self.limit.clone(),
+            counts: self.counts(),
+            broken: 0,
+            contact_pairs: 0,
+            detections: 0,
         }
     }
 

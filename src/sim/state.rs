@@ -114,6 +114,8 @@ pub struct Simulation {
     pub step: u64,
     pub energy: Energy,
     pub limit: super::StepLimit,
+    /// Stop a run after this many steps.
+    pub max_steps: Option<u64>,
 }
 
 /// Sum over one node's slots of a per-element force buffer: slot `s` is local node
@@ -372,6 +374,7 @@ impl Simulation {
             step: 0,
             energy: Energy::default(),
             limit: Default::default(),
+            max_steps: None,
             model: model.clone(),
         };
         for (t, &c) in sim.model.tris.iter().zip(&sim.tri_curve) {

@@ -170,3 +170,113 @@ fn bad_material_values_name_the_field() {
         );
     }
 }
+
+const BASE: &str = r#"
+let s = scene();
+s.material("stone", #{ E: 10*GPa, nu: 0.2, density: 2500*kg_m3, ft: 3*MPa, GfI: 100*N_m });
+s.block("base", rect(0, -0.05, 0.4, 0.05), #{ material: "stone", fidelity: "elastic", grid: [8, 1], thickness: 0.1 });
+"#;
+
+/// Each user error gets its message and the line of the call that caused it.
+#[test]
+fn user_errors_have_messages_and_lines() {
+    let cases = [
+        // a model without supports
+        ("s.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "mechanism", 6),
+        // a run without an end
+        ("s.fix(#{ body: \"base\" });\ns.run();\n", "no phase", 6),
+        // an import that is not there
+        ("import \"no_such_module\" as x;\n", "no_such_module", 5),
+        // a bonded block that touches nothing
+        ("s.block(\"far\", rect(1, 1, 0.1, 0.1), #{ material: \"stone\", size: 0.05, thickness: 0.1, group: \"g\" });\ns.block(\"near\", rect(0, 0, 0.1, 0.1), #{ material: \"stone\", size: 0.05, thickness: 0.1, group: \"g\" });\ns.block(\"next\", rect(0.1, 0, 0.1, 0.1), #{ material: \"stone\", size: 0.05, thickness: 0.1, group: \"g\" });\ns.bond(\"g\", \"stone\");\ns.fix(#{ body: \"base\" });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "touches no other block", 11),
+        // overlapping blocks
+        ("s.block(\"b\", rect(0.1, -0.02, 0.1, 0.1), #{ material: \"stone\", size: 0.05, thickness: 0.1 });\ns.fix(#{ body: \"base\" });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "overlap", 8),
+        // an empty selection
+        ("s.fix(#{ body: \"base\", region: [5, 5, 6, 6] });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "matches no node", 7),
+        // a zero dimension
+        ("s.block(\"b\", rect(0, 0, 0.0, 0.1), #{ material: \"stone\", size: 0.05, thickness: 0.1 });\n", "must be positive", 5),
+        // a wrong type
+        ("s.block(\"b\", rect(0, 0, 0.1, 0.1), #{ material: \"stone\", size: \"big\", thickness: 0.1 });\n", "`size` must be a number", 5),
+    ];
+    for (k, (tail, needle, line)) in cases.iter().enumerate() {
+        let (file, out) = write_script(&format!("usererr{k}"), &format!("{BASE}{tail}"));
+        let o = fdem(&file, &out);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "case {k}: {err}");
+        assert!(
+            err.contains(needle),
+            "case {k}: expected `{needle}` in {err}"
+        );
+        assert!(
+            err.contains(&format!("{}:{line}:", file.display())),
+            "case {k}: expected line {line} in {err}"
+        );
+    }
+}
+
+/// `fdem check` reports the model and draws it without running it.
+#[test]
+fn check_reports_counts_and_draws_the_mesh() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let out = std::env::temp_dir().join(format!("fdem-check-{}", std::process::id()));
+    let o = Command::new(env!("CARGO_BIN_EXE_fdem"))
+        .args([
+            "check",
+            root.join("scripts/pushover.rhai").to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("23 blocks") && text.contains("bonded joints") && text.contains("limited by"),
+        "{text}"
+    );
+    let png = std::fs::read(out.join("mesh.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    assert!(
+        !out.join("curve.csv").exists(),
+        "check must not run the model"
+    );
+}
+
+/// Every shipped script runs through the real CLI (shortened to a few thousand steps).
+#[test]
+fn every_shipped_script_runs() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let mut n = 0;
+    for entry in std::fs::read_dir(root.join("scripts")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "rhai") {
+            let out =
+                std::env::temp_dir().join(format!("fdem-scripts-{}-{}", std::process::id(), n));
+            let o = Command::new(env!("CARGO_BIN_EXE_fdem"))
+                .args([
+                    "script",
+                    path.to_str().unwrap(),
+                    "--out",
+                    out.to_str().unwrap(),
+                    "--quiet",
+                    "--max-steps",
+                    "3000",
+                ])
+                .output()
+                .unwrap();
+            assert!(
+                o.status.success(),
+                "{}: {}",
+                path.display(),
+                String::from_utf8_lossy(&o.stderr)
+            );
+            assert!(
+                out.join("curve.csv").exists() && out.join("summary.json").exists(),
+                "{}",
+                path.display()
+            );
+            n += 1;
+        }
+    }
+    assert!(n >= 1);
+}
