@@ -114,7 +114,7 @@ fn script(
             eprintln!("error: {e}");
             ExitCode::from(2)
         }
-        Ok(records) => {
+        Ok((records, _)) => {
             for r in &records {
                 if let EndState::Unstable(reason) = &r.result.end {
                     eprintln!("error: run `{}` unstable: {reason}", r.name);

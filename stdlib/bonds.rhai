@@ -1,29 +1,98 @@
 // Masonry bonds. Units are given with their joints included (simplified micro-model):
 // a 210 x 52 mm brick with 10 mm joints is a 220 x 62 mm unit, and the joints are
-// zero-thickness crack elements of the bond's mortar.
+// zero-thickness crack elements of the bond's mortar (s.bond(group, bed, head)).
+//
+// Options shared by every bond (SI units):
+//   x0, y0        lower-left corner of the wall (m)
+//   length        wall length (m); courses: number of courses
+//   unit_w, unit_h  stretcher length and course height, joints included (m)
+//   material, size, thickness, group, prefix   as for s.block
+//   voids         optional [[x0, y0, x1, y1], ...]: rectangles left empty (openings,
+//                 lintels); their bottom and top must lie on course lines
+// Every bond returns the number of units it added.
 
 /// Running (stretcher) bond: courses offset by half a unit, half units at alternate ends.
-/// Options (SI units): x0, y0, length, courses, unit_w, unit_h, material, size,
-/// thickness, group, prefix. Returns the number of blocks added.
 fn running_bond(s, o) {
+    let w = o.unit_w;
+    lay(s, o, |c| if c % 2 == 0 { [0.0, [w]] } else { [w / 2.0, [w]] })
+}
+
+/// Stack bond: units above each other, continuous head joints.
+fn stack_bond(s, o) {
+    let w = o.unit_w;
+    lay(s, o, |c| [0.0, [w]])
+}
+
+/// Header bond: all headers (half units), courses offset by a quarter unit.
+fn header_bond(s, o) {
+    let w = o.unit_w;
+    lay(s, o, |c| if c % 2 == 0 { [0.0, [w / 2.0]] } else { [w / 4.0, [w / 2.0]] })
+}
+
+/// English bond: stretcher courses alternate with header courses; a queen closer
+/// (quarter unit) starts each header course.
+fn english_bond(s, o) {
+    let w = o.unit_w;
+    lay(s, o, |c| if c % 2 == 0 { [0.0, [w]] } else { [w / 4.0, [w / 2.0]] })
+}
+
+/// Flemish bond: stretchers and headers alternate in every course, headers centred on
+/// the stretchers below; a queen closer starts every other course.
+fn flemish_bond(s, o) {
+    let w = o.unit_w;
+    lay(s, o, |c| if c % 2 == 0 { [0.0, [w, w / 2.0]] } else { [w / 4.0, [w / 2.0, w]] })
+}
+
+/// Lays the courses: `pattern(c)` gives [closer width, [repeating unit widths]].
+fn lay(s, o, pattern) {
     let n = 0;
     let x_end = o.x0 + o.length;
+    let voids = if "voids" in o { o.voids } else { [] };
     for c in 0..o.courses {
         let y = o.y0 + c * o.unit_h;
+        let p = pattern.call(c);
+        let first = p[0];
+        let widths = p[1];
         let x = o.x0;
         let k = 0;
         while x < x_end - 1e-9 {
-            let w = if k == 0 && c % 2 == 1 { o.unit_w / 2.0 } else { o.unit_w };
+            let w = if k == 0 && first > 0.0 { first } else { widths[(if first > 0.0 { k - 1 } else { k }) % widths.len()] };
             if x + w > x_end - 1e-9 { w = x_end - x; }
-            let name = `${o.prefix}c${c}u${k}`;
-            s.block(name, rect(x, y, w, o.unit_h), #{
-                material: o.material, size: o.size, thickness: o.thickness,
-                group: o.group, tag: "unit", fidelity: "fracturable"
-            });
+            for piece in cut(x, x + w, y, y + o.unit_h, voids) {
+                let name = `${o.prefix}c${c}u${k}` + (if piece[2] > 0 { `p${piece[2]}` } else { "" });
+                s.block(name, rect(piece[0], y, piece[1] - piece[0], o.unit_h), #{
+                    material: o.material, size: o.size, thickness: o.thickness,
+                    group: o.group, tag: "unit", fidelity: "fracturable"
+                });
+                n += 1;
+            }
             x += w;
             k += 1;
-            n += 1;
         }
     }
     n
+}
+
+/// The parts of [xa, xb] left outside the voids on the course [ya, yb]:
+/// a list of [x0, x1, part index].
+fn cut(xa, xb, ya, yb, voids) {
+    let parts = [[xa, xb]];
+    for v in voids {
+        let inside = v[1] <= ya + 1e-9 && v[3] >= yb - 1e-9;
+        let outside = v[3] <= ya + 1e-9 || v[1] >= yb - 1e-9;
+        if !inside && !outside {
+            throw `the void [${v[0]}, ${v[1]}, ${v[2]}, ${v[3]}] cuts the course ${ya}..${yb}: put its bottom and top on course lines`;
+        }
+        if inside {
+            let next = [];
+            for p in parts {
+                if v[0] > p[0] + 1e-9 { next.push([p[0], min(p[1], v[0])]); }
+                if v[2] < p[1] - 1e-9 { next.push([max(p[0], v[2]), p[1]]); }
+            }
+            parts = next;
+        }
+    }
+    let out = [];
+    for (p, i) in parts { if p[1] - p[0] > 1e-6 { out.push([p[0], p[1], i]); } }
+    out
 }

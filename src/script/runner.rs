@@ -35,6 +35,10 @@ pub struct RunRecord {
 pub(super) struct Context {
     opts: ScriptOptions,
     pub records: Vec<RunRecord>,
+    /// Every scene the script created, in order.
+    pub scenes: Vec<Rc<RefCell<crate::ModelBuilder>>>,
+    /// CSV files the script appended rows to: name → header.
+    pub tables: std::collections::HashMap<String, Vec<String>>,
 }
 
 struct Bar(indicatif::ProgressBar);
@@ -52,6 +56,31 @@ impl Progress for Bar {
 }
 
 impl Context {
+    pub(super) fn out_dir(&self) -> &Path {
+        &self.opts.out
+    }
+
+    /// Appends a row to `<out>/<name>.csv`, writing the header with the first row; the
+    /// columns are the row's keys, in the order of the first row.
+    pub(super) fn append_row(&mut self, name: &str, row: &[(String, String)]) -> Result<()> {
+        use std::io::Write;
+        let safe: String = name.chars().filter(|c| c.is_ascii_alphanumeric() || *c == '_' || *c == '-').collect();
+        if safe.is_empty() || safe != name {
+            return Err(FdemError::Invalid(format!("table name `{name}`: use letters, digits, `_` and `-` only")));
+        }
+        std::fs::create_dir_all(&self.opts.out).map_err(|source| FdemError::Io { path: self.opts.out.display().to_string(), source })?;
+        let path = self.opts.out.join(format!("{safe}.csv"));
+        let io = |source| FdemError::Io { path: path.display().to_string(), source };
+        let first = !self.tables.contains_key(name);
+        let header = self.tables.entry(name.to_string()).or_insert_with(|| row.iter().map(|(k, _)| k.clone()).collect()).clone();
+        let mut f = std::fs::OpenOptions::new().create(true).append(!first).write(true).truncate(first).open(&path).map_err(io)?;
+        if first {
+            writeln!(f, "{}", header.join(",")).map_err(io)?;
+        }
+        let cells: Vec<String> = header.iter().map(|h| row.iter().find(|(k, _)| k == h).map(|(_, v)| v.clone()).unwrap_or_default()).collect();
+        writeln!(f, "{}", cells.join(",")).map_err(io)
+    }
+
     pub(super) fn run_model(&mut self, model: Model, name: Option<&str>) -> Result<Rc<RunResult>> {
         let name = name
             .map(str::to_string)
@@ -127,8 +156,8 @@ impl Context {
     }
 }
 
-/// Runs a script file; returns the analyses it ran.
-pub fn run_script(path: &Path, opts: ScriptOptions) -> Result<Vec<RunRecord>> {
+/// Runs a script file; returns the analyses it ran and the scenes it built.
+pub fn run_script(path: &Path, opts: ScriptOptions) -> Result<(Vec<RunRecord>, Vec<crate::ModelBuilder>)> {
     let file = path.display().to_string();
     let source = std::fs::read_to_string(path).map_err(|source| FdemError::Io {
         path: file.clone(),
@@ -137,6 +166,8 @@ pub fn run_script(path: &Path, opts: ScriptOptions) -> Result<Vec<RunRecord>> {
     let ctx = Rc::new(RefCell::new(Context {
         opts: opts.clone(),
         records: vec![],
+        scenes: vec![],
+        tables: Default::default(),
     }));
     let mut engine = Engine::new();
     engine.set_max_operations(2_000_000_000);
@@ -173,5 +204,6 @@ pub fn run_script(path: &Path, opts: ScriptOptions) -> Result<Vec<RunRecord>> {
         .run_ast_with_scope(&mut scope, &ast)
         .map_err(script_error)?;
     let records = ctx.borrow().records.clone();
-    Ok(records)
+    let scenes = ctx.borrow().scenes.iter().map(|s| s.borrow().clone()).collect();
+    Ok((records, scenes))
 }

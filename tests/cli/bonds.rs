@@ -1,0 +1,113 @@
+//! Bond generators of the stdlib: counts, overlap rules, areas, openings.
+use fdem::script::{run_script, ScriptOptions};
+use std::path::PathBuf;
+
+fn scenes(body: &str) -> Vec<fdem::ModelBuilder> {
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = N.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+    let dir = std::env::temp_dir().join(format!("fdem-bonds-{}-{k}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bond.rhai");
+    std::fs::write(&file, body).unwrap();
+    let opts = ScriptOptions {
+        out: dir.join("out"),
+        quiet: true,
+        stdlib: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("stdlib"),
+        check: true,
+        max_steps: None,
+    };
+    run_script(&file, opts).map_err(|e| e.to_string()).unwrap().1
+}
+
+fn wall(bond: &str, extra: &str) -> fdem::ModelBuilder {
+    let body = format!(
+        r#"import "bonds" as bonds;
+import "openings" as openings;
+let s = scene();
+s.material("brick", #{{ E: 7.5e9, density: 1800, ft: 2e6, GfI: 80 }});
+let o = #{{ x0: 0.0, y0: 0.0, length: 0.99, courses: 8, unit_w: 0.22, unit_h: 0.062,
+           material: "brick", size: 0.04, thickness: 0.1, group: "wall", prefix: "b" }};
+{extra}
+bonds::{bond}(s, o);
+"#
+    );
+    scenes(&body).remove(0)
+}
+
+fn area(b: &fdem::ModelBuilder) -> f64 {
+    b.blocks.iter().map(|k| k.outline.area()).sum()
+}
+
+/// x positions of the head joints of each course (wall ends left out).
+fn head_joints(b: &fdem::ModelBuilder, courses: usize, unit_h: f64, length: f64) -> Vec<Vec<f64>> {
+    (0..courses)
+        .map(|c| {
+            let y = (c as f64 + 0.5) * unit_h;
+            let mut xs: Vec<f64> = b
+                .blocks
+                .iter()
+                .filter(|k| { let bb = k.outline.bounds(); bb[1] < y && bb[3] > y })
+                .map(|k| k.outline.bounds()[2])
+                .filter(|x| *x < length - 1e-9)
+                .collect();
+            xs.sort_by(f64::total_cmp);
+            xs
+        })
+        .collect()
+}
+
+#[test]
+fn running_bond_has_no_continuous_head_joints() {
+    let b = wall("running_bond", "");
+    assert!((area(&b) - 0.99 * 8.0 * 0.062).abs() < 1e-9, "area {}", area(&b));
+    // 0.99 m = 4.5 units: 5 blocks in even courses (last one half), 5 in odd (half first)
+    assert_eq!(b.blocks.len(), 40);
+    let heads = head_joints(&b, 8, 0.062, 0.99);
+    for c in 1..8 {
+        for x in &heads[c] {
+            assert!(heads[c - 1].iter().all(|y| (x - y).abs() > 0.05), "course {c}: head joint at {x} continues");
+        }
+    }
+}
+
+#[test]
+fn stack_bond_has_continuous_head_joints() {
+    let b = wall("stack_bond", "");
+    let heads = head_joints(&b, 8, 0.062, 0.99);
+    assert!(heads.windows(2).all(|w| w[0] == w[1]));
+    assert!((area(&b) - 0.99 * 8.0 * 0.062).abs() < 1e-9);
+}
+
+#[test]
+fn english_flemish_and_header_bonds_fill_the_wall() {
+    for bond in ["english_bond", "flemish_bond", "header_bond"] {
+        let b = wall(bond, "");
+        assert!((area(&b) - 0.99 * 8.0 * 0.062).abs() < 1e-9, "{bond}: area {}", area(&b));
+        let heads = head_joints(&b, 8, 0.062, 0.99);
+        for c in 1..8 {
+            for x in &heads[c] {
+                assert!(heads[c - 1].iter().all(|y| (x - y).abs() > 0.01), "{bond}, course {c}: head joint at {x} continues");
+            }
+        }
+    }
+    // English: stretcher courses of 220 mm, header courses of 110 mm with a queen closer
+    let b = wall("english_bond", "");
+    let widths: Vec<f64> = b.blocks.iter().map(|k| { let bb = k.outline.bounds(); bb[2] - bb[0] }).collect();
+    assert!(widths.iter().any(|w| (w - 0.055).abs() < 1e-9), "a queen closer");
+    assert!(widths.iter().any(|w| (w - 0.11).abs() < 1e-9) && widths.iter().any(|w| (w - 0.22).abs() < 1e-9));
+}
+
+#[test]
+fn window_is_cut_out_of_the_bond() {
+    let b = wall("running_bond", "o = openings::with_window(o, 0.33, 0.124, 0.33, 0.248, 0.062, 0.1);");
+    let opening = 0.33 * 0.248;
+    let lintel = (0.33 + 0.2) * 0.062;
+    let expect = 0.99 * 8.0 * 0.062 - opening - lintel;
+    assert!((area(&b) - expect).abs() < 1e-9, "area {} vs {expect}", area(&b));
+    // no unit overlaps the window
+    for k in &b.blocks {
+        let bb = k.outline.bounds();
+        let overlap = bb[0] < 0.66 - 1e-9 && bb[2] > 0.33 + 1e-9 && bb[1] < 0.372 - 1e-9 && bb[3] > 0.124 + 1e-9;
+        assert!(!overlap, "{} overlaps the window", k.name);
+    }
+}
