@@ -238,6 +238,16 @@ pub fn mesh_group(polys: &[Polygon], size: f64) -> Result<(MeshPiece, Vec<usize>
     if !(size > 0.0) {
         return Err(MeshError::BadSize(size));
     }
+    // snap vertices to a 1e-9 m grid so that corners computed along different paths
+    // (0.33 − 0.11 against 0.22) coincide instead of leaving slivers
+    let snap = |v: f64| (v * 1e9).round() / 1e9;
+    let polys: Vec<Polygon> = polys
+        .iter()
+        .map(|p| Polygon {
+            points: p.points.iter().map(|q| [snap(q[0]), snap(q[1])]).collect(),
+        })
+        .collect();
+    let polys = &polys[..];
     let mut all: Vec<[f64; 2]> = polys
         .iter()
         .flat_map(|p| p.points.iter().copied())

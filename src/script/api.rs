@@ -298,15 +298,25 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
         let cells: Vec<(String, String)> = row
             .iter()
             .map(|(k, v)| {
-                let text = if let Ok(f) = num(v, k) { format!("{f:.9e}") } else { v.to_string() };
+                let text = if let Ok(f) = num(v, k) {
+                    format!("{f:.9e}")
+                } else {
+                    v.to_string()
+                };
                 (k.to_string(), text)
             })
             .collect();
-        c3.borrow_mut().append_row(table, &cells).or_else(|e| err(e.to_string()))
+        c3.borrow_mut()
+            .append_row(table, &cells)
+            .or_else(|e| err(e.to_string()))
     });
     let c4 = ctx.clone();
-    engine.register_fn("out_dir", move || c4.borrow().out_dir().display().to_string());
-    engine.register_get("block_count", |s: &mut Scene| s.0.borrow().blocks.len() as i64);
+    engine.register_fn("out_dir", move || {
+        c4.borrow().out_dir().display().to_string()
+    });
+    engine.register_get("block_count", |s: &mut Scene| {
+        s.0.borrow().blocks.len() as i64
+    });
     engine.register_fn("blocks", |s: &mut Scene| -> Array {
         s.0.borrow()
             .blocks
@@ -317,7 +327,10 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
                 m.insert("name".into(), b.name.clone().into());
                 m.insert("tag".into(), b.tag.clone().into());
                 m.insert("area".into(), Dynamic::from(b.outline.area()));
-                m.insert("bounds".into(), Dynamic::from(bb.iter().map(|v| Dynamic::from(*v)).collect::<Array>()));
+                m.insert(
+                    "bounds".into(),
+                    Dynamic::from(bb.iter().map(|v| Dynamic::from(*v)).collect::<Array>()),
+                );
                 Dynamic::from(m)
             })
             .collect()

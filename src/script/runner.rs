@@ -64,20 +64,49 @@ impl Context {
     /// columns are the row's keys, in the order of the first row.
     pub(super) fn append_row(&mut self, name: &str, row: &[(String, String)]) -> Result<()> {
         use std::io::Write;
-        let safe: String = name.chars().filter(|c| c.is_ascii_alphanumeric() || *c == '_' || *c == '-').collect();
+        let safe: String = name
+            .chars()
+            .filter(|c| c.is_ascii_alphanumeric() || *c == '_' || *c == '-')
+            .collect();
         if safe.is_empty() || safe != name {
-            return Err(FdemError::Invalid(format!("table name `{name}`: use letters, digits, `_` and `-` only")));
+            return Err(FdemError::Invalid(format!(
+                "table name `{name}`: use letters, digits, `_` and `-` only"
+            )));
         }
-        std::fs::create_dir_all(&self.opts.out).map_err(|source| FdemError::Io { path: self.opts.out.display().to_string(), source })?;
+        std::fs::create_dir_all(&self.opts.out).map_err(|source| FdemError::Io {
+            path: self.opts.out.display().to_string(),
+            source,
+        })?;
         let path = self.opts.out.join(format!("{safe}.csv"));
-        let io = |source| FdemError::Io { path: path.display().to_string(), source };
+        let io = |source| FdemError::Io {
+            path: path.display().to_string(),
+            source,
+        };
         let first = !self.tables.contains_key(name);
-        let header = self.tables.entry(name.to_string()).or_insert_with(|| row.iter().map(|(k, _)| k.clone()).collect()).clone();
-        let mut f = std::fs::OpenOptions::new().create(true).append(!first).write(true).truncate(first).open(&path).map_err(io)?;
+        let header = self
+            .tables
+            .entry(name.to_string())
+            .or_insert_with(|| row.iter().map(|(k, _)| k.clone()).collect())
+            .clone();
+        let mut f = std::fs::OpenOptions::new()
+            .create(true)
+            .append(!first)
+            .write(true)
+            .truncate(first)
+            .open(&path)
+            .map_err(io)?;
         if first {
             writeln!(f, "{}", header.join(",")).map_err(io)?;
         }
-        let cells: Vec<String> = header.iter().map(|h| row.iter().find(|(k, _)| k == h).map(|(_, v)| v.clone()).unwrap_or_default()).collect();
+        let cells: Vec<String> = header
+            .iter()
+            .map(|h| {
+                row.iter()
+                    .find(|(k, _)| k == h)
+                    .map(|(_, v)| v.clone())
+                    .unwrap_or_default()
+            })
+            .collect();
         writeln!(f, "{}", cells.join(",")).map_err(io)
     }
 
@@ -99,9 +128,19 @@ impl Context {
         let (n, t, j) = sim.counts();
         if self.opts.check {
             let report = crate::output::check_report(&name, &sim);
-            println!("{report}");
+            {
+                use std::io::Write;
+                let _ = writeln!(std::io::stdout(), "{report}");
+            }
             crate::output::write_mesh_png(&out.join("mesh.png"), &sim)?;
-            println!("{name}: wrote {}", out.join("mesh.png").display());
+            {
+                use std::io::Write;
+                let _ = writeln!(
+                    std::io::stdout(),
+                    "{name}: wrote {}",
+                    out.join("mesh.png").display()
+                );
+            }
             let result = Rc::new(sim.unrun_result());
             self.records.push(RunRecord {
                 name,
@@ -157,7 +196,10 @@ impl Context {
 }
 
 /// Runs a script file; returns the analyses it ran and the scenes it built.
-pub fn run_script(path: &Path, opts: ScriptOptions) -> Result<(Vec<RunRecord>, Vec<crate::ModelBuilder>)> {
+pub fn run_script(
+    path: &Path,
+    opts: ScriptOptions,
+) -> Result<(Vec<RunRecord>, Vec<crate::ModelBuilder>)> {
     let file = path.display().to_string();
     let source = std::fs::read_to_string(path).map_err(|source| FdemError::Io {
         path: file.clone(),
@@ -179,7 +221,10 @@ pub fn run_script(path: &Path, opts: ScriptOptions) -> Result<(Vec<RunRecord>, V
     resolvers.push(FileModuleResolver::new_with_path(&opts.stdlib));
     engine.set_module_resolver(resolvers);
     register(&mut engine, ctx.clone());
-    engine.on_print(|s| println!("{s}"));
+    engine.on_print(|s| {
+        use std::io::Write;
+        let _ = writeln!(std::io::stdout(), "{s}");
+    });
     let mut scope = Scope::new();
     for (name, v) in UNITS {
         scope.push_constant(*name, *v);
@@ -204,6 +249,11 @@ pub fn run_script(path: &Path, opts: ScriptOptions) -> Result<(Vec<RunRecord>, V
         .run_ast_with_scope(&mut scope, &ast)
         .map_err(script_error)?;
     let records = ctx.borrow().records.clone();
-    let scenes = ctx.borrow().scenes.iter().map(|s| s.borrow().clone()).collect();
+    let scenes = ctx
+        .borrow()
+        .scenes
+        .iter()
+        .map(|s| s.borrow().clone())
+        .collect();
     Ok((records, scenes))
 }

@@ -16,7 +16,10 @@ fn scenes(body: &str) -> Vec<fdem::ModelBuilder> {
         check: true,
         max_steps: None,
     };
-    run_script(&file, opts).map_err(|e| e.to_string()).unwrap().1
+    run_script(&file, opts)
+        .map_err(|e| e.to_string())
+        .unwrap()
+        .1
 }
 
 fn wall(bond: &str, extra: &str) -> fdem::ModelBuilder {
@@ -46,7 +49,10 @@ fn head_joints(b: &fdem::ModelBuilder, courses: usize, unit_h: f64, length: f64)
             let mut xs: Vec<f64> = b
                 .blocks
                 .iter()
-                .filter(|k| { let bb = k.outline.bounds(); bb[1] < y && bb[3] > y })
+                .filter(|k| {
+                    let bb = k.outline.bounds();
+                    bb[1] < y && bb[3] > y
+                })
                 .map(|k| k.outline.bounds()[2])
                 .filter(|x| *x < length - 1e-9)
                 .collect();
@@ -59,13 +65,20 @@ fn head_joints(b: &fdem::ModelBuilder, courses: usize, unit_h: f64, length: f64)
 #[test]
 fn running_bond_has_no_continuous_head_joints() {
     let b = wall("running_bond", "");
-    assert!((area(&b) - 0.99 * 8.0 * 0.062).abs() < 1e-9, "area {}", area(&b));
+    assert!(
+        (area(&b) - 0.99 * 8.0 * 0.062).abs() < 1e-9,
+        "area {}",
+        area(&b)
+    );
     // 0.99 m = 4.5 units: 5 blocks in even courses (last one half), 5 in odd (half first)
     assert_eq!(b.blocks.len(), 40);
     let heads = head_joints(&b, 8, 0.062, 0.99);
     for c in 1..8 {
         for x in &heads[c] {
-            assert!(heads[c - 1].iter().all(|y| (x - y).abs() > 0.05), "course {c}: head joint at {x} continues");
+            assert!(
+                heads[c - 1].iter().all(|y| (x - y).abs() > 0.05),
+                "course {c}: head joint at {x} continues"
+            );
         }
     }
 }
@@ -82,32 +95,62 @@ fn stack_bond_has_continuous_head_joints() {
 fn english_flemish_and_header_bonds_fill_the_wall() {
     for bond in ["english_bond", "flemish_bond", "header_bond"] {
         let b = wall(bond, "");
-        assert!((area(&b) - 0.99 * 8.0 * 0.062).abs() < 1e-9, "{bond}: area {}", area(&b));
+        assert!(
+            (area(&b) - 0.99 * 8.0 * 0.062).abs() < 1e-9,
+            "{bond}: area {}",
+            area(&b)
+        );
         let heads = head_joints(&b, 8, 0.062, 0.99);
         for c in 1..8 {
             for x in &heads[c] {
-                assert!(heads[c - 1].iter().all(|y| (x - y).abs() > 0.01), "{bond}, course {c}: head joint at {x} continues");
+                assert!(
+                    heads[c - 1].iter().all(|y| (x - y).abs() > 0.01),
+                    "{bond}, course {c}: head joint at {x} continues"
+                );
             }
         }
     }
     // English: stretcher courses of 220 mm, header courses of 110 mm with a queen closer
     let b = wall("english_bond", "");
-    let widths: Vec<f64> = b.blocks.iter().map(|k| { let bb = k.outline.bounds(); bb[2] - bb[0] }).collect();
-    assert!(widths.iter().any(|w| (w - 0.055).abs() < 1e-9), "a queen closer");
-    assert!(widths.iter().any(|w| (w - 0.11).abs() < 1e-9) && widths.iter().any(|w| (w - 0.22).abs() < 1e-9));
+    let widths: Vec<f64> = b
+        .blocks
+        .iter()
+        .map(|k| {
+            let bb = k.outline.bounds();
+            bb[2] - bb[0]
+        })
+        .collect();
+    assert!(
+        widths.iter().any(|w| (w - 0.055).abs() < 1e-9),
+        "a queen closer"
+    );
+    assert!(
+        widths.iter().any(|w| (w - 0.11).abs() < 1e-9)
+            && widths.iter().any(|w| (w - 0.22).abs() < 1e-9)
+    );
 }
 
 #[test]
 fn window_is_cut_out_of_the_bond() {
-    let b = wall("running_bond", "o = openings::with_window(o, 0.33, 0.124, 0.33, 0.248, 0.062, 0.1);");
+    let b = wall(
+        "running_bond",
+        "o = openings::with_window(o, 0.33, 0.124, 0.33, 0.248, 0.062, 0.1);",
+    );
     let opening = 0.33 * 0.248;
     let lintel = (0.33 + 0.2) * 0.062;
     let expect = 0.99 * 8.0 * 0.062 - opening - lintel;
-    assert!((area(&b) - expect).abs() < 1e-9, "area {} vs {expect}", area(&b));
+    assert!(
+        (area(&b) - expect).abs() < 1e-9,
+        "area {} vs {expect}",
+        area(&b)
+    );
     // no unit overlaps the window
     for k in &b.blocks {
         let bb = k.outline.bounds();
-        let overlap = bb[0] < 0.66 - 1e-9 && bb[2] > 0.33 + 1e-9 && bb[1] < 0.372 - 1e-9 && bb[3] > 0.124 + 1e-9;
+        let overlap = bb[0] < 0.66 - 1e-9
+            && bb[2] > 0.33 + 1e-9
+            && bb[1] < 0.372 - 1e-9
+            && bb[3] > 0.124 + 1e-9;
         assert!(!overlap, "{} overlaps the window", k.name);
     }
 }
