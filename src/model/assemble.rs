@@ -22,6 +22,7 @@ pub(super) fn assemble(b: &ModelBuilder) -> Result<Model> {
         phases: vec![],
         measures: vec![],
         numerics: b.numerics.clone(),
+        histories: b.histories.clone(),
     };
     let solid_of = |name: &str| b.solids.iter().position(|s| s.name == name).unwrap() as u32;
     let mut seen = std::collections::HashSet::new();

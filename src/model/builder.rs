@@ -129,6 +129,8 @@ pub struct ModelBuilder {
     /// `(group, bed, head)`: joints between blocks of the group use these materials'
     /// crack laws, `bed` for joints closer to horizontal, `head` for the others.
     pub bonds: Vec<(String, String, String)>,
+    /// Velocity histories for `Dof::History`.
+    pub histories: Vec<Vec<[f64; 2]>>,
 }
 
 impl ModelBuilder {
@@ -165,6 +167,26 @@ impl ModelBuilder {
     pub fn bond(&mut self, group: &str, bed: &str, head: &str) {
         self.bonds.retain(|(g, _, _)| g != group);
         self.bonds.push((group.into(), bed.into(), head.into()));
+    }
+
+    /// Adds a ground motion from `(t, a)` samples (s, m/s²): integrated to a velocity
+    /// history by the trapezoidal rule, starting at rest. Returns its id for `Dof::History`.
+    pub fn acceleration_history(&mut self, samples: &[[f64; 2]]) -> Result<usize> {
+        if samples.len() < 2 || samples.windows(2).any(|w| !(w[1][0] > w[0][0])) {
+            return Err(FdemError::Invalid(
+                "an acceleration history needs at least two rows with increasing time".into(),
+            ));
+        }
+        let mut v = vec![[samples[0][0], 0.0]];
+        for w in samples.windows(2) {
+            let last = v.last().unwrap()[1];
+            v.push([
+                w[1][0],
+                last + 0.5 * (w[0][1] + w[1][1]) * (w[1][0] - w[0][0]),
+            ]);
+        }
+        self.histories.push(v);
+        Ok(self.histories.len() - 1)
     }
 
     pub fn phase(&mut self, p: PhaseSpec) {
@@ -251,9 +273,10 @@ impl ModelBuilder {
                 }
             }
             for u in &p.until {
-                let (EndCondition::Reaches(n, _) | EndCondition::DropsBelow(n, _)) = u;
-                if !self.measures.iter().any(|(m, _)| m == n) {
-                    return Err(FdemError::UnknownMeasure(n.clone()));
+                if let EndCondition::Reaches(n, _) | EndCondition::DropsBelow(n, _) = u {
+                    if !self.measures.iter().any(|(m, _)| m == n) {
+                        return Err(FdemError::UnknownMeasure(n.clone()));
+                    }
                 }
             }
         }

@@ -58,6 +58,8 @@ pub enum Dof {
     Free,
     /// Velocity prescribed (m/s); 0 holds the current position.
     Velocity(f64),
+    /// Velocity following history `k` of the model (a ground motion).
+    History(usize),
 }
 
 /// A change of boundary condition on a node set at the start of a phase.
@@ -108,6 +110,8 @@ pub enum EndCondition {
     Reaches(String, f64),
     /// After the peak of `|measure|`, it fell below `fraction · peak`.
     DropsBelow(String, f64),
+    /// Collapse: some free node moves faster than this speed (m/s).
+    Collapse(f64),
 }
 
 /// One stage of the analysis.
@@ -178,4 +182,6 @@ pub struct Model {
     pub phases: Vec<Phase>,
     pub measures: Vec<Measure>,
     pub numerics: Numerics,
+    /// Velocity histories `(t, v)` (s, m/s), piecewise linear, for `Dof::History`.
+    pub histories: Vec<Vec<[f64; 2]>>,
 }

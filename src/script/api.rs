@@ -200,6 +200,12 @@ fn block(name: &str, shape: &Shape, m: &Map) -> RResult<BlockSpec> {
 }
 
 fn dof(v: Option<&Dynamic>) -> RResult<Option<Dof>> {
+    if let Some(m) = v.and_then(|v| v.clone().try_cast::<Map>()) {
+        check_keys(&m, &["history"], "motion")?;
+        return Ok(Some(Dof::History(
+            need_num(&m, "history", "motion")? as usize
+        )));
+    }
     let Some(v) = v else { return Ok(None) };
     if let Ok(s) = v.clone().into_string() {
         return match s.as_str() {
@@ -270,7 +276,15 @@ fn phase(name: &str, m: &Map) -> RResult<PhaseSpec> {
             || err("stop_when entries are #{ measure, reaches | drops_below }"),
             Ok,
         )?;
-        check_keys(&u, &["measure", "reaches", "drops_below"], "stop_when")?;
+        check_keys(
+            &u,
+            &["measure", "reaches", "drops_below", "collapse"],
+            "stop_when",
+        )?;
+        if let Some(speed) = get_num(&u, "collapse")? {
+            p.until.push(EndCondition::Collapse(speed));
+            continue;
+        }
         let n = get_str(&u, "measure")?.map_or_else(|| err("stop_when: missing `measure`"), Ok)?;
         if let Some(v) = get_num(&u, "reaches")? {
             p.until.push(EndCondition::Reaches(n.clone(), v));
@@ -423,6 +437,51 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
                 },
                 0.0,
             ) as i64)
+        },
+    );
+    let c5 = ctx.clone();
+    engine.register_fn(
+        "acceleration_csv",
+        move |s: &mut Scene, file: &str, scale: Dynamic| -> RResult<i64> {
+            let scale = num(&scale, "scale")?;
+            let rel = std::path::Path::new(file);
+            if rel.is_absolute()
+                || rel
+                    .components()
+                    .any(|c| matches!(c, std::path::Component::ParentDir))
+            {
+                return err(format!(
+                    "`{file}`: data files are read from the script's folder and below only"
+                ));
+            }
+            let path = c5.borrow().script_dir().join(rel);
+            let text = std::fs::read_to_string(&path)
+                .or_else(|e| err(format!("{}: {e}", path.display())))?;
+            let mut rows = vec![];
+            for (i, line) in text.lines().enumerate() {
+                let cells: Vec<&str> = line
+                    .split([',', ';', ' ', '\t'])
+                    .filter(|c| !c.is_empty())
+                    .collect();
+                match (
+                    cells.first().map(|c| c.parse::<f64>()),
+                    cells.get(1).map(|c| c.parse::<f64>()),
+                ) {
+                    (Some(Ok(t)), Some(Ok(a))) => rows.push([t, a * scale]),
+                    _ if rows.is_empty() => continue, // header lines
+                    _ => {
+                        return err(format!(
+                            "{}:{}: expected two numbers (time s, acceleration)",
+                            path.display(),
+                            i + 1
+                        ))
+                    }
+                }
+            }
+            s.0.borrow_mut()
+                .acceleration_history(&rows)
+                .map(|k| k as i64)
+                .or_else(|e| err(format!("{}: {e}", path.display())))
         },
     );
     engine.register_fn("bond", |s: &mut Scene, group: &str, material: &str| {

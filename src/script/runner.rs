@@ -39,6 +39,7 @@ pub(super) struct Context {
     pub scenes: Vec<Rc<RefCell<crate::ModelBuilder>>>,
     /// CSV files the script appended rows to: name → header.
     pub tables: std::collections::HashMap<String, Vec<String>>,
+    script_dir: PathBuf,
 }
 
 struct Bar(indicatif::ProgressBar);
@@ -58,6 +59,11 @@ impl Progress for Bar {
 impl Context {
     pub(super) fn out_dir(&self) -> &Path {
         &self.opts.out
+    }
+
+    /// Folder of the script: data files (ground motions) are read relative to it.
+    pub(super) fn script_dir(&self) -> PathBuf {
+        self.script_dir.clone()
     }
 
     /// Appends a row to `<out>/<name>.csv`, writing the header with the first row; the
@@ -210,6 +216,7 @@ pub fn run_script(
         records: vec![],
         scenes: vec![],
         tables: Default::default(),
+        script_dir: path.parent().unwrap_or(Path::new(".")).to_path_buf(),
     }));
     let mut engine = Engine::new();
     engine.set_max_operations(2_000_000_000);

@@ -94,6 +94,21 @@ impl Simulation {
             }
         }
         self.mass_damping = phase.mass_damping;
+        self.history_dofs.clear();
+        for (n, h) in self.node_history.iter().enumerate() {
+            for (d, &k) in h.iter().enumerate() {
+                if k != u32::MAX {
+                    self.history_dofs.push((n as u32, d, k as usize));
+                }
+            }
+        }
+    }
+
+    /// Sets the velocity of directions that follow a history to its value at time `t`.
+    fn follow_histories(&mut self, t: f64) {
+        for &(n, d, k) in &self.history_dofs {
+            self.target_v[n as usize][d] = interpolate(&self.model.histories[k], t);
+        }
     }
 
     fn measure_values(&self, reaction_sum: &[f64], window: u64) -> Vec<f64> {
@@ -163,6 +178,9 @@ impl Simulation {
                     samples.push(self.sample(pi, &sums, window));
                     break 'phases;
                 }
+                if !self.history_dofs.is_empty() {
+                    self.follow_histories(self.time - t0 + 0.5 * self.dt);
+                }
                 let res = self.step();
                 for (j, m) in model.measures.iter().enumerate() {
                     if let MeasureKind::Reaction(nodes, d) = &m.kind {
@@ -195,6 +213,7 @@ impl Simulation {
                             EndCondition::DropsBelow(n, f) => {
                                 rows >= 20 && s.values[idx(n)].abs() < f * peak[idx(n)]
                             }
+                            EndCondition::Collapse(speed) => self.vmax > *speed,
                         };
                     }
                     samples.push(s);
@@ -257,4 +276,17 @@ impl Simulation {
             energy: self.energy,
         }
     }
+}
+
+/// Piecewise-linear value of `(t, v)` samples at `t`, held constant outside them.
+fn interpolate(h: &[[f64; 2]], t: f64) -> f64 {
+    let k = h.partition_point(|p| p[0] <= t);
+    if k == 0 {
+        return h[0][1];
+    }
+    if k == h.len() {
+        return h[k - 1][1];
+    }
+    let (a, b) = (h[k - 1], h[k]);
+    a[1] + (b[1] - a[1]) * (t - a[0]) / (b[0] - a[0])
 }

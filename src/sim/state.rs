@@ -116,6 +116,12 @@ pub struct Simulation {
     pub limit: super::StepLimit,
     /// Stop a run after this many steps.
     pub max_steps: Option<u64>,
+    /// History followed by each prescribed direction (`u32::MAX`: a constant velocity),
+    /// and the list of `(node, direction, history)` that follow one.
+    pub(crate) node_history: Vec<[u32; 2]>,
+    pub(crate) history_dofs: Vec<(u32, usize, usize)>,
+    /// Fastest node speed of the last step (m/s).
+    pub vmax: f64,
 }
 
 /// Sum over one node's slots of a per-element force buffer: slot `s` is local node
@@ -375,6 +381,9 @@ impl Simulation {
             energy: Energy::default(),
             limit: Default::default(),
             max_steps: None,
+            node_history: vec![[u32::MAX; 2]; nn],
+            history_dofs: vec![],
+            vmax: 0.0,
             model: model.clone(),
         };
         for (t, &c) in sim.model.tris.iter().zip(&sim.tri_curve) {
@@ -450,11 +459,16 @@ impl Simulation {
 
     /// Sets a prescribed velocity on one degree of freedom, or frees it.
     pub fn set_dof(&mut self, node: u32, dir: usize, dof: crate::model::Dof) {
+        self.node_history[node as usize][dir] = u32::MAX;
         match dof {
             crate::model::Dof::Free => self.prescribed[node as usize][dir] = false,
             crate::model::Dof::Velocity(v) => {
                 self.prescribed[node as usize][dir] = true;
                 self.target_v[node as usize][dir] = v;
+            }
+            crate::model::Dof::History(k) => {
+                self.prescribed[node as usize][dir] = true;
+                self.node_history[node as usize][dir] = k as u32;
             }
         }
     }

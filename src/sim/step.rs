@@ -298,6 +298,7 @@ impl Simulation {
         }
         e.friction += self.contacts.friction.iter().sum::<f64>();
         self.contacts.drift += 2.0 * s.vmax * dt;
+        self.vmax = s.vmax;
         self.time += dt;
         self.step += 1;
         if !(s.worst <= MAX_STEP_MOTION) {

@@ -280,3 +280,71 @@ fn every_shipped_script_runs() {
     }
     assert!(n >= 1);
 }
+
+/// A base following a ground-acceleration record moves by ½ a t²; a block dropped from
+/// a ledge stops the run by the collapse condition when it reaches 0.5 m/s.
+#[test]
+fn ground_motion_and_collapse_end_condition() {
+    let (file, out) = write_script(
+        "ground",
+        r#"
+let s = scene();
+s.material("stone", #{ E: 10*GPa, nu: 0.2, density: 2500*kg_m3, ft: 3*MPa, GfI: 100*N_m, friction: 0.8 });
+s.block("base", rect(0, -0.05, 0.4, 0.05), #{ material: "stone", fidelity: "elastic", grid: [8, 1], thickness: 0.1 });
+let quake = s.acceleration_csv("quake.csv", 1.0);
+s.support(#{ nodes: #{ body: "base" }, x: #{ history: quake }, y: "fixed" });
+s.measure("base_x_m", "displacement_x", #{ body: "base" });
+s.phase("shake", #{ duration: 0.02 });
+s.run("shake");
+let f = scene();
+f.material("stone", #{ E: 10*GPa, nu: 0.2, density: 2500*kg_m3, ft: 3*MPa, GfI: 100*N_m });
+f.block("ledge", rect(0, -0.05, 0.2, 0.05), #{ material: "stone", fidelity: "elastic", grid: [4, 1], thickness: 0.1 });
+f.block("stone", rect(0.3, 0.0, 0.1, 0.1), #{ material: "stone", fidelity: "elastic", grid: [2, 2], thickness: 0.1 });
+f.fix(#{ body: "ledge" });
+f.gravity(g_earth);
+f.phase("fall", #{ duration: 1.0, stop_when: [#{ collapse: 0.5 }] });
+let r = f.run("fall");
+print(`fell for ${r.steps * r.dt} s`);
+"#,
+    );
+    // 2 m/s² for 10 ms, then nothing: x = ½ a t1² + a t1 (t − t1) at t = 20 ms
+    std::fs::write(
+        file.parent().unwrap().join("quake.csv"),
+        "time_s,acc_m_s2\n0,2\n0.01,2\n0.01001,0\n1,0\n",
+    )
+    .unwrap();
+    let o = fdem(&file, &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let curve = std::fs::read_to_string(out.join("curve.csv")).unwrap();
+    let header: Vec<&str> = curve.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|c| *c == "base_x_m").unwrap();
+    let x: f64 = curve
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .nth(col)
+        .unwrap()
+        .parse()
+        .unwrap();
+    let expect = 0.5 * 2.0 * 0.01f64.powi(2) + 2.0 * 0.01 * 0.01;
+    assert!(
+        (x / expect - 1.0).abs() < 0.01,
+        "base moved {x} m, expected {expect} m"
+    );
+    let text = String::from_utf8_lossy(&o.stdout);
+    let t: f64 = text
+        .split("fell for ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (t / (0.5 / 9.81) - 1.0).abs() < 0.02,
+        "fell for {t} s, expected {} s",
+        0.5 / 9.81
+    );
+}
