@@ -154,3 +154,42 @@ fn window_is_cut_out_of_the_bond() {
         assert!(!overlap, "{} overlaps the window", k.name);
     }
 }
+
+fn stones(seed: i64, slant: f64) -> fdem::ModelBuilder {
+    let body = format!(
+        r#"import "stone" as stone;
+let s = scene();
+s.material("granite", #{{ E: 15.5e9, density: 2650, ft: 3.7e6, GfI: 110 }});
+stone::courses(s, #{{ x0: 0.0, y0: 0.0, length: 1.0, height: 1.0, stone_w: 0.25, stone_h: 0.15,
+                      scatter: 0.2, slant: {slant}, seed: {seed}, material: "granite", size: 0.06,
+                      thickness: 0.2, prefix: "g" }});
+"#
+    );
+    scenes(&body).remove(0)
+}
+
+#[test]
+fn dry_stone_walls_are_reproducible_and_fill_the_wall() {
+    let (a, b, c) = (stones(2003, 0.0), stones(2003, 0.0), stones(7, 0.0));
+    let outline = |m: &fdem::ModelBuilder| m.blocks.iter().map(|k| k.outline.points.clone()).collect::<Vec<_>>();
+    assert_eq!(outline(&a), outline(&b), "same seed, same wall");
+    assert_ne!(outline(&a), outline(&c), "another seed, another wall");
+    for m in [&a, &c, &stones(11, 0.06)] {
+        assert!((area(m) - 1.0).abs() < 1e-9, "area {}", area(m));
+        // sizes scatter but stay near the mean
+        for k in &m.blocks {
+            let bb = k.outline.bounds();
+            assert!(bb[2] - bb[0] > 0.05 && bb[2] - bb[0] < 0.6, "{}: {:?}", k.name, bb);
+        }
+    }
+    // irregular stones: slanted head joints make some stones non-rectangular
+    let irregular = stones(11, 0.06);
+    assert!(irregular.blocks.iter().any(|k| (k.outline.area() - {
+        let bb = k.outline.bounds();
+        (bb[2] - bb[0]) * (bb[3] - bb[1])
+    }).abs() > 1e-6));
+    // and the model builds: no overlaps
+    let mut m = irregular.clone();
+    m.phase(fdem::model::builder::PhaseSpec::new("p", 1e-3));
+    assert!(m.build().is_ok());
+}
