@@ -40,6 +40,8 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Prints the reference of the scene language (docs/dsl.md) as markdown.
+    Api,
     /// Draws the stress paths of the material laws (compression.png, crack.png).
     Laws {
         #[arg(long, default_value = "docs/img")]
@@ -75,6 +77,11 @@ fn main() -> ExitCode {
         } => script(file, out, quiet, false, max_steps),
         Command::Check { file, out } => script(file, out, true, true, None),
         Command::Bench { size, steps } => bench(size, steps),
+        Command::Api => {
+            let stdlib = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("stdlib");
+            print!("{}", fdem::script::api_markdown(&stdlib));
+            ExitCode::SUCCESS
+        }
         Command::Laws { out } => match fdem::output::write_law_pngs(&out) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {

@@ -1,6 +1,8 @@
 //! The Rhai front end: functions that fill a [`ModelBuilder`](crate::ModelBuilder), and the runner.
 mod api;
 mod convert;
+mod docs;
 mod runner;
 
+pub use docs::{api_markdown, registered_names, API_DOCS};
 pub use runner::{run_script, RunRecord, ScriptOptions};

@@ -57,6 +57,16 @@ impl Progress for Bar {
 }
 
 impl Context {
+    pub(super) fn new(opts: ScriptOptions, script_dir: &Path) -> Self {
+        Self {
+            opts,
+            records: vec![],
+            scenes: vec![],
+            tables: Default::default(),
+            script_dir: script_dir.to_path_buf(),
+        }
+    }
+
     pub(super) fn out_dir(&self) -> &Path {
         &self.opts.out
     }
@@ -211,13 +221,10 @@ pub fn run_script(
         path: file.clone(),
         source,
     })?;
-    let ctx = Rc::new(RefCell::new(Context {
-        opts: opts.clone(),
-        records: vec![],
-        scenes: vec![],
-        tables: Default::default(),
-        script_dir: path.parent().unwrap_or(Path::new(".")).to_path_buf(),
-    }));
+    let ctx = Rc::new(RefCell::new(Context::new(
+        opts.clone(),
+        path.parent().unwrap_or(Path::new(".")),
+    )));
     let mut engine = Engine::new();
     engine.set_max_operations(2_000_000_000);
     engine.set_max_call_levels(256);

@@ -171,7 +171,12 @@ stone::courses(s, #{{ x0: 0.0, y0: 0.0, length: 1.0, height: 1.0, stone_w: 0.25,
 #[test]
 fn dry_stone_walls_are_reproducible_and_fill_the_wall() {
     let (a, b, c) = (stones(2003, 0.0), stones(2003, 0.0), stones(7, 0.0));
-    let outline = |m: &fdem::ModelBuilder| m.blocks.iter().map(|k| k.outline.points.clone()).collect::<Vec<_>>();
+    let outline = |m: &fdem::ModelBuilder| {
+        m.blocks
+            .iter()
+            .map(|k| k.outline.points.clone())
+            .collect::<Vec<_>>()
+    };
     assert_eq!(outline(&a), outline(&b), "same seed, same wall");
     assert_ne!(outline(&a), outline(&c), "another seed, another wall");
     for m in [&a, &c, &stones(11, 0.06)] {
@@ -179,7 +184,12 @@ fn dry_stone_walls_are_reproducible_and_fill_the_wall() {
         // sizes scatter but stay near the mean
         for k in &m.blocks {
             let bb = k.outline.bounds();
-            assert!(bb[2] - bb[0] > 0.05 && bb[2] - bb[0] < 0.6, "{}: {:?}", k.name, bb);
+            assert!(
+                bb[2] - bb[0] > 0.05 && bb[2] - bb[0] < 0.6,
+                "{}: {:?}",
+                k.name,
+                bb
+            );
         }
     }
     // irregular stones: slanted head joints make some stones non-rectangular
@@ -187,7 +197,9 @@ fn dry_stone_walls_are_reproducible_and_fill_the_wall() {
     assert!(irregular.blocks.iter().any(|k| (k.outline.area() - {
         let bb = k.outline.bounds();
         (bb[2] - bb[0]) * (bb[3] - bb[1])
-    }).abs() > 1e-6));
+    })
+    .abs()
+        > 1e-6));
     // and the model builds: no overlaps
     let mut m = irregular.clone();
     m.phase(fdem::model::builder::PhaseSpec::new("p", 1e-3));

@@ -348,3 +348,29 @@ print(`fell for ${r.steps * r.dt} s`);
         0.5 / 9.81
     );
 }
+
+/// docs/dsl.md is the output of `fdem api`, and every registered function is documented.
+#[test]
+fn dsl_reference_is_generated_and_complete() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let documented: Vec<&str> = fdem::script::API_DOCS.iter().map(|d| d.0).collect();
+    for name in fdem::script::registered_names() {
+        assert!(
+            documented.contains(&name.as_str()),
+            "`{name}` is registered but not documented in API_DOCS"
+        );
+    }
+    let names = fdem::script::registered_names();
+    for d in &documented {
+        assert!(
+            names.iter().any(|n| n == d),
+            "`{d}` is documented but not registered"
+        );
+    }
+    let fresh = fdem::script::api_markdown(&root.join("stdlib"));
+    let file = std::fs::read_to_string(root.join("docs/dsl.md")).unwrap();
+    assert!(
+        file == fresh,
+        "docs/dsl.md is stale: run `cargo run --release -- api > docs/dsl.md`"
+    );
+}

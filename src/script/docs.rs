@@ -1,0 +1,164 @@
+//! `fdem api`: the reference of the scene language, generated from the registered
+//! functions and the stdlib's `///` comments, so that docs/dsl.md cannot drift.
+use super::api::{register, UNITS};
+use super::runner::{Context, ScriptOptions};
+use rhai::Engine;
+use std::cell::RefCell;
+use std::path::Path;
+use std::rc::Rc;
+
+/// What each registered function does, its units, and an example.
+pub const API_DOCS: &[(&str, &str)] = &[
+    ("scene", "A new, empty scene. `let s = scene();`"),
+    ("rect", "An axis-aligned rectangle from its lower-left corner and size (m). `rect(0, 0, 220*mm, 62*mm)`"),
+    ("polygon", "A simple polygon, convex or not, from `[[x, y], ...]` (m). `polygon([[0, 0], [1, 0], [0.5, 0.4]])`"),
+    ("translate", "A copy moved by `dx, dy` (m). `rect(0, 0, 1, 1).translate(0.5, 0)`"),
+    ("rotate", "A copy rotated by `degrees` about `cx, cy` (m). `shape.rotate(30, 0, 0)`"),
+    ("area", "Area of a shape (m²). `rect(0, 0, 2, 1).area`"),
+    ("material", "Adds a material: `E | Ex, Ey` (Pa), `nu`, `G` (Pa), `density` (kg/m³), `ft`, `fs` (Pa), `GfI`, `GfII` (N/m), `mu`, `mu_r`, `GfII_per_MPa`, `kt_kc_crack`, `friction`, `damping`, and the compression law `law`, `fc | fcx, fcy` (Pa), `Gfc | Gfcx, Gfcy` (N/m), `eps_c | eps_cx, eps_cy`, `kt_kc`. `s.material(\"brick\", #{ E: 7.5*GPa, density: 1800*kg_m3, ft: 2*MPa, GfI: 80*N_m })`"),
+    ("block", "Adds a block: `material`, `fidelity` (`fracturable` | `elastic`), `size` (m, Delaunay target edge) or `grid: [nx, ny]`, `thickness` (m), `tag`, `group` (blocks of a group are meshed together and bonded). Returns its index. `s.block(\"u1\", rect(0, 0, 0.22, 0.062), #{ material: \"brick\", size: 40*mm, thickness: 100*mm })`"),
+    ("bond", "Bonds the blocks of a group with crack elements of a mortar material; with three arguments, separate bed and head joint materials. `s.bond(\"wall\", \"mortar\")`"),
+    ("fix", "Holds the selected nodes in both directions for the whole analysis. `s.fix(#{ body: \"base\" })`"),
+    ("support", "A support for the whole analysis: `nodes` (selection), `x`, `y` each a velocity (m/s), `\"fixed\"`, `\"hold\"`, `\"free\"` or `#{ history: id }`. `s.support(#{ nodes: #{ body: \"beam\" }, y: \"fixed\" })`"),
+    ("gravity", "Gravity of `g` (m/s²) downwards; returns the load id. `s.gravity(g_earth)`"),
+    ("pressure", "A pressure (Pa) on the outline edges of the selected nodes, pointing into the block; factor 0 until a phase ramps it; returns the load id. `let p = s.pressure(#{ body: \"beam\", side: \"top\" }, 0.3*MPa)`"),
+    ("force", "A total force `fx, fy` (N) shared by the selected nodes; factor 0 until ramped; returns the load id. `s.force(#{ body: \"v11\" }, 0, -20*kN)`"),
+    ("acceleration_csv", "A ground motion from a two-column CSV of time (s) and acceleration (times `scale`, m/s²) next to the script, integrated to a velocity history; returns its id for `#{ history: id }`. `let q = s.acceleration_csv(\"el_centro.csv\", g_earth)`"),
+    ("phase", "Adds a stage: `duration` (s), `ramp: [#{ load, to, over }]`, `move: [#{ nodes, x, y }]`, `mass_damping` (1/s), `velocity_ramp` (s), `stop_when: [#{ measure, reaches } | #{ measure, drops_below } | #{ collapse: speed }]`. `s.phase(\"push\", #{ duration: 0.05, move: [#{ nodes: #{ body: \"beam\" }, x: 80*mm_s }] })`"),
+    ("measure", "A curve column: `reaction_x`, `reaction_y` (N, summed over the selection, averaged per row), `displacement_x`, `displacement_y` (m, mean). Name it with its unit. `s.measure(\"force_N\", \"reaction_x\", #{ body: \"beam\" })`"),
+    ("numerics", "Numerical settings: `dt_safety`, `dt` (s), `penalty` (× E), `tangential`, `contact_damping`, `buffer` (m), `samples` (rows per phase). `s.numerics(#{ dt_safety: 0.4 })`"),
+    ("run", "Validates, meshes and runs the scene; writes curve.csv, curve.png and summary.json (later runs, or a named run after the first, into sub-folders). Returns a result. `let r = s.run();`"),
+    ("peak", "Value of largest magnitude of a measure. `r.peak(\"force_N\")`"),
+    ("column", "A measure's values, one per curve row. `r.column(\"displacement_m\")`"),
+    ("state", "How the run ended: `completed`, `stopped` (step limit) or `unstable`. `r.state`"),
+    ("steps", "Steps taken. `r.steps`"),
+    ("dt", "Time step used (s). `r.dt`"),
+    ("energy", "The final energy ledger as a map of `<term>_J`. `r.energy.kinetic_J`"),
+    ("energy_error", "Largest relative energy-balance error over the rows. `r.energy_error`"),
+    ("block_count", "Blocks in a scene so far. `s.block_count`"),
+    ("blocks", "The scene's blocks as maps of `name`, `tag`, `area` (m²), `bounds` ([xmin, ymin, xmax, ymax], m). `s.blocks()`"),
+    ("csv_row", "Appends a row to `<out>/<table>.csv` (header from the first row). `csv_row(\"sweep\", #{ size_m: 0.04, peak_N: r.peak(\"force_N\") })`"),
+    ("out_dir", "The output folder of the script. `print(out_dir())`"),
+];
+
+fn engine() -> Engine {
+    let opts = ScriptOptions {
+        out: ".".into(),
+        quiet: true,
+        stdlib: ".".into(),
+        check: true,
+        max_steps: None,
+    };
+    let ctx = Rc::new(RefCell::new(Context::new(opts, Path::new("."))));
+    let mut e = Engine::new();
+    register(&mut e, ctx);
+    e
+}
+
+/// Names of the functions and properties registered with the engine.
+pub fn registered_names() -> Vec<String> {
+    let mut names: Vec<String> = engine()
+        .gen_fn_signatures(false)
+        .into_iter()
+        .map(|s| {
+            let n = s.split('(').next().unwrap_or("").to_string();
+            n.trim_start_matches("get$")
+                .trim_start_matches("set$")
+                .to_string()
+        })
+        .collect();
+    names.sort();
+    names.dedup();
+    names
+}
+
+/// A signature with Rust paths shortened for readers.
+fn readable(sig: &str) -> String {
+    let mut s = sig
+        .replace("get$", "")
+        .replace("fdem::script::api::", "")
+        .replace("types::dynamic::Dynamic", "value");
+    while let Some(i) = s.find("core::result::Result<") {
+        let inner_start = i + "core::result::Result<".len();
+        let Some(comma) =
+            s[inner_start..].find(",alloc::boxed::Box<rhai::types::error::EvalAltResult>>")
+        else {
+            break;
+        };
+        let inner = s[inner_start..inner_start + comma].to_string();
+        let end =
+            inner_start + comma + ",alloc::boxed::Box<rhai::types::error::EvalAltResult>>".len();
+        s.replace_range(i..end, &inner);
+    }
+    s
+}
+
+/// The whole reference as markdown.
+pub fn api_markdown(stdlib: &Path) -> String {
+    let mut out = String::from(
+        "# The scene language\n\nGenerated by `fdem api` from the registered functions and the stdlib's `///` comments; \
+         a test keeps this file equal to that output. Units are SI; these constants multiply into SI:\n\n",
+    );
+    let units: Vec<String> = UNITS.iter().map(|(n, v)| format!("`{n}` = {v}")).collect();
+    out += &units.join(", ");
+    out += "\n\n## Functions\n\n";
+    let sigs = engine().gen_fn_signatures(false);
+    for (name, doc) in API_DOCS {
+        let mut own: Vec<&String> = sigs
+            .iter()
+            .filter(|s| {
+                let n = s.split('(').next().unwrap_or("");
+                n == *name || n == format!("get${name}")
+            })
+            .collect();
+        own.sort();
+        out += &format!("### `{name}`\n\n");
+        for s in own {
+            out += &format!("- `{}`\n", readable(s));
+        }
+        let (text, example) = doc
+            .rsplit_once(" `")
+            .map(|(t, e)| (t, format!("`{e}")))
+            .unwrap_or((doc, String::new()));
+        out += &format!("\n{text}\n\nExample: {example}\n\n");
+    }
+    out += "## Stdlib modules\n\nImport by name: `import \"bonds\" as bonds;`.\n\n";
+    let mut files: Vec<_> = std::fs::read_dir(stdlib)
+        .map(|d| d.flatten().map(|e| e.path()).collect())
+        .unwrap_or_default();
+    files.retain(|p: &std::path::PathBuf| p.extension().is_some_and(|e| e == "rhai"));
+    files.sort();
+    let e = engine();
+    for f in files {
+        let stem = f.file_stem().unwrap().to_string_lossy().to_string();
+        out += &format!("### `{stem}`\n\n");
+        let Ok(ast) = std::fs::read_to_string(&f)
+            .map_err(|e| e.to_string())
+            .and_then(|src| e.compile(&src).map_err(|e| e.to_string()))
+        else {
+            out += "(does not compile)\n\n";
+            continue;
+        };
+        let mut fns: Vec<_> = ast
+            .iter_functions()
+            .filter(|f| !f.comments.is_empty())
+            .collect();
+        fns.sort_by_key(|f| f.name);
+        for func in fns {
+            let doc: Vec<String> = func
+                .comments
+                .iter()
+                .flat_map(|c| c.lines())
+                .map(|l| l.trim().trim_start_matches("///").trim().to_string())
+                .collect();
+            out += &format!(
+                "- `{stem}::{}({})`: {}\n",
+                func.name,
+                func.params.join(", "),
+                doc.join(" ")
+            );
+        }
+        out += "\n";
+    }
+    out
+}
