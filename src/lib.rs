@@ -7,6 +7,7 @@ pub mod geometry;
 pub mod joint;
 pub mod model;
 pub mod output;
+pub mod record;
 pub mod script;
 pub mod sim;
 

@@ -5,6 +5,8 @@ use fdem::sim::EndState;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+mod replay;
+
 #[derive(Parser)]
 #[command(
     name = "fdem",
@@ -33,6 +35,29 @@ enum Command {
         /// Stop every run after this many steps.
         #[arg(long)]
         max_steps: Option<u64>,
+        /// Record the run to an MCAP file (replay it with `fdem replay`).
+        #[arg(long)]
+        mcap: Option<PathBuf>,
+        /// Record a frame every N curve rows.
+        #[arg(long, default_value_t = 5)]
+        every: usize,
+    },
+    /// Reads a recording: summary, scalar CSV, or PNG pictures of the deformed mesh.
+    Replay {
+        file: PathBuf,
+        /// Frames, time span and the peak of every channel.
+        #[arg(long)]
+        summary: bool,
+        /// Write the scalar channels to this CSV file.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Write PNG pictures into this folder.
+        #[arg(long)]
+        png: Option<PathBuf>,
+        /// Where to draw: displacements (18mm, 0.02m), times (0.05s, 30ms) or steps (12000),
+        /// comma-separated; default the last frame.
+        #[arg(long)]
+        at: Option<String>,
     },
     /// Builds the script's models without running them: counts, time step, cost, mesh.png.
     Check {
@@ -74,8 +99,23 @@ fn main() -> ExitCode {
             out,
             quiet,
             max_steps,
-        } => script(file, out, quiet, false, max_steps),
-        Command::Check { file, out } => script(file, out, true, true, None),
+            mcap,
+            every,
+        } => script(file, out, quiet, false, max_steps, mcap, every),
+        Command::Check { file, out } => script(file, out, true, true, None, None, 1),
+        Command::Replay {
+            file,
+            summary,
+            csv,
+            png,
+            at,
+        } => match replay::run(&file, summary, csv, png, at) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(2)
+            }
+        },
         Command::Bench { size, steps } => bench(size, steps),
         Command::Api => {
             let stdlib = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("stdlib");
@@ -92,12 +132,15 @@ fn main() -> ExitCode {
     }
 }
 
+#[allow(clippy::too_many_arguments)]
 fn script(
     file: PathBuf,
     out: Option<PathBuf>,
     quiet: bool,
     check: bool,
     max_steps: Option<u64>,
+    mcap: Option<PathBuf>,
+    frame_every: usize,
 ) -> ExitCode {
     let stem = file
         .file_stem()
@@ -107,16 +150,19 @@ fn script(
     let stdlib = std::env::var_os("FDEM_STDLIB")
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("stdlib"));
-    match run_script(
-        &file,
-        ScriptOptions {
-            out,
-            quiet,
-            stdlib,
-            check,
-            max_steps,
-        },
-    ) {
+    let _ = ctrlc::set_handler(|| {
+        fdem::record::INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed)
+    });
+    let opts = ScriptOptions {
+        out,
+        quiet,
+        stdlib,
+        check,
+        max_steps,
+        mcap,
+        frame_every,
+    };
+    match run_script(&file, opts) {
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(2)

@@ -7,7 +7,7 @@ use crate::error::{FdemError, Result};
 use crate::sim::RunResult;
 pub use check::{check_report, write_mesh_png};
 pub use laws::{compression_paths, crack_paths, write_law_pngs};
-pub use plot::write_curve_png;
+pub use plot::{register_font, write_curve_png};
 use std::io::Write;
 use std::path::Path;
 

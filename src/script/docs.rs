@@ -48,6 +48,8 @@ fn engine() -> Engine {
         stdlib: ".".into(),
         check: true,
         max_steps: None,
+        mcap: None,
+        frame_every: 1,
     };
     let ctx = Rc::new(RefCell::new(Context::new(opts, Path::new("."))));
     let mut e = Engine::new();

@@ -22,6 +22,10 @@ pub struct ScriptOptions {
     pub check: bool,
     /// Stop every run after this many steps (to try a script quickly).
     pub max_steps: Option<u64>,
+    /// Record every run to this MCAP file (later runs: `<stem>-<run>.mcap`).
+    pub mcap: Option<PathBuf>,
+    /// Record a frame every this many curve rows.
+    pub frame_every: usize,
 }
 
 /// One analysis a script ran.
@@ -139,6 +143,21 @@ impl Context {
             path: out.display().to_string(),
             source,
         })?;
+        let mut recorder = match &self.opts.mcap {
+            Some(p) if !self.opts.check => {
+                let path = if self.records.is_empty() {
+                    p.clone()
+                } else {
+                    let stem = p
+                        .file_stem()
+                        .map(|s| s.to_string_lossy().to_string())
+                        .unwrap_or_default();
+                    p.with_file_name(format!("{stem}-{name}.mcap"))
+                };
+                Some(crate::record::McapRecorder::create(&path)?)
+            }
+            _ => None,
+        };
         let mut sim = Simulation::new(Arc::new(model))?;
         sim.max_steps = self.opts.max_steps;
         let (n, t, j) = sim.counts();
@@ -187,7 +206,13 @@ impl Context {
             );
         }
         let mut progress = Bar(bar);
-        let result = sim.run(&mut progress);
+        let result = sim.run_recorded(
+            &mut progress,
+            recorder
+                .as_mut()
+                .map(|r| r as &mut dyn crate::record::Recorder),
+            self.opts.frame_every,
+        );
         progress.0.finish_and_clear();
         crate::output::write_run(&out, &result)?;
         let kinds: Vec<_> = sim.model.measures.iter().map(|m| m.kind.clone()).collect();

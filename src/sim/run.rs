@@ -1,6 +1,7 @@
 //! Runs the phases of a model: boundary-condition changes, load ramps, sampling, end conditions.
 use super::{Energy, Simulation, StepLimit};
 use crate::model::{EndCondition, MeasureKind};
+use crate::record::{Frame, Recorder};
 
 /// One row of the curve.
 #[derive(Clone, Debug, PartialEq)]
@@ -19,7 +20,11 @@ pub enum EndState {
     Completed,
     /// Stopped at the step limit of the run options.
     Stopped,
+    /// Stopped by Ctrl-C.
+    Interrupted,
     Unstable(String),
+    /// Stopped by an error outside the physics, e.g. a full disk while recording.
+    Error(String),
 }
 
 impl EndState {
@@ -27,6 +32,8 @@ impl EndState {
         match self {
             EndState::Completed => "completed",
             EndState::Stopped => "stopped",
+            EndState::Interrupted => "interrupted",
+            EndState::Error(_) => "error",
             EndState::Unstable(_) => "unstable",
         }
     }
@@ -131,19 +138,84 @@ impl Simulation {
 
     /// Runs every phase of the model. Stops early on an end condition or instability.
     pub fn run(&mut self, progress: &mut dyn Progress) -> RunResult {
-        // on a worker thread, stages too small to split run inline without a hand-off
-        let mut out = None;
-        rayon::scope(|_| out = Some(self.run_phases(progress)));
-        out.unwrap()
+        self.run_recorded(progress, None, 1)
     }
 
-    fn run_phases(&mut self, progress: &mut dyn Progress) -> RunResult {
+    /// Runs every phase, sending the topology, every curve row and every `frame_every`-th
+    /// row's frame to `recorder`. The recording is finished however the run ends.
+    pub fn run_recorded(
+        &mut self,
+        progress: &mut dyn Progress,
+        mut recorder: Option<&mut dyn Recorder>,
+        frame_every: usize,
+    ) -> RunResult {
+        let mut out = None;
+        // on a worker thread, stages too small to split run inline without a hand-off
+        rayon::scope(|_| out = Some(self.run_phases(progress, &mut recorder, frame_every.max(1))));
+        let mut result = out.unwrap();
+        if let Some(r) = recorder.as_mut() {
+            let closing = self.record_frame(*r).and_then(|_| r.finish());
+            if let (Err(e), EndState::Completed | EndState::Stopped) = (closing, &result.end) {
+                result.end = EndState::Error(e.to_string());
+            }
+        }
+        result
+    }
+
+    fn record_frame(&self, r: &mut dyn Recorder) -> crate::Result<()> {
+        r.frame(&Frame {
+            step: self.step,
+            time: self.time,
+            positions: &self.x,
+            joint_state: &self.joint_state,
+            broken: &self.joint_broken,
+        })
+    }
+
+    fn record_row(&self, r: &mut dyn Recorder, s: &Sample, frame: bool) -> crate::Result<()> {
+        let mut values: Vec<(&str, f64)> = self
+            .model
+            .measures
+            .iter()
+            .map(|m| m.name.as_str())
+            .zip(s.values.iter().copied())
+            .collect();
+        let e = &s.energy;
+        values.extend([
+            ("kinetic_J", e.kinetic),
+            ("strain_J", e.strain),
+            ("external_work_J", e.external),
+            ("support_work_J", e.support),
+            ("joint_work_J", e.joint),
+            ("contact_work_J", e.contact),
+            ("crushing_J", e.crushing),
+            ("dt_s", self.dt),
+        ]);
+        r.scalars(s.step, s.time, &values)?;
+        if frame {
+            self.record_frame(r)?;
+        }
+        Ok(())
+    }
+
+    fn run_phases(
+        &mut self,
+        progress: &mut dyn Progress,
+        recorder: &mut Option<&mut dyn Recorder>,
+        frame_every: usize,
+    ) -> RunResult {
         let clock = std::time::Instant::now();
         let model = self.model.clone();
         let total: f64 = model.phases.iter().map(|p| p.duration).sum();
         let nm = model.measures.len();
         let mut samples = vec![];
         let mut end = EndState::Completed;
+        if let Some(r) = recorder.as_mut() {
+            if let Err(e) = r.topology(&model).and_then(|_| self.record_frame(*r)) {
+                end = EndState::Error(e.to_string());
+            }
+        }
+        let mut rows_total = 0usize;
         let mut before = 0.0;
         'phases: for (pi, phase) in model.phases.iter().enumerate() {
             self.start_phase(pi);
@@ -175,7 +247,11 @@ impl Simulation {
                 }
                 if self.max_steps.is_some_and(|m| self.step >= m) {
                     end = EndState::Stopped;
-                    samples.push(self.sample(pi, &sums, window));
+                    let s = self.sample(pi, &sums, window);
+                    if let Some(r) = recorder.as_mut() {
+                        let _ = self.record_row(*r, &s, false);
+                    }
+                    samples.push(s);
                     break 'phases;
                 }
                 if !self.history_dofs.is_empty() {
@@ -193,7 +269,11 @@ impl Simulation {
                 window += 1;
                 if let Err(reason) = res {
                     end = EndState::Unstable(reason);
-                    samples.push(self.sample(pi, &sums, window));
+                    let s = self.sample(pi, &sums, window);
+                    if let Some(r) = recorder.as_mut() {
+                        let _ = self.record_row(*r, &s, false);
+                    }
+                    samples.push(s);
                     break 'phases;
                 }
                 if k % every == 0 || k == steps {
@@ -215,6 +295,19 @@ impl Simulation {
                             }
                             EndCondition::Collapse(speed) => self.vmax > *speed,
                         };
+                    }
+                    rows_total += 1;
+                    if let Some(r) = recorder.as_mut() {
+                        if let Err(e) = self.record_row(*r, &s, rows_total % frame_every == 0) {
+                            end = EndState::Error(e.to_string());
+                            samples.push(s);
+                            break 'phases;
+                        }
+                    }
+                    if crate::record::INTERRUPTED.load(std::sync::atomic::Ordering::Relaxed) {
+                        end = EndState::Interrupted;
+                        samples.push(s);
+                        break 'phases;
                     }
                     samples.push(s);
                     progress.update((before + (self.time - t0)) / total, self);

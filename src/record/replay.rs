@@ -1,0 +1,172 @@
+//! Reading a recording back: summary, scalar export and pictures of the deformed mesh.
+use super::mcap_file::{FRAME, SCALARS, TOPOLOGY};
+use crate::error::{FdemError, Result};
+use crate::output::register_font;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// A recorded frame.
+#[derive(Clone, Debug, Default, serde::Deserialize)]
+pub struct RecordedFrame {
+    pub step: u64,
+    pub time_s: f64,
+    /// Node positions, flat `[x0, y0, x1, y1, …]` (m).
+    pub x_m: Vec<f32>,
+    /// Largest damage of each crack element.
+    pub damage: Vec<f32>,
+    /// Broken crack elements.
+    pub broken: Vec<usize>,
+}
+
+/// The topology, as recorded once.
+#[derive(Clone, Debug, Default, serde::Deserialize)]
+pub struct Topology {
+    pub nodes: Vec<[f64; 2]>,
+    pub triangles: Vec<[u32; 3]>,
+    pub tri_body: Vec<u32>,
+    pub joints: Vec<[u32; 4]>,
+    pub joint_between_blocks: Vec<bool>,
+}
+
+/// A whole recording in memory.
+#[derive(Clone, Debug, Default)]
+pub struct Recording {
+    pub topology: Topology,
+    pub frames: Vec<RecordedFrame>,
+    /// Scalar channel names, in the order of the first row.
+    pub columns: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Recording {
+    /// Values of one scalar channel.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let i = self.columns.iter().position(|c| c == name)?;
+        Some(self.rows.iter().map(|r| r[i]).collect())
+    }
+}
+
+/// Reads a recording; a truncated or corrupt file is an error naming the file.
+pub fn read_recording(path: &Path) -> Result<Recording> {
+    let bad = |e: String| {
+        FdemError::Invalid(format!(
+            "{}: not a readable fdem recording: {e}",
+            path.display()
+        ))
+    };
+    let bytes = std::fs::read(path).map_err(|source| FdemError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
+    let mut rec = Recording::default();
+    let mut seen_topology = false;
+    for msg in mcap::MessageStream::new(&bytes).map_err(|e| bad(e.to_string()))? {
+        let msg = msg.map_err(|e| bad(e.to_string()))?;
+        match msg.channel.topic.as_str() {
+            TOPOLOGY => {
+                rec.topology = serde_json::from_slice(&msg.data).map_err(|e| bad(e.to_string()))?;
+                seen_topology = true;
+            }
+            FRAME => rec
+                .frames
+                .push(serde_json::from_slice(&msg.data).map_err(|e| bad(e.to_string()))?),
+            SCALARS => {
+                let v: serde_json::Map<String, serde_json::Value> =
+                    serde_json::from_slice(&msg.data).map_err(|e| bad(e.to_string()))?;
+                if rec.columns.is_empty() {
+                    rec.columns = v.keys().cloned().collect();
+                }
+                rec.rows.push(
+                    rec.columns
+                        .iter()
+                        .map(|c| v.get(c).and_then(|x| x.as_f64()).unwrap_or(f64::NAN))
+                        .collect(),
+                );
+            }
+            _ => {}
+        }
+    }
+    if !seen_topology {
+        return Err(bad("no topology message".into()));
+    }
+    Ok(rec)
+}
+
+/// Draws frame `k`: the deformed mesh at true scale, blocks shaded alternately, broken
+/// crack elements in red and damaged ones (D > 0.5) in orange.
+pub fn render_frame(rec: &Recording, k: usize, path: &Path) -> Result<()> {
+    register_font();
+    let f = &rec.frames[k];
+    let t = &rec.topology;
+    let pos = |n: u32| {
+        (
+            f.x_m[2 * n as usize] as f64,
+            f.x_m[2 * n as usize + 1] as f64,
+        )
+    };
+    let mut b = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for p in &t.nodes {
+        b = [
+            b[0].min(p[0]),
+            b[1].min(p[1]),
+            b[2].max(p[0]),
+            b[3].max(p[1]),
+        ];
+    }
+    let (w, h) = ((b[2] - b[0]).max(1e-9), (b[3] - b[1]).max(1e-9));
+    let pad = 0.15 * w.max(h);
+    let px = 1200.0 / (w + 2.0 * pad).max(h + 2.0 * pad);
+    let size = (
+        ((w + 2.0 * pad) * px) as u32 + 40,
+        ((h + 2.0 * pad) * px) as u32 + 60,
+    );
+    let fail = |e: String| FdemError::Io {
+        path: path.display().to_string(),
+        source: std::io::Error::other(e),
+    };
+    let root = BitMapBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(e.to_string()))?;
+    let title = format!(
+        "step {}, t = {:.4} s, {} broken crack elements",
+        f.step,
+        f.time_s,
+        f.broken.len()
+    );
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 18))
+        .margin(10)
+        .build_cartesian_2d((b[0] - pad)..(b[2] + pad), (b[1] - pad)..(b[3] + pad))
+        .map_err(|e| fail(e.to_string()))?;
+    let shades = [
+        RGBColor(222, 184, 150),
+        RGBColor(200, 160, 125),
+        RGBColor(235, 205, 175),
+    ];
+    let fills = t.triangles.iter().zip(&t.tri_body).map(|(tri, &body)| {
+        Polygon::new(
+            tri.iter().map(|&n| pos(n)).collect::<Vec<_>>(),
+            shades[body as usize % 3].filled(),
+        )
+    });
+    chart.draw_series(fills).map_err(|e| fail(e.to_string()))?;
+    let mut broken = vec![false; t.joints.len()];
+    f.broken.iter().for_each(|&j| broken[j] = true);
+    let lines = t.joints.iter().enumerate().filter_map(|(j, n)| {
+        let d = f.damage.get(j).copied().unwrap_or(0.0);
+        let style = if broken[j] {
+            RED.stroke_width(3)
+        } else if d > 0.5 {
+            RGBColor(255, 150, 0).stroke_width(2)
+        } else {
+            return None;
+        };
+        Some(PathElement::new(vec![pos(n[0]), pos(n[1])], style))
+    });
+    chart.draw_series(lines).map_err(|e| fail(e.to_string()))?;
+    root.present().map_err(|e| fail(e.to_string()))
+}

@@ -1,0 +1,126 @@
+//! Recording to MCAP and replaying: round trip, pictures, corrupt files.
+use std::path::PathBuf;
+use std::process::Command;
+
+fn record(name: &str, extra: &[&str]) -> (PathBuf, PathBuf, std::process::Output) {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let dir = std::env::temp_dir().join(format!("fdem-rec-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mcap = dir.join("run.mcap");
+    let mut args = vec![
+        "script".to_string(),
+        root.join("scripts/pushover.rhai").display().to_string(),
+        "--out".into(),
+        dir.join("out").display().to_string(),
+        "--quiet".into(),
+        "--mcap".into(),
+        mcap.display().to_string(),
+        "--every".into(),
+        "2".into(),
+    ];
+    args.extend(extra.iter().map(|s| s.to_string()));
+    let o = Command::new(env!("CARGO_BIN_EXE_fdem"))
+        .args(&args)
+        .output()
+        .unwrap();
+    (dir, mcap, o)
+}
+
+/// What is written reads back: topology, frames and the curve rows, equal to curve.csv.
+#[test]
+fn recording_round_trip() {
+    let (dir, mcap, o) = record("trip", &["--max-steps", "20000"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rec = fdem::record::read_recording(&mcap).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        rec.topology.nodes.len() as u64,
+        summary["nodes"].as_u64().unwrap()
+    );
+    assert_eq!(
+        rec.topology.joints.len() as u64,
+        summary["crack_elements"].as_u64().unwrap()
+    );
+    assert!(rec.frames.len() >= 3, "{} frames", rec.frames.len());
+    assert!(rec
+        .frames
+        .iter()
+        .all(|f| f.x_m.len() == 2 * rec.topology.nodes.len()));
+    // the scalar rows are the curve's rows
+    let curve = std::fs::read_to_string(dir.join("out/curve.csv")).unwrap();
+    let header: Vec<&str> = curve.lines().next().unwrap().split(',').collect();
+    let ci = header.iter().position(|c| *c == "force_N").unwrap();
+    let from_csv: Vec<f64> = curve
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(ci).unwrap().parse().unwrap())
+        .collect();
+    let from_rec = rec.column("force_N").unwrap();
+    assert_eq!(from_csv.len(), from_rec.len());
+    for (a, b) in from_csv.iter().zip(&from_rec) {
+        assert!((a - b).abs() <= 1e-8 * a.abs().max(1.0), "{a} vs {b}");
+    }
+    // the last frame is the final state
+    let last = rec.frames.last().unwrap();
+    assert_eq!(last.step, summary["steps"].as_u64().unwrap());
+    // replay draws pictures and exports the scalars
+    let png = dir.join("png");
+    let r = Command::new(env!("CARGO_BIN_EXE_fdem"))
+        .args([
+            "replay",
+            mcap.to_str().unwrap(),
+            "--png",
+            png.to_str().unwrap(),
+            "--at",
+            "1ms,12000",
+        ])
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert_eq!(std::fs::read_dir(&png).unwrap().count(), 2);
+}
+
+/// A truncated or foreign file is a clear error, never a panic.
+#[test]
+fn corrupt_recordings_are_errors() {
+    let (dir, mcap, o) = record("corrupt", &["--max-steps", "3000"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(&mcap).unwrap();
+    let cut = dir.join("cut.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let junk = dir.join("junk.mcap");
+    std::fs::write(&junk, b"this is not an mcap file").unwrap();
+    for f in [&cut, &junk] {
+        let r = Command::new(env!("CARGO_BIN_EXE_fdem"))
+            .args(["replay", f.to_str().unwrap(), "--summary"])
+            .output()
+            .unwrap();
+        assert_eq!(r.status.code(), Some(2), "{}", f.display());
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert!(
+            err.contains("not a readable fdem recording") && !err.contains("panicked"),
+            "{err}"
+        );
+    }
+}
+
+/// An unwritable recording path fails before the run starts.
+#[test]
+fn unwritable_recording_fails_early() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let o = Command::new(env!("CARGO_BIN_EXE_fdem"))
+        .args([
+            "script",
+            root.join("scripts/pushover.rhai").to_str().unwrap(),
+            "--quiet",
+            "--mcap",
+            "/nonexistent/dir/run.mcap",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("/nonexistent/dir/run.mcap"), "{err}");
+}
