@@ -182,12 +182,8 @@ pub fn min_angle_deg(m: &MeshPiece) -> f64 {
 mod tests {
     use super::*;
 
-    #[test]
-    fn delaunay_rectangle_has_no_slivers_and_right_area() {
-        let p = Polygon::rectangle(0.0, 0.0, 0.21, 0.05);
-        let m = mesh_polygon(&p, Mesher::Delaunay { size: 0.02 }).unwrap();
-        let area: f64 = m
-            .tris
+    fn mesh_area(m: &MeshPiece) -> f64 {
+        m.tris
             .iter()
             .map(|t| {
                 let (a, b, c) = (
@@ -197,7 +193,14 @@ mod tests {
                 );
                 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]))
             })
-            .sum();
+            .sum()
+    }
+
+    #[test]
+    fn delaunay_rectangle_has_no_slivers_and_right_area() {
+        let p = Polygon::rectangle(0.0, 0.0, 0.21, 0.05);
+        let m = mesh_polygon(&p, Mesher::Delaunay { size: 0.02 }).unwrap();
+        let area = mesh_area(&m);
         assert!((area - p.area()).abs() < 1e-12);
         assert!(min_angle_deg(&m) > 25.0, "{}", min_angle_deg(&m));
     }
@@ -213,18 +216,7 @@ mod tests {
             [0.0, 1.0],
         ]);
         let m = mesh_polygon(&p, Mesher::Delaunay { size: 0.1 }).unwrap();
-        let area: f64 = m
-            .tris
-            .iter()
-            .map(|t| {
-                let (a, b, c) = (
-                    m.points[t[0] as usize],
-                    m.points[t[1] as usize],
-                    m.points[t[2] as usize],
-                );
-                0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]))
-            })
-            .sum();
+        let area = mesh_area(&m);
         assert!((area - 0.64).abs() < 1e-9, "{area}");
         assert!(min_angle_deg(&m) > 20.0);
     }

@@ -3,4 +3,4 @@ mod mesh;
 mod polygon;
 
 pub use mesh::{mesh_group, mesh_polygon, min_angle_deg, MeshError, MeshPiece, Mesher};
-pub use polygon::Polygon;
+pub use polygon::{bounds, Polygon};

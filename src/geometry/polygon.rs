@@ -49,21 +49,7 @@ impl Polygon {
 
     /// Bounding box `[xmin, ymin, xmax, ymax]`.
     pub fn bounds(&self) -> [f64; 4] {
-        let mut b = [
-            f64::INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        ];
-        for p in &self.points {
-            b = [
-                b[0].min(p[0]),
-                b[1].min(p[1]),
-                b[2].max(p[0]),
-                b[3].max(p[1]),
-            ];
-        }
-        b
+        bounds(&self.points)
     }
 
     /// Translated copy.
@@ -110,6 +96,26 @@ impl Polygon {
         }
         true
     }
+}
+
+/// Bounding box `[xmin, ymin, xmax, ymax]` of points (m).
+pub fn bounds(points: &[[f64; 2]]) -> [f64; 4] {
+    points.iter().fold(
+        [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ],
+        |b, p| {
+            [
+                b[0].min(p[0]),
+                b[1].min(p[1]),
+                b[2].max(p[0]),
+                b[3].max(p[1]),
+            ]
+        },
+    )
 }
 
 fn pt(p: [f64; 2]) -> Point {

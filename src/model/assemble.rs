@@ -133,22 +133,8 @@ fn check_overlaps(b: &ModelBuilder) -> Result<()> {
 }
 
 fn body_box(m: &Model, body: usize) -> [f64; 4] {
-    let mut bb = [
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    ];
-    for n in m.bodies[body].nodes.clone() {
-        let p = m.nodes[n as usize];
-        bb = [
-            bb[0].min(p[0]),
-            bb[1].min(p[1]),
-            bb[2].max(p[0]),
-            bb[3].max(p[1]),
-        ];
-    }
-    bb
+    let r = &m.bodies[body].nodes;
+    crate::geometry::bounds(&m.nodes[r.start as usize..r.end as usize])
 }
 
 fn on_side(p: [f64; 2], bb: [f64; 4], side: Side) -> bool {

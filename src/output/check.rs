@@ -56,20 +56,7 @@ pub fn check_report(name: &str, sim: &Simulation) -> String {
 pub fn write_mesh_png(path: &Path, sim: &Simulation) -> Result<()> {
     register_font();
     let m = &sim.model;
-    let mut b = [
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    ];
-    for p in &m.nodes {
-        b = [
-            b[0].min(p[0]),
-            b[1].min(p[1]),
-            b[2].max(p[0]),
-            b[3].max(p[1]),
-        ];
-    }
+    let b = crate::geometry::bounds(&m.nodes);
     let (w, h) = ((b[2] - b[0]).max(1e-9), (b[3] - b[1]).max(1e-9));
     let px = 1400.0 / w.max(h);
     let size = ((w * px) as u32 + 120, (h * px) as u32 + 120);

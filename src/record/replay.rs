@@ -104,20 +104,7 @@ pub fn render_frame(rec: &Recording, k: usize, path: &Path) -> Result<()> {
             f.x_m[2 * n as usize + 1] as f64,
         )
     };
-    let mut b = [
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    ];
-    for p in &t.nodes {
-        b = [
-            b[0].min(p[0]),
-            b[1].min(p[1]),
-            b[2].max(p[0]),
-            b[3].max(p[1]),
-        ];
-    }
+    let b = crate::geometry::bounds(&t.nodes);
     let (w, h) = ((b[2] - b[0]).max(1e-9), (b[3] - b[1]).max(1e-9));
     let pad = 0.15 * w.max(h);
     let px = 1200.0 / (w + 2.0 * pad).max(h + 2.0 * pad);
