@@ -54,6 +54,9 @@ enum Command {
         /// Write PNG pictures into this folder.
         #[arg(long)]
         png: Option<PathBuf>,
+        /// Write one VTU per frame and a series.pvd for ParaView into this folder.
+        #[arg(long)]
+        vtk: Option<PathBuf>,
         /// Where to draw: displacements (18mm, 0.02m), times (0.05s, 30ms) or steps (12000),
         /// comma-separated; default the last frame.
         #[arg(long)]
@@ -108,8 +111,9 @@ fn main() -> ExitCode {
             summary,
             csv,
             png,
+            vtk,
             at,
-        } => match replay::run(&file, summary, csv, png, at) {
+        } => match replay::run(&file, summary, csv, png, vtk, at) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
                 eprintln!("error: {e}");

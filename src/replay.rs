@@ -76,10 +76,19 @@ pub fn run(
     summary: bool,
     csv: Option<PathBuf>,
     png: Option<PathBuf>,
+    vtk: Option<PathBuf>,
     at: Option<String>,
 ) -> Result<()> {
     let rec = read_recording(file)?;
-    if summary || (csv.is_none() && png.is_none()) {
+    if let Some(dir) = &vtk {
+        fdem::record::write_vtk(&rec, dir)?;
+        println!(
+            "wrote {} frames to {}",
+            rec.frames.len(),
+            dir.join("series.pvd").display()
+        );
+    }
+    if summary || (csv.is_none() && png.is_none() && vtk.is_none()) {
         let (t0, t1) = (
             rec.frames.first().map_or(0.0, |f| f.time_s),
             rec.frames.last().map_or(0.0, |f| f.time_s),

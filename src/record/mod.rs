@@ -1,9 +1,11 @@
 //! Recording runs frame by frame to MCAP, and reading recordings back for replay.
 mod mcap_file;
 mod replay;
+mod vtk;
 
 pub use mcap_file::McapRecorder;
 pub use replay::{read_recording, render_frame, RecordedFrame, Recording};
+pub use vtk::write_vtk;
 
 use crate::error::Result;
 use crate::model::Model;

@@ -80,6 +80,35 @@ fn recording_round_trip() {
         .unwrap();
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     assert_eq!(std::fs::read_dir(&png).unwrap().count(), 2);
+    // VTK: one file per frame, each consistent in its counts
+    let vtk = dir.join("vtk");
+    let r = Command::new(env!("CARGO_BIN_EXE_fdem"))
+        .args([
+            "replay",
+            mcap.to_str().unwrap(),
+            "--vtk",
+            vtk.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let pvd = std::fs::read_to_string(vtk.join("series.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), rec.frames.len());
+    let name = format!("frame_{:08}.vtu", last.step);
+    let vtu = std::fs::read_to_string(vtk.join(name)).unwrap();
+    let cells = rec.topology.triangles.len() + last.broken.len();
+    assert!(vtu.contains(&format!(
+        "NumberOfPoints=\"{}\" NumberOfCells=\"{cells}\"",
+        rec.topology.nodes.len()
+    )));
+    let types = vtu
+        .split("Name=\"types\" format=\"ascii\">")
+        .nth(1)
+        .unwrap()
+        .split("</DataArray>")
+        .next()
+        .unwrap();
+    assert_eq!(types.split_whitespace().count(), cells);
 }
 
 /// A truncated or foreign file is a clear error, never a panic.
