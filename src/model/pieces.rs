@@ -62,7 +62,7 @@ pub(super) fn add_group(m: &mut Model, g: &Group) -> Result<()> {
         {
             let mut nodes = [0u32; 3];
             for (j, &v) in tri.iter().enumerate() {
-                let shared = spec.fidelity == Fidelity::Elastic;
+                let shared = spec.fidelity != Fidelity::Fracturable;
                 let existing = if shared {
                     site_node.get(&v).copied()
                 } else {

@@ -27,6 +27,9 @@ pub enum Fidelity {
     Elastic,
     /// Every triangle owns its nodes; every internal edge is a crack element.
     Fracturable,
+    /// A rigid body: meshed for contact and mass only, moving as a whole (free, or with
+    /// every node prescribed alike).
+    Rigid,
 }
 
 /// One block of the assembled mesh.

@@ -161,9 +161,10 @@ fn block(name: &str, shape: &Shape, m: &Map) -> RResult<BlockSpec> {
     let fidelity = match get_str(m, "fidelity")?.as_deref().unwrap_or("fracturable") {
         "fracturable" => Fidelity::Fracturable,
         "elastic" => Fidelity::Elastic,
+        "rigid" => Fidelity::Rigid,
         f => {
             return err(format!(
-                "block `{name}`: fidelity `{f}` is not `fracturable` or `elastic`"
+                "block `{name}`: fidelity `{f}` is not `fracturable`, `elastic` or `rigid`"
             ))
         }
     };

@@ -1,6 +1,7 @@
 //! The explicit FEM/DEM simulation: flat arrays, one-screen step, phases and measures.
 mod contact_stage;
 mod energy;
+mod rigid;
 mod run;
 mod state;
 mod step;

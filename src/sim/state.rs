@@ -122,6 +122,12 @@ pub struct Simulation {
     pub(crate) history_dofs: Vec<(u32, usize, usize)>,
     /// Fastest node speed of the last step (m/s).
     pub vmax: f64,
+    /// Rigid bodies, and the positions and velocities before the step that their
+    /// update needs.
+    pub(crate) rigid: Vec<super::rigid::RigidBody>,
+    pub(crate) tri_rigid: Vec<bool>,
+    pub(crate) x_prev: Vec<[f64; 2]>,
+    pub(crate) v_prev: Vec<[f64; 2]>,
 }
 
 /// Sum over one node's slots of a per-element force buffer: slot `s` is local node
@@ -384,12 +390,31 @@ impl Simulation {
             node_history: vec![[u32::MAX; 2]; nn],
             history_dofs: vec![],
             vmax: 0.0,
+            rigid: vec![],
+            tri_rigid: m
+                .tri_body
+                .iter()
+                .map(|&b| m.bodies[b as usize].fidelity == crate::model::Fidelity::Rigid)
+                .collect(),
+            x_prev: vec![],
+            v_prev: vec![],
             model: model.clone(),
         };
         for (t, &c) in sim.model.tris.iter().zip(&sim.tri_curve) {
             if c != u32::MAX {
                 t.iter().for_each(|&n| sim.node_crushes[n as usize] = true);
             }
+        }
+        for b in &sim.model.bodies {
+            if b.fidelity == crate::model::Fidelity::Rigid {
+                let nodes = b.nodes.start as usize..b.nodes.end as usize;
+                let mass = nodes.clone().map(|i| sim.mass[i]).sum();
+                sim.rigid.push(super::rigid::RigidBody { nodes, mass });
+            }
+        }
+        if !sim.rigid.is_empty() {
+            sim.x_prev = vec![[0.0; 2]; nn];
+            sim.v_prev = vec![[0.0; 2]; nn];
         }
         sim.apply_load_factors();
         sim.limit = sim.critical_step();

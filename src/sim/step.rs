@@ -19,7 +19,12 @@ impl Simulation {
         self.triangle_forces(true);
         self.joint_forces();
         self.contact_forces();
+        if !self.rigid.is_empty() {
+            self.x_prev.copy_from_slice(&self.x);
+            self.v_prev.copy_from_slice(&self.v);
+        }
         self.integrate();
+        self.move_rigid_bodies();
         self.account_step()
     }
 
@@ -33,7 +38,7 @@ impl Simulation {
             &self.tri_visc,
             &self.laws,
         );
-        let (curve, curves) = (&self.tri_curve, &self.curves);
+        let (curve, curves, rigid) = (&self.tri_curve, &self.curves, &self.tri_rigid);
         self.tri_f
             .par_iter_mut()
             .zip(self.tri_power.par_iter_mut())
@@ -45,6 +50,11 @@ impl Simulation {
                 let xs = [x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]];
                 let vs = [v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]];
                 let eta = if damping { visc[i] } else { 0.0 };
+                if rigid[i] {
+                    *f = [0.0; 6];
+                    *pw = 0.0;
+                    return;
+                }
                 let law = &laws[solid[i] as usize];
                 let o = cst_forces(
                     xs,

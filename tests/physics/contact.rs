@@ -131,3 +131,105 @@ fn energy_balances_in_an_impact() {
     s.refresh_energy();
     assert_eq!(s.energy.crushing, 0.0);
 }
+
+/// A rigid block slides to rest after v0²/(2μg), and keeps its shape exactly.
+#[test]
+fn rigid_block_slides_to_rest_and_stays_rigid() {
+    let (mu, v0, g) = (0.4, 0.5, 9.81);
+    let mut b = on_base(mu, &[]);
+    b.block(block(
+        "blk",
+        Polygon::rectangle(0.0, 0.0, 0.1, 0.05),
+        "s",
+        Fidelity::Rigid,
+        Mesher::Grid { nx: 4, ny: 2 },
+    ));
+    let mut s = sim(&b);
+    s.begin_phase(0);
+    s.set_mass_damping(200.0);
+    for _ in 0..((0.03 / s.dt) as usize) {
+        s.step().unwrap();
+    }
+    s.set_mass_damping(0.0);
+    let nodes = nodes_of(&s, "blk");
+    let dist = |s: &fdem::Simulation| {
+        let (a, b) = (nodes.start, nodes.end - 1);
+        (s.x[b][0] - s.x[a][0]).hypot(s.x[b][1] - s.x[a][1])
+    };
+    let d0 = dist(&s);
+    for i in nodes.clone() {
+        s.v[i] = [v0, 0.0];
+    }
+    let x0 = mean(&s, nodes.clone(), 0);
+    let stop = v0 / (mu * g);
+    for _ in 0..((1.5 * stop / s.dt) as usize) {
+        s.step().unwrap();
+    }
+    let d = mean(&s, nodes.clone(), 0) - x0;
+    let expect = v0 * v0 / (2.0 * mu * g);
+    assert!(
+        (d / expect - 1.0).abs() < 0.03,
+        "slid {d:.5} m, expected {expect:.5} m"
+    );
+    assert!(
+        (dist(&s) - d0).abs() < 1e-12,
+        "shape changed by {}",
+        dist(&s) - d0
+    );
+    assert!((d0 - (0.1f64).hypot(0.05)).abs() < 1e-12);
+}
+
+/// A spinning rigid block in free flight keeps its angular momentum and its shape.
+#[test]
+fn spinning_rigid_block_keeps_momentum_and_shape() {
+    let mut b = ModelBuilder::new();
+    b.solid(solid("s", 1e9, 0.2, 2000.0));
+    b.block(block(
+        "blk",
+        Polygon::rectangle(0.0, 0.0, 0.2, 0.1),
+        "s",
+        Fidelity::Rigid,
+        Mesher::Delaunay { size: 0.04 },
+    ));
+    let mut s = sim(&b);
+    let omega = 20.0;
+    let n = s.x.len();
+    let m: f64 = s.mass.iter().sum();
+    let c = (0..n).fold([0.0, 0.0], |a, i| {
+        [
+            a[0] + s.mass[i] * s.x[i][0] / m,
+            a[1] + s.mass[i] * s.x[i][1] / m,
+        ]
+    });
+    for i in 0..n {
+        let d = [s.x[i][0] - c[0], s.x[i][1] - c[1]];
+        s.v[i] = [-omega * d[1], omega * d[0]];
+    }
+    // the rigid state starts from the node velocities: set ω through one step of zero force
+    let momentum = |s: &fdem::Simulation| {
+        let m: f64 = s.mass.iter().sum();
+        let c = (0..n).fold([0.0, 0.0], |a, i| {
+            [
+                a[0] + s.mass[i] * s.x[i][0] / m,
+                a[1] + s.mass[i] * s.x[i][1] / m,
+            ]
+        });
+        (0..n)
+            .map(|i| s.mass[i] * ((s.x[i][0] - c[0]) * s.v[i][1] - (s.x[i][1] - c[1]) * s.v[i][0]))
+            .sum::<f64>()
+    };
+    let edge = |s: &fdem::Simulation| (s.x[1][0] - s.x[0][0]).hypot(s.x[1][1] - s.x[0][1]);
+    let e0 = edge(&s);
+    s.step().unwrap();
+    let l0 = momentum(&s);
+    for _ in 0..5000 {
+        s.step().unwrap();
+    }
+    assert!(
+        (momentum(&s) / l0 - 1.0).abs() < 1e-9,
+        "L {} vs {l0}",
+        momentum(&s)
+    );
+    assert!((edge(&s) - e0).abs() < 1e-12);
+    assert!(l0.abs() > 0.0);
+}

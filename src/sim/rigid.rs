@@ -1,0 +1,92 @@
+//! Rigid bodies: after the node update, each free rigid body moves as a whole.
+use super::state::Simulation;
+
+/// Node range and rigid state of one rigid body.
+#[derive(Clone, Debug)]
+pub(crate) struct RigidBody {
+    pub nodes: std::ops::Range<usize>,
+    pub mass: f64,
+}
+
+impl Simulation {
+    /// Replaces the independent update of each free rigid body's nodes by the motion of
+    /// the body. Each node's force is recovered from its own update,
+    /// `f = m ((1 + αΔt/2) v⁺ − (1 − αΔt/2) v⁻) / Δt`; with `F = Σ f`, `T = Σ (x − c) × f`,
+    /// `I = Σ m |x − c|²` and `k = (1 − αΔt/2)/(1 + αΔt/2)`:
+    ///
+    /// ```text
+    /// V⁺ = k V⁻ + Δt F / (M (1 + αΔt/2)),  ω⁺ = k ω⁻ + Δt T / (I (1 + αΔt/2))
+    /// x⁺ = c + Δt V⁺ + R(Δt ω⁺)(x − c),   v⁺ = (x⁺ − x)/Δt
+    /// ```
+    /// so the body keeps its shape exactly. A rigid body with any prescribed node
+    /// follows its nodes' prescriptions instead. The kinetic energy is corrected; the
+    /// works of the step keep the nodes' own update (an O(Δt) error for rigid bodies).
+    pub(crate) fn move_rigid_bodies(&mut self) {
+        let dt = self.dt;
+        let (a, b) = (
+            1.0 + 0.5 * self.mass_damping * dt,
+            1.0 - 0.5 * self.mass_damping * dt,
+        );
+        for body in 0..self.rigid.len() {
+            let r = self.rigid[body].nodes.clone();
+            if r.clone()
+                .any(|i| self.prescribed[i][0] || self.prescribed[i][1])
+            {
+                continue;
+            }
+            let m_tot = self.rigid[body].mass;
+            let (mut c, mut v0) = ([0.0; 2], [0.0; 2]);
+            for i in r.clone() {
+                let (m, x) = (self.mass[i], self.x_prev[i]);
+                c = [c[0] + m * x[0] / m_tot, c[1] + m * x[1] / m_tot];
+                v0 = [
+                    v0[0] + m * self.v_prev[i][0] / m_tot,
+                    v0[1] + m * self.v_prev[i][1] / m_tot,
+                ];
+            }
+            let centre_velocity = v0;
+            let (mut f, mut torque, mut inertia, mut spin) = ([0.0; 2], 0.0, 0.0, 0.0);
+            for i in r.clone() {
+                let (m, x, v1, v0) = (self.mass[i], self.x_prev[i], self.v[i], self.v_prev[i]);
+                let c_v = centre_velocity;
+                let fi = [
+                    m * (a * v1[0] - b * v0[0]) / dt,
+                    m * (a * v1[1] - b * v0[1]) / dt,
+                ];
+                let d = [x[0] - c[0], x[1] - c[1]];
+                f = [f[0] + fi[0], f[1] + fi[1]];
+                torque += d[0] * fi[1] - d[1] * fi[0];
+                inertia += m * (d[0] * d[0] + d[1] * d[1]);
+                spin += m * (d[0] * (v0[1] - c_v[1]) - d[1] * (v0[0] - c_v[0]));
+            }
+            let k = b / a;
+            let v = [
+                k * v0[0] + dt * f[0] / (m_tot * a),
+                k * v0[1] + dt * f[1] / (m_tot * a),
+            ];
+            // the angular velocity before the step, from the nodes' velocities
+            let inertia = inertia.max(f64::MIN_POSITIVE);
+            // node velocities are chords of the last step's rotation: Σ m d × v = I sin(ω Δt)/Δt
+            let omega_prev = (spin * dt / inertia).clamp(-1.0, 1.0).asin() / dt;
+            let omega = k * omega_prev + dt * torque / (inertia * a);
+            let (s, co) = (omega * dt).sin_cos();
+            let mut kinetic = 0.0;
+            for i in r {
+                let x = self.x_prev[i];
+                let d = [x[0] - c[0], x[1] - c[1]];
+                let nx = [
+                    c[0] + dt * v[0] + co * d[0] - s * d[1],
+                    c[1] + dt * v[1] + s * d[0] + co * d[1],
+                ];
+                let nv = [(nx[0] - x[0]) / dt, (nx[1] - x[1]) / dt];
+                let old = self.v[i];
+                kinetic += 0.5
+                    * self.mass[i]
+                    * (nv[0] * nv[0] + nv[1] * nv[1] - old[0] * old[0] - old[1] * old[1]);
+                self.x[i] = nx;
+                self.v[i] = nv;
+            }
+            self.energy.kinetic += kinetic;
+        }
+    }
+}
