@@ -41,6 +41,9 @@ enum Command {
         /// Record a frame every N curve rows.
         #[arg(long, default_value_t = 5)]
         every: usize,
+        /// Raise the script's operation limit (default 2e9).
+        #[arg(long)]
+        max_operations: Option<u64>,
     },
     /// Reads a recording: summary, scalar CSV, or PNG pictures of the deformed mesh.
     Replay {
@@ -104,7 +107,13 @@ fn main() -> ExitCode {
             max_steps,
             mcap,
             every,
-        } => script(file, out, quiet, false, max_steps, mcap, every),
+            max_operations,
+        } => {
+            if let Some(n) = max_operations {
+                fdem::script::MAX_OPERATIONS.store(n, std::sync::atomic::Ordering::Relaxed);
+            }
+            script(file, out, quiet, false, max_steps, mcap, every)
+        }
         Command::Check { file, out } => script(file, out, true, true, None, None, 1),
         Command::Replay {
             file,

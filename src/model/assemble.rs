@@ -153,6 +153,9 @@ pub fn select(m: &Model, s: &Selector) -> Result<Vec<u32>> {
     for (bi, body) in m.bodies.iter().enumerate() {
         if s.body.as_ref().is_some_and(|n| *n != body.name)
             || s.tag.as_ref().is_some_and(|t| *t != body.tag)
+            || s.name_prefix
+                .as_ref()
+                .is_some_and(|p| !body.name.starts_with(p.as_str()))
         {
             continue;
         }

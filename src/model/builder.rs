@@ -52,6 +52,9 @@ pub struct Selector {
     pub region: Option<[f64; 4]>,
     /// Nodes on one side of the block's bounding box.
     pub side: Option<Side>,
+    /// Blocks whose name starts with this (the bonds name units `<prefix>c<course>u<k>`,
+    /// so `"bc3u"` selects course 3).
+    pub name_prefix: Option<String>,
 }
 
 impl std::fmt::Display for Selector {

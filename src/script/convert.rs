@@ -60,7 +60,11 @@ pub fn check_keys(m: &Map, allowed: &[&str], ctx: &str) -> RResult<()> {
 
 /// A selection map: `#{ body: "top", tag: "unit", side: "bottom", region: [x0, y0, x1, y1] }`.
 pub fn selector(m: &Map) -> RResult<Selector> {
-    check_keys(m, &["body", "tag", "side", "region"], "selection")?;
+    check_keys(
+        m,
+        &["body", "tag", "side", "region", "name_prefix"],
+        "selection",
+    )?;
     let side = match get_str(m, "side")? {
         Some(s) => Some(s.parse().or_else(|e: String| err(e))?),
         None => None,
@@ -88,6 +92,7 @@ pub fn selector(m: &Map) -> RResult<Selector> {
         tag: get_str(m, "tag")?,
         region,
         side,
+        name_prefix: get_str(m, "name_prefix")?,
     })
 }
 

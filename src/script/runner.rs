@@ -28,6 +28,10 @@ pub struct ScriptOptions {
     pub frame_every: usize,
 }
 
+/// Operations a script may run (Rhai's limit); `fdem script --max-operations` raises it.
+pub static MAX_OPERATIONS: std::sync::atomic::AtomicU64 =
+    std::sync::atomic::AtomicU64::new(2_000_000_000);
+
 /// One analysis a script ran.
 #[derive(Clone, Debug)]
 pub struct RunRecord {
@@ -251,7 +255,7 @@ pub fn run_script(
         path.parent().unwrap_or(Path::new(".")),
     )));
     let mut engine = Engine::new();
-    engine.set_max_operations(2_000_000_000);
+    engine.set_max_operations(MAX_OPERATIONS.load(std::sync::atomic::Ordering::Relaxed));
     engine.set_max_call_levels(256);
     let mut resolvers = ModuleResolversCollection::new();
     resolvers.push(FileModuleResolver::new_with_path(

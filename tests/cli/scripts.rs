@@ -374,3 +374,54 @@ fn dsl_reference_is_generated_and_complete() {
         "docs/dsl.md is stale: run `cargo run --release -- api > docs/dsl.md`"
     );
 }
+
+/// The operation limit stops a runaway script with its line; --max-operations sets it.
+#[test]
+fn operation_limit_is_enforced_and_adjustable() {
+    let (file, out) = write_script(
+        "runaway",
+        "let s = scene();\nlet i = 0;\nloop { i += 1; }\n",
+    );
+    let o = Command::new(env!("CARGO_BIN_EXE_fdem"))
+        .args([
+            "script",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+            "--max-operations",
+            "10000",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("operations") && err.contains(":3:"), "{err}");
+}
+
+/// Courses are selected by the bonds' block names.
+#[test]
+fn courses_are_selected_by_name_prefix() {
+    let body = r#"import "bonds" as bonds;
+let s = scene();
+s.material("brick", #{ E: 7.5e9, density: 1800, ft: 2e6, GfI: 80 });
+bonds::running_bond(s, #{ x0: 0.0, y0: 0.0, length: 0.44, courses: 3, unit_w: 0.22, unit_h: 0.062,
+                          material: "brick", size: 0.04, thickness: 0.1, group: "w", prefix: "b" });
+s.bond("w", "brick");
+s.fix(#{ name_prefix: "bc0u" });
+s.measure("top_course_m", "displacement_y", #{ name_prefix: "bc2u" });
+s.phase("p", #{ duration: 0.0005 });
+s.run();
+s.measure("nothing_m", "displacement_y", #{ name_prefix: "bc9u" });
+s.run("again");
+"#;
+    let (file, out) = write_script("courses", body);
+    let o = fdem(&file, &out);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(out.join("curve.csv").exists(), "the first run went through");
+    assert!(
+        err.contains("matches no node") && err.contains(":12:"),
+        "{err}"
+    );
+}
