@@ -3,6 +3,8 @@
 import "bonds" as bonds;
 import "materials" as materials;
 import "openings" as openings;
+import "arches" as arches;
+import "stone" as stone;
 
 /// A running-bond wall between two steel beams, bonded by mortar. Options:
 /// length, courses, unit_w, unit_h, thickness, size (mesh, m), variant ("J4D"...),
@@ -40,4 +42,45 @@ fn tu_eindhoven_wall(s, variant, law, size) {
     let sigma = if variant == "J7D" { 2.12e6 } else { 0.30e6 };
     beam_wall(s, #{ length: 0.99, courses: 16, unit_w: 0.22, unit_h: 0.0625, thickness: 0.1,
                     size: size, variant: variant, law: law, precompression: sigma })
+}
+
+/// A pier: a running-bond column `width` wide and `courses` high on a steel base, with a
+/// steel cap carrying `precompression` (Pa); the same measures as beam_wall.
+fn pier(s, width, courses, size, precompression) {
+    beam_wall(s, #{ length: width, courses: courses, unit_w: 0.22, unit_h: 0.062, thickness: 0.1,
+                    size: size, variant: "J4D", law: "nonlinear", precompression: precompression })
+}
+
+/// The dry-stone shear wall after Oliveira (2003): granite stones in dry joints on a
+/// steel base, a steel beam on top carrying `vertical` (N). Measures displacement_m and
+/// force_N of the beam. Returns #{ vertical: load id }.
+fn dry_stone_wall(s, length, height, thickness, seed, vertical) {
+    materials::granite(s, "nonlinear");
+    materials::steel(s);
+    s.block("base", rect(-0.05, -0.1, length + 0.1, 0.1), #{ material: "steel", fidelity: "elastic", size: 0.1, thickness: thickness });
+    stone::courses(s, #{ x0: 0.0, y0: 0.0, length: length, height: height, stone_w: 0.25, stone_h: 0.15,
+                         scatter: 0.2, slant: 0.0, seed: seed, material: "granite", size: 0.06,
+                         thickness: thickness, prefix: "g" });
+    s.block("beam", rect(0.0, height, length, 0.1), #{ material: "steel", fidelity: "elastic", size: 0.1, thickness: thickness });
+    s.fix(#{ body: "base" });
+    s.gravity(9.81);
+    let n = s.pressure(#{ body: "beam", side: "top" }, vertical / (length * thickness));
+    s.measure("displacement_m", "displacement_x", #{ body: "beam" });
+    s.measure("force_N", "reaction_x", #{ body: "beam" });
+    #{ vertical: n }
+}
+
+/// A semicircular granite arch of `n` voussoirs on two piers, on rigid ground.
+/// Measures ground_reaction_N and crown_drop_m (the key stone).
+fn arch_on_piers(s, span, ring, pier_w, pier_h, thickness, n) {
+    materials::granite(s, "nonlinear");
+    materials::steel(s);
+    s.block("ground", rect(-0.1, -0.1, span + 2.0 * pier_w + 0.2, 0.1), #{ material: "steel", fidelity: "rigid", size: 0.1, thickness: thickness });
+    s.block("pier_l", rect(0.0, 0.0, pier_w, pier_h), #{ material: "granite", size: 0.08, thickness: thickness });
+    s.block("pier_r", rect(pier_w + span, 0.0, pier_w, pier_h), #{ material: "granite", size: 0.08, thickness: thickness });
+    arches::semicircular(s, #{ material: "granite", size: 0.05, thickness: thickness, prefix: "v" }, pier_w, pier_h, span, ring, n);
+    s.fix(#{ body: "ground" });
+    s.gravity(9.81);
+    s.measure("ground_reaction_N", "reaction_y", #{ body: "ground" });
+    s.measure("crown_drop_m", "displacement_y", #{ body: `v${n / 2}` });
 }

@@ -207,3 +207,43 @@ fn dry_stone_walls_are_reproducible_and_fill_the_wall() {
     m.phase(fdem::model::builder::PhaseSpec::new("p", 1e-3));
     assert!(m.build().is_ok());
 }
+
+#[test]
+fn arches_have_the_ring_area() {
+    let body = r#"import "arches" as arches;
+let s = scene();
+s.material("granite", #{ E: 15.5e9, density: 2650, ft: 3.7e6, GfI: 110 });
+let o = #{ material: "granite", size: 0.05, thickness: 0.2, prefix: "v" };
+arches::semicircular(s, o, 0.2, 0.4, 1.0, 0.12, 15);
+let t = scene();
+t.material("granite", #{ E: 15.5e9, density: 2650, ft: 3.7e6, GfI: 110 });
+arches::segmental(t, o, 0.0, 0.0, 2.0, 0.5, 0.2, 9);
+"#;
+    let sc = scenes(body);
+    let (semi, seg) = (&sc[0], &sc[1]);
+    assert_eq!(semi.blocks.len(), 15);
+    // polygons: chords instead of arcs, so a little under π/2 (R² − r²)
+    let ring = std::f64::consts::FRAC_PI_2 * (0.62f64.powi(2) - 0.5f64.powi(2));
+    assert!(
+        (area(semi) / ring - 1.0).abs() < 0.01,
+        "{} vs {ring}",
+        area(semi)
+    );
+    assert_eq!(seg.blocks.len(), 9);
+    // segmental: span 2 m, rise 0.5 m → r = 1.25 m, half angle asin(0.8)
+    let r: f64 = 1.25;
+    let angle = 2.0 * (0.8f64).asin();
+    let expect = 0.5 * angle * ((r + 0.2).powi(2) - r * r);
+    assert!(
+        (area(seg) / expect - 1.0).abs() < 0.01,
+        "{} vs {expect}",
+        area(seg)
+    );
+    let springing = seg.blocks[0]
+        .outline
+        .points
+        .iter()
+        .map(|p| p[1])
+        .fold(f64::INFINITY, f64::min);
+    assert!(springing.abs() < 1e-9, "springs at y = 0: {springing}");
+}
