@@ -5,7 +5,8 @@
 // Options shared by every bond (SI units):
 //   x0, y0        lower-left corner of the wall (m)
 //   length        wall length (m); courses: number of courses
-//   unit_w, unit_h  stretcher length and course height, joints included (m)
+//   unit_w, unit_h  stretcher length and course height, joints included (m); or
+//   brick_w, brick_h, joint   the brick and the joint thickness, so unit = brick + joint
 //   material, size, thickness, group, prefix   as for s.block
 //   voids         optional [[x0, y0, x1, y1], ...]: rectangles left empty (openings,
 //                 lintels); their bottom and top must lie on course lines
@@ -13,18 +14,21 @@
 
 /// Running (stretcher) bond: courses offset by half a unit, half units at alternate ends.
 fn running_bond(s, o) {
+    let o = units(o);
     let w = o.unit_w;
     lay(s, o, |c| if c % 2 == 0 { [0.0, [w]] } else { [w / 2.0, [w]] })
 }
 
 /// Stack bond: units above each other, continuous head joints.
 fn stack_bond(s, o) {
+    let o = units(o);
     let w = o.unit_w;
     lay(s, o, |c| [0.0, [w]])
 }
 
 /// Header bond: all headers (half units), courses offset by a quarter unit.
 fn header_bond(s, o) {
+    let o = units(o);
     let w = o.unit_w;
     lay(s, o, |c| if c % 2 == 0 { [0.0, [w / 2.0]] } else { [w / 4.0, [w / 2.0]] })
 }
@@ -32,6 +36,7 @@ fn header_bond(s, o) {
 /// English bond: stretcher courses alternate with header courses; a queen closer
 /// (quarter unit) starts each header course.
 fn english_bond(s, o) {
+    let o = units(o);
     let w = o.unit_w;
     lay(s, o, |c| if c % 2 == 0 { [0.0, [w]] } else { [w / 4.0, [w / 2.0]] })
 }
@@ -39,8 +44,18 @@ fn english_bond(s, o) {
 /// Flemish bond: stretchers and headers alternate in every course, headers centred on
 /// the stretchers below; a queen closer starts every other course.
 fn flemish_bond(s, o) {
+    let o = units(o);
     let w = o.unit_w;
     lay(s, o, |c| if c % 2 == 0 { [0.0, [w, w / 2.0]] } else { [w / 4.0, [w / 2.0, w]] })
+}
+
+/// Unit sizes from `unit_w, unit_h`, or from `brick_w, brick_h` and `joint`.
+fn units(o) {
+    if "joint" in o {
+        o.unit_w = o.brick_w + o.joint;
+        o.unit_h = o.brick_h + o.joint;
+    }
+    o
 }
 
 /// Lays the courses: `pattern(c)` gives [closer width, [repeating unit widths]].

@@ -247,3 +247,20 @@ arches::segmental(t, o, 0.0, 0.0, 2.0, 0.5, 0.2, 9);
         .fold(f64::INFINITY, f64::min);
     assert!(springing.abs() < 1e-9, "springs at y = 0: {springing}");
 }
+
+#[test]
+fn bricks_and_joints_give_the_unit_size() {
+    let body = r#"import "bonds" as bonds;
+let s = scene();
+s.material("brick", #{ E: 7.5e9, density: 1800, ft: 2e6, GfI: 80 });
+bonds::running_bond(s, #{ x0: 0.0, y0: 0.0, length: 0.66, courses: 2, brick_w: 0.21, brick_h: 0.052, joint: 0.01,
+                          material: "brick", size: 0.04, thickness: 0.1, group: "w", prefix: "b" });
+"#;
+    let b = scenes(body).remove(0);
+    let bb = b.blocks[0].outline.bounds();
+    assert!(
+        (bb[2] - bb[0] - 0.22).abs() < 1e-12 && (bb[3] - bb[1] - 0.062).abs() < 1e-12,
+        "{bb:?}"
+    );
+    assert!((area(&b) - 0.66 * 2.0 * 0.062).abs() < 1e-9);
+}
