@@ -31,11 +31,21 @@ fn on_base(mu: f64, blocks: &[(&str, [f64; 4])]) -> ModelBuilder {
     b
 }
 
-/// A block launched at v0 on a flat surface stops after v0² / (2 μ g).
-#[test]
-fn sliding_block_stops_after_coulomb_distance() {
-    let (mu, v0, g) = (0.4, 0.5, 9.81);
-    let b = on_base(mu, &[("blk", [0.0, 0.0, 0.1, 0.05])]);
+const MU: f64 = 0.4;
+const V0: f64 = 0.5;
+const G: f64 = 9.81;
+
+/// Settles a 0.1 × 0.05 m block of the given fidelity on the base, launches it at V0 and
+/// lets it slide; returns the distance it slid and the simulation.
+fn slide(fidelity: Fidelity) -> (f64, fdem::Simulation) {
+    let mut b = on_base(MU, &[]);
+    b.block(block(
+        "blk",
+        Polygon::rectangle(0.0, 0.0, 0.1, 0.05),
+        "s",
+        fidelity,
+        Mesher::Grid { nx: 4, ny: 2 },
+    ));
     let mut s = sim(&b);
     s.begin_phase(0);
     s.set_mass_damping(200.0);
@@ -45,21 +55,29 @@ fn sliding_block_stops_after_coulomb_distance() {
     s.set_mass_damping(0.0);
     let nodes = nodes_of(&s, "blk");
     for i in nodes.clone() {
-        s.v[i] = [v0, 0.0];
+        s.v[i] = [V0, 0.0];
     }
     let x0 = mean(&s, nodes.clone(), 0);
-    let stop = v0 / (mu * g);
+    let stop = V0 / (MU * G);
     for _ in 0..((1.5 * stop / s.dt) as usize) {
         s.step().unwrap();
     }
-    let d = mean(&s, nodes.clone(), 0) - x0;
-    let expect = v0 * v0 / (2.0 * mu * g);
+    (mean(&s, nodes, 0) - x0, s)
+}
+
+/// A block launched at v0 on a flat surface stops after v0² / (2 μ g).
+#[test]
+fn sliding_block_stops_after_coulomb_distance() {
+    let (d, s) = slide(Fidelity::Elastic);
+    let expect = V0 * V0 / (2.0 * MU * G);
     assert!(
         (d / expect - 1.0).abs() < 0.03,
         "slid {d:.5} m, expected {expect:.5} m"
     );
-    let vmax = nodes.map(|i| s.v[i][0].abs()).fold(0.0, f64::max);
-    assert!(vmax < 0.01 * v0, "still moving at {vmax} m/s");
+    let vmax = nodes_of(&s, "blk")
+        .map(|i| s.v[i][0].abs())
+        .fold(0.0, f64::max);
+    assert!(vmax < 0.01 * V0, "still moving at {vmax} m/s");
 }
 
 /// Two stacked blocks come to rest under gravity: no drift, no jitter, and the base
@@ -135,48 +153,19 @@ fn energy_balances_in_an_impact() {
 /// A rigid block slides to rest after v0²/(2μg), and keeps its shape exactly.
 #[test]
 fn rigid_block_slides_to_rest_and_stays_rigid() {
-    let (mu, v0, g) = (0.4, 0.5, 9.81);
-    let mut b = on_base(mu, &[]);
-    b.block(block(
-        "blk",
-        Polygon::rectangle(0.0, 0.0, 0.1, 0.05),
-        "s",
-        Fidelity::Rigid,
-        Mesher::Grid { nx: 4, ny: 2 },
-    ));
-    let mut s = sim(&b);
-    s.begin_phase(0);
-    s.set_mass_damping(200.0);
-    for _ in 0..((0.03 / s.dt) as usize) {
-        s.step().unwrap();
-    }
-    s.set_mass_damping(0.0);
-    let nodes = nodes_of(&s, "blk");
-    let dist = |s: &fdem::Simulation| {
-        let (a, b) = (nodes.start, nodes.end - 1);
-        (s.x[b][0] - s.x[a][0]).hypot(s.x[b][1] - s.x[a][1])
-    };
-    let d0 = dist(&s);
-    for i in nodes.clone() {
-        s.v[i] = [v0, 0.0];
-    }
-    let x0 = mean(&s, nodes.clone(), 0);
-    let stop = v0 / (mu * g);
-    for _ in 0..((1.5 * stop / s.dt) as usize) {
-        s.step().unwrap();
-    }
-    let d = mean(&s, nodes.clone(), 0) - x0;
-    let expect = v0 * v0 / (2.0 * mu * g);
+    let (d, s) = slide(Fidelity::Rigid);
+    let expect = V0 * V0 / (2.0 * MU * G);
     assert!(
         (d / expect - 1.0).abs() < 0.03,
         "slid {d:.5} m, expected {expect:.5} m"
     );
+    let nodes = nodes_of(&s, "blk");
+    let (a, b) = (nodes.start, nodes.end - 1);
+    let diagonal = (s.x[b][0] - s.x[a][0]).hypot(s.x[b][1] - s.x[a][1]);
     assert!(
-        (dist(&s) - d0).abs() < 1e-12,
-        "shape changed by {}",
-        dist(&s) - d0
+        (diagonal - (0.1f64).hypot(0.05)).abs() < 1e-12,
+        "shape changed: {diagonal}"
     );
-    assert!((d0 - (0.1f64).hypot(0.05)).abs() < 1e-12);
 }
 
 /// A spinning rigid block in free flight keeps its angular momentum and its shape.
