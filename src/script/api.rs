@@ -549,6 +549,10 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
     engine.register_fn("run", move |s: &mut Scene| -> RResult<RunHandle> {
         run(&c1, s, None)
     });
+    let c6 = ctx.clone();
+    engine.register_fn("run", move |s: &mut Scene, o: Map| -> RResult<RunHandle> {
+        run_options(&c6, s, &o)
+    });
     let c2 = ctx;
     engine.register_fn(
         "run",
@@ -588,20 +592,58 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
 }
 
 fn run(ctx: &Rc<RefCell<Context>>, s: &Scene, name: Option<&str>) -> RResult<RunHandle> {
+    run_with(ctx, s, name, None)
+}
+
+/// `s.run(#{ name, mcap, every })`: a named run recorded to `mcap` (a file name inside
+/// the output folder) with a frame every `every` curve rows.
+fn run_options(ctx: &Rc<RefCell<Context>>, s: &Scene, o: &Map) -> RResult<RunHandle> {
+    check_keys(o, &["name", "mcap", "every"], "run")?;
+    let name = get_str(o, "name")?;
+    let rec = match get_str(o, "mcap")? {
+        Some(file) => {
+            let rel = std::path::Path::new(&file);
+            if rel.is_absolute()
+                || rel
+                    .components()
+                    .any(|c| matches!(c, std::path::Component::ParentDir))
+            {
+                return err(format!(
+                    "run: `mcap: {file}` must be a file name inside the output folder"
+                ));
+            }
+            Some((
+                ctx.borrow().out_dir().join(rel),
+                num_or(o, "every", 5.0)?.max(1.0) as usize,
+            ))
+        }
+        None => None,
+    };
+    run_with(ctx, s, name.as_deref(), rec)
+}
+
+fn run_with(
+    ctx: &Rc<RefCell<Context>>,
+    s: &Scene,
+    name: Option<&str>,
+    record: Option<(std::path::PathBuf, usize)>,
+) -> RResult<RunHandle> {
     let model = s.0.borrow().build().or_else(|e| err(e.to_string()))?;
     if model.phases.is_empty() {
         return err("the analysis has no phase, so it would never end: add s.phase(name, #{ duration: ... })");
     }
     if model.phases.iter().all(|p| {
-        p.motions
-            .iter()
-            .all(|m| m.dof.iter().all(|d| !matches!(d, Some(Dof::Velocity(_)))))
+        p.motions.iter().all(|m| {
+            m.dof
+                .iter()
+                .all(|d| !matches!(d, Some(Dof::Velocity(_) | Dof::History(_))))
+        })
     }) {
         return err("nothing is supported, so the model is a mechanism: hold a base with s.fix(#{ body: ... }) or a phase's `move`");
     }
     let result = ctx
         .borrow_mut()
-        .run_model(model, name)
+        .run_model(model, name, record)
         .or_else(|e| err(e.to_string()))?;
     Ok(RunHandle(result))
 }

@@ -134,7 +134,12 @@ impl Context {
         writeln!(f, "{}", cells.join(",")).map_err(io)
     }
 
-    pub(super) fn run_model(&mut self, model: Model, name: Option<&str>) -> Result<Rc<RunResult>> {
+    pub(super) fn run_model(
+        &mut self,
+        model: Model,
+        name: Option<&str>,
+        record: Option<(PathBuf, usize)>,
+    ) -> Result<Rc<RunResult>> {
         let name = name
             .map(str::to_string)
             .unwrap_or_else(|| format!("run{}", self.records.len() + 1));
@@ -147,8 +152,17 @@ impl Context {
             path: out.display().to_string(),
             source,
         })?;
-        let mut recorder = match &self.opts.mcap {
-            Some(p) if !self.opts.check => {
+        let frame_every = record.as_ref().map_or(self.opts.frame_every, |r| r.1);
+        let mut recorder = match (&record, &self.opts.mcap) {
+            _ if self.opts.check => None,
+            (Some((p, _)), _) => {
+                std::fs::create_dir_all(&self.opts.out).map_err(|source| FdemError::Io {
+                    path: self.opts.out.display().to_string(),
+                    source,
+                })?;
+                Some(crate::record::McapRecorder::create(p)?)
+            }
+            (None, Some(p)) => {
                 let path = if self.records.is_empty() {
                     p.clone()
                 } else {
@@ -215,7 +229,7 @@ impl Context {
             recorder
                 .as_mut()
                 .map(|r| r as &mut dyn crate::record::Recorder),
-            self.opts.frame_every,
+            frame_every,
         );
         progress.0.finish_and_clear();
         crate::output::write_run(&out, &result)?;

@@ -153,3 +153,43 @@ fn unwritable_recording_fails_early() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("/nonexistent/dir/run.mcap"), "{err}");
 }
+
+/// A script can record its own runs, inside the output folder only.
+#[test]
+fn scripts_record_their_runs() {
+    let dir = std::env::temp_dir().join(format!("fdem-rec-{}-script", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let body = r#"
+let s = scene();
+s.material("stone", #{ E: 10*GPa, nu: 0.2, density: 2500*kg_m3, ft: 3*MPa, GfI: 100*N_m });
+s.block("base", rect(0, -0.05, 0.4, 0.05), #{ material: "stone", fidelity: "elastic", grid: [8, 1], thickness: 0.1 });
+s.block("stone", rect(0.1, 0, 0.2, 0.1), #{ material: "stone", size: 40*mm, thickness: 0.1 });
+s.fix(#{ body: "base" });
+s.gravity(g_earth);
+s.phase("settle", #{ duration: 2*ms, mass_damping: 300.0 });
+s.run(#{ name: "first", mcap: "first.mcap", every: 2 });
+s.run(#{ name: "escape", mcap: "../escape.mcap" });
+"#;
+    let file = dir.join("rec.rhai");
+    std::fs::write(&file, body).unwrap();
+    let out = dir.join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_fdem"))
+        .args([
+            "script",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("inside the output folder") && err.contains(":10:"),
+        "{err}"
+    );
+    let rec = fdem::record::read_recording(&out.join("first.mcap")).unwrap();
+    assert!(rec.frames.len() >= 2 && !rec.rows.is_empty());
+    assert!(!dir.join("escape.mcap").exists());
+}
