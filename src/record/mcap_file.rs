@@ -39,7 +39,7 @@ impl McapRecorder {
             w.add_schema(name, "jsonschema", body.as_bytes())
         };
         let s0 = schema(&mut w, "fdem.Topology", r#"{"type":"object","properties":{"nodes":{"type":"array"},"triangles":{"type":"array"},"tri_body":{"type":"array"},"bodies":{"type":"array"},"joints":{"type":"array"},"joint_between_blocks":{"type":"array"}}}"#).map_err(|e| err(path, e))?;
-        let s1 = schema(&mut w, "fdem.Frame", r#"{"type":"object","properties":{"step":{"type":"integer"},"time_s":{"type":"number"},"x_m":{"type":"array","items":{"type":"number"}},"damage":{"type":"array"},"broken":{"type":"array"}}}"#).map_err(|e| err(path, e))?;
+        let s1 = schema(&mut w, "fdem.Frame", r#"{"type":"object","properties":{"step":{"type":"integer"},"time_s":{"type":"number"},"x_m":{"type":"array","items":{"type":"number"}},"damage":{"type":"array"},"broken":{"type":"array"},"stress_pa":{"type":"array","items":{"type":"number"}},"compression_strain":{"type":"array","items":{"type":"number"}}}}"#).map_err(|e| err(path, e))?;
         let s2 = schema(
             &mut w,
             "fdem.Scalars",
@@ -120,7 +120,16 @@ impl Recorder for McapRecorder {
             .filter(|(_, &b)| b)
             .map(|(i, _)| i)
             .collect();
-        let v = serde_json::json!({ "step": f.step, "time_s": f.time, "x_m": x, "damage": damage, "broken": broken });
+        let stress: Vec<f32> = f.stress.iter().flat_map(|s| s.map(|v| v as f32)).collect();
+        let crush: Vec<f32> = f
+            .compression
+            .iter()
+            .map(|c| c[0].max(c[1]) as f32)
+            .collect();
+        let v = serde_json::json!({
+            "step": f.step, "time_s": f.time, "x_m": x, "damage": damage, "broken": broken,
+            "stress_pa": stress, "compression_strain": crush
+        });
         self.write(1, f.time, &v)
     }
 

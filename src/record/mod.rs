@@ -17,6 +17,10 @@ pub struct Frame<'a> {
     pub positions: &'a [[f64; 2]],
     pub joint_state: &'a [[crate::joint::PointState; 3]],
     pub broken: &'a [bool],
+    /// Biot stress `[σx, σy, τxy]` of each triangle in its material frame (Pa).
+    pub stress: &'a [[f64; 3]],
+    /// Largest compressive strain reached along x and y by each triangle.
+    pub compression: &'a [[f64; 2]],
 }
 
 /// Receives the topology once, then frames and scalar rows.

@@ -16,6 +16,12 @@ pub struct RecordedFrame {
     pub damage: Vec<f32>,
     /// Broken crack elements.
     pub broken: Vec<usize>,
+    /// Stress `[σx, σy, τxy]` of each triangle, flat (Pa).
+    #[serde(default)]
+    pub stress_pa: Vec<f32>,
+    /// Largest compressive strain reached by each triangle (either axis).
+    #[serde(default)]
+    pub compression_strain: Vec<f32>,
 }
 
 /// The topology, as recorded once.

@@ -6,7 +6,8 @@ use std::path::Path;
 
 /// Writes `frame_<step>.vtu` for every frame and `series.pvd` into `dir`. Cells are the
 /// triangles (VTK type 5) followed by the broken crack elements as lines (type 3); cell
-/// data `kind` (0 triangle, 1 broken crack) and `body`; point data `displacement_m`.
+/// data `kind` (0 triangle, 1 broken crack), `body`, `stress_pa` ([σx, σy, τxy]) and
+/// `compression_strain`; point data `displacement_m`.
 pub fn write_vtk(rec: &Recording, dir: &Path) -> Result<()> {
     let io = |p: &Path| {
         let p = p.display().to_string();
@@ -74,6 +75,20 @@ pub fn write_vtk(rec: &Recording, dir: &Path) -> Result<()> {
             let _ = write!(s, "{b} ");
         }
         s += &"-1 ".repeat(lines.len());
+        if f.stress_pa.len() == 3 * t.triangles.len() {
+            let _ = writeln!(s, "\n</DataArray><DataArray type=\"Float32\" Name=\"stress_pa\" NumberOfComponents=\"3\" format=\"ascii\">");
+            for v in &f.stress_pa {
+                let _ = write!(s, "{v} ");
+            }
+            s += &"0 0 0 ".repeat(lines.len());
+        }
+        if f.compression_strain.len() == t.triangles.len() {
+            let _ = writeln!(s, "\n</DataArray><DataArray type=\"Float32\" Name=\"compression_strain\" format=\"ascii\">");
+            for v in &f.compression_strain {
+                let _ = write!(s, "{v} ");
+            }
+            s += &"0 ".repeat(lines.len());
+        }
         let _ = writeln!(s, "\n</DataArray></CellData>\n<PointData><DataArray type=\"Float32\" Name=\"displacement_m\" NumberOfComponents=\"3\" format=\"ascii\">");
         for (k, p) in t.nodes.iter().enumerate() {
             let _ = write!(

@@ -163,12 +163,15 @@ impl Simulation {
     }
 
     fn record_frame(&self, r: &mut dyn Recorder) -> crate::Result<()> {
+        let stress: Vec<[f64; 3]> = self.triangle_stress().into_iter().map(|(s, _)| s).collect();
         r.frame(&Frame {
             step: self.step,
             time: self.time,
             positions: &self.x,
             joint_state: &self.joint_state,
             broken: &self.joint_broken,
+            stress: &stress,
+            compression: &self.tri_history,
         })
     }
 

@@ -48,6 +48,13 @@ fn recording_round_trip() {
         .frames
         .iter()
         .all(|f| f.x_m.len() == 2 * rec.topology.nodes.len()));
+    // stresses: the pre-compression of 0.3 MPa shows in σy of the units
+    let last = rec.frames.last().unwrap();
+    assert_eq!(last.stress_pa.len(), 3 * rec.topology.triangles.len());
+    assert_eq!(last.compression_strain.len(), rec.topology.triangles.len());
+    let sy: Vec<f32> = last.stress_pa.chunks(3).map(|s| s[1]).collect();
+    let mean_sy = sy.iter().sum::<f32>() / sy.len() as f32;
+    assert!(mean_sy < -1.0e5 && mean_sy > -1.0e6, "mean σy {mean_sy} Pa");
     // the scalar rows are the curve's rows
     let curve = std::fs::read_to_string(dir.join("out/curve.csv")).unwrap();
     let header: Vec<&str> = curve.lines().next().unwrap().split(',').collect();
@@ -63,7 +70,6 @@ fn recording_round_trip() {
         assert!((a - b).abs() <= 1e-8 * a.abs().max(1.0), "{a} vs {b}");
     }
     // the last frame is the final state
-    let last = rec.frames.last().unwrap();
     assert_eq!(last.step, summary["steps"].as_u64().unwrap());
     // replay draws pictures and exports the scalars
     let png = dir.join("png");
