@@ -7,6 +7,7 @@ pub struct ContactGrid {
     cell_items: Vec<u32>,
     cell_of: Vec<u32>,
     boxes: Vec<[f64; 4]>,
+    fill: Vec<u32>,
 }
 
 impl ContactGrid {
@@ -68,10 +69,11 @@ impl ContactGrid {
         }
         self.cell_items.clear();
         self.cell_items.resize(n, 0);
-        let mut fill = self.cell_start.clone();
+        self.fill.clear();
+        self.fill.extend_from_slice(&self.cell_start);
         for (i, &c) in self.cell_of.iter().enumerate() {
-            self.cell_items[fill[c as usize] as usize] = i as u32;
-            fill[c as usize] += 1;
+            self.cell_items[self.fill[c as usize] as usize] = i as u32;
+            self.fill[c as usize] += 1;
         }
         for i in 0..n {
             let c = self.cell_of[i] as usize;

@@ -99,12 +99,13 @@ impl Simulation {
         }
         c.slots.clear();
         c.slots.resize(c.slot_start[nn] as usize, 0);
-        let mut fill: Vec<u32> = c.slot_start[..nn].to_vec();
+        c.fill.clear();
+        c.fill.extend_from_slice(&c.slot_start[..nn]);
         for (pi, p) in c.pairs.iter().enumerate() {
             for (side, t) in p.iter().enumerate() {
                 for (k, n) in tris[*t as usize].iter().enumerate() {
-                    c.slots[fill[*n as usize] as usize] = (6 * pi + 3 * side + k) as u32;
-                    fill[*n as usize] += 1;
+                    c.slots[c.fill[*n as usize] as usize] = (6 * pi + 3 * side + k) as u32;
+                    c.fill[*n as usize] += 1;
                 }
             }
         }

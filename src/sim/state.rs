@@ -44,6 +44,8 @@ pub(crate) struct Contacts {
     pub friction: Vec<f64>,
     pub slot_start: Vec<u32>,
     pub slots: Vec<u32>,
+    /// Fill cursor while building `slots`, kept to avoid allocating at each detection.
+    pub fill: Vec<u32>,
     pub new_pairs: Vec<[u32; 2]>,
     pub new_slip: Vec<f64>,
     /// `(tri_a, tri_b, joint)` for every crack element, sorted.
@@ -103,6 +105,8 @@ pub struct Simulation {
     pub(crate) contacts: Contacts,
     pub(crate) grid: Box<ContactGrid>,
     pub(crate) partials: Vec<Partial>,
+    /// Per-chunk viscous power of all triangles and of crushing units (W).
+    pub(crate) visc_partials: Vec<[f64; 2]>,
     // loads and control
     pub(crate) load_factor: Vec<f64>,
     pub(crate) gravity: [f64; 2],
@@ -377,6 +381,7 @@ impl Simulation {
             contacts,
             grid: Box::default(),
             partials: vec![Partial::default(); nn.div_ceil(CHUNK)],
+            visc_partials: vec![[0.0; 2]; nt.div_ceil(CHUNK)],
             load_factor: m.initial_factors.clone(),
             gravity: [0.0; 2],
             mass_damping: 0.0,
@@ -526,26 +531,6 @@ impl Simulation {
                 let o = self.triangle_at(i, x);
                 (o.stress, o.strain_energy)
             })
-            .collect()
-    }
-}
-
-impl Simulation {
-    /// Contact force gathered on each node from the last step (N), for diagnostics and tests.
-    pub fn contact_force_on(&self, node: usize) -> [f64; 2] {
-        let c = &self.contacts;
-        gather(&c.slot_start, &c.slots, &c.forces, node)
-    }
-}
-
-impl Simulation {
-    /// Contact pairs and their last forces, for diagnostics.
-    pub fn contact_pair_forces(&self) -> Vec<([u32; 2], [f64; 12])> {
-        self.contacts
-            .pairs
-            .iter()
-            .copied()
-            .zip(self.contacts.forces.iter().copied())
             .collect()
     }
 }

@@ -245,13 +245,13 @@ impl Simulation {
     /// Strain energy of all triangles, or only of those with a compression law.
     pub(crate) fn strain_energy_split(&self, crushing_only: bool) -> f64 {
         let (x, tris) = (&self.x, &self.model.tris);
-        let per_chunk: Vec<f64> = (0..tris.len())
-            .collect::<Vec<_>>()
-            .par_chunks(CHUNK)
+        let n = tris.len();
+        let per_chunk: Vec<f64> = (0..n.div_ceil(CHUNK))
+            .into_par_iter()
             .map(|c| {
-                c.iter()
-                    .filter(|&&i| !crushing_only || self.tri_curve[i] != u32::MAX)
-                    .map(|&i| {
+                (c * CHUNK..((c + 1) * CHUNK).min(n))
+                    .filter(|&i| !crushing_only || self.tri_curve[i] != u32::MAX)
+                    .map(|i| {
                         let t = tris[i];
                         let xs = [x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]];
                         self.triangle_at(i, xs).strain_energy
@@ -289,23 +289,28 @@ impl Simulation {
         e.joint -= s.w_joint;
         self.crush_work -= s.w_crush;
         e.contact -= s.w_contact;
-        // viscous dissipation: per-triangle powers summed in fixed chunks
-        let visc: f64 = self
-            .tri_power
-            .par_chunks(CHUNK)
-            .map(|c| c.iter().sum::<f64>())
-            .collect::<Vec<_>>()
+        // viscous dissipation: per-triangle powers summed in fixed chunks, all and crushing units
+        let (power, curve) = (&self.tri_power, &self.tri_curve);
+        self.visc_partials
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(c, out)| {
+                let mut sum = [0.0; 2];
+                for i in c * CHUNK..((c + 1) * CHUNK).min(power.len()) {
+                    sum[0] += power[i];
+                    if curve[i] != u32::MAX {
+                        sum[1] += power[i];
+                    }
+                }
+                *out = sum;
+            });
+        let (visc, crush) = self
+            .visc_partials
             .iter()
-            .sum();
+            .fold((0.0, 0.0), |a, p| (a.0 + p[0], a.1 + p[1]));
+        let e = &mut self.energy;
         e.viscous += visc * dt;
-        if !self.curves.is_empty() {
-            let (power, curve) = (&self.tri_power, &self.tri_curve);
-            let nl: f64 = (0..power.len())
-                .filter(|&i| curve[i] != u32::MAX)
-                .map(|i| power[i])
-                .sum();
-            self.crush_viscous += nl * dt;
-        }
+        self.crush_viscous += crush * dt;
         e.friction += self.contacts.friction.iter().sum::<f64>();
         self.contacts.drift += 2.0 * s.vmax * dt;
         self.vmax = s.vmax;
