@@ -182,9 +182,23 @@ fn script(
         }
         Ok((records, _)) => {
             for r in &records {
-                if let EndState::Unstable(reason) = &r.result.end {
-                    eprintln!("error: run `{}` unstable: {reason}", r.name);
-                    return ExitCode::from(3);
+                match &r.result.end {
+                    EndState::Unstable(reason) => {
+                        eprintln!("error: run `{}` unstable: {reason}", r.name);
+                        return ExitCode::from(3);
+                    }
+                    EndState::Error(reason) => {
+                        eprintln!("error: run `{}` stopped: {reason}", r.name);
+                        return ExitCode::from(1);
+                    }
+                    EndState::Interrupted => {
+                        eprintln!(
+                            "error: run `{}` interrupted; its outputs hold every row up to then",
+                            r.name
+                        );
+                        return ExitCode::from(130);
+                    }
+                    EndState::Completed | EndState::Stopped => {}
                 }
             }
             ExitCode::SUCCESS
