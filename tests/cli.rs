@@ -1,5 +1,17 @@
 //! The `fdem` command line and the Rhai scene API, end to end.
 mod cli {
+    /// Runs the built `fdem` binary with `args` and waits for it.
+    pub fn run_fdem<I, S>(args: I) -> std::process::Output
+    where
+        I: IntoIterator<Item = S>,
+        S: AsRef<std::ffi::OsStr>,
+    {
+        std::process::Command::new(env!("CARGO_BIN_EXE_fdem"))
+            .args(args)
+            .output()
+            .unwrap()
+    }
+
     mod bonds;
     mod record;
     mod scripts;

@@ -1,6 +1,5 @@
 //! Recording to MCAP and replaying: round trip, pictures, corrupt files.
 use std::path::PathBuf;
-use std::process::Command;
 
 fn record(name: &str, extra: &[&str]) -> (PathBuf, PathBuf, std::process::Output) {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
@@ -19,10 +18,7 @@ fn record(name: &str, extra: &[&str]) -> (PathBuf, PathBuf, std::process::Output
         "2".into(),
     ];
     args.extend(extra.iter().map(|s| s.to_string()));
-    let o = Command::new(env!("CARGO_BIN_EXE_fdem"))
-        .args(&args)
-        .output()
-        .unwrap();
+    let o = super::run_fdem(&args);
     (dir, mcap, o)
 }
 
@@ -73,30 +69,24 @@ fn recording_round_trip() {
     assert_eq!(last.step, summary["steps"].as_u64().unwrap());
     // replay draws pictures and exports the scalars
     let png = dir.join("png");
-    let r = Command::new(env!("CARGO_BIN_EXE_fdem"))
-        .args([
-            "replay",
-            mcap.to_str().unwrap(),
-            "--png",
-            png.to_str().unwrap(),
-            "--at",
-            "1ms,12000",
-        ])
-        .output()
-        .unwrap();
+    let r = super::run_fdem([
+        "replay",
+        mcap.to_str().unwrap(),
+        "--png",
+        png.to_str().unwrap(),
+        "--at",
+        "1ms,12000",
+    ]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     assert_eq!(std::fs::read_dir(&png).unwrap().count(), 2);
     // VTK: one file per frame, each consistent in its counts
     let vtk = dir.join("vtk");
-    let r = Command::new(env!("CARGO_BIN_EXE_fdem"))
-        .args([
-            "replay",
-            mcap.to_str().unwrap(),
-            "--vtk",
-            vtk.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let r = super::run_fdem([
+        "replay",
+        mcap.to_str().unwrap(),
+        "--vtk",
+        vtk.to_str().unwrap(),
+    ]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let pvd = std::fs::read_to_string(vtk.join("series.pvd")).unwrap();
     assert_eq!(pvd.matches("<DataSet").count(), rec.frames.len());
@@ -128,10 +118,7 @@ fn corrupt_recordings_are_errors() {
     let junk = dir.join("junk.mcap");
     std::fs::write(&junk, b"this is not an mcap file").unwrap();
     for f in [&cut, &junk] {
-        let r = Command::new(env!("CARGO_BIN_EXE_fdem"))
-            .args(["replay", f.to_str().unwrap(), "--summary"])
-            .output()
-            .unwrap();
+        let r = super::run_fdem(["replay", f.to_str().unwrap(), "--summary"]);
         assert_eq!(r.status.code(), Some(2), "{}", f.display());
         let err = String::from_utf8_lossy(&r.stderr);
         assert!(
@@ -145,16 +132,13 @@ fn corrupt_recordings_are_errors() {
 #[test]
 fn unwritable_recording_fails_early() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let o = Command::new(env!("CARGO_BIN_EXE_fdem"))
-        .args([
-            "script",
-            root.join("scripts/pushover.rhai").to_str().unwrap(),
-            "--quiet",
-            "--mcap",
-            "/nonexistent/dir/run.mcap",
-        ])
-        .output()
-        .unwrap();
+    let o = super::run_fdem([
+        "script",
+        root.join("scripts/pushover.rhai").to_str().unwrap(),
+        "--quiet",
+        "--mcap",
+        "/nonexistent/dir/run.mcap",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("/nonexistent/dir/run.mcap"), "{err}");
@@ -179,16 +163,13 @@ s.run(#{ name: "escape", mcap: "../escape.mcap" });
     let file = dir.join("rec.rhai");
     std::fs::write(&file, body).unwrap();
     let out = dir.join("out");
-    let o = Command::new(env!("CARGO_BIN_EXE_fdem"))
-        .args([
-            "script",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-        ])
-        .output()
-        .unwrap();
+    let o = super::run_fdem([
+        "script",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(

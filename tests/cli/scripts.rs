@@ -1,6 +1,5 @@
 //! Scripts run through the binary: outputs, error positions and exit codes.
 use std::path::PathBuf;
-use std::process::Command;
 
 fn write_script(name: &str, body: &str) -> (PathBuf, PathBuf) {
     let dir = std::env::temp_dir().join(format!("fdem-cli-{}-{name}", std::process::id()));
@@ -11,16 +10,13 @@ fn write_script(name: &str, body: &str) -> (PathBuf, PathBuf) {
 }
 
 fn fdem(file: &PathBuf, out: &PathBuf) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_fdem"))
-        .args([
-            "script",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-        ])
-        .output()
-        .unwrap()
+    super::run_fdem([
+        "script",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ])
 }
 
 const PRESSED_BLOCK: &str = r#"
@@ -219,15 +215,12 @@ fn user_errors_have_messages_and_lines() {
 fn check_reports_counts_and_draws_the_mesh() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let out = std::env::temp_dir().join(format!("fdem-check-{}", std::process::id()));
-    let o = Command::new(env!("CARGO_BIN_EXE_fdem"))
-        .args([
-            "check",
-            root.join("scripts/pushover.rhai").to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let o = super::run_fdem([
+        "check",
+        root.join("scripts/pushover.rhai").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(
@@ -252,18 +245,15 @@ fn every_shipped_script_runs() {
         if path.extension().is_some_and(|e| e == "rhai") {
             let out =
                 std::env::temp_dir().join(format!("fdem-scripts-{}-{}", std::process::id(), n));
-            let o = Command::new(env!("CARGO_BIN_EXE_fdem"))
-                .args([
-                    "script",
-                    path.to_str().unwrap(),
-                    "--out",
-                    out.to_str().unwrap(),
-                    "--quiet",
-                    "--max-steps",
-                    "3000",
-                ])
-                .output()
-                .unwrap();
+            let o = super::run_fdem([
+                "script",
+                path.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+                "--quiet",
+                "--max-steps",
+                "3000",
+            ]);
             assert!(
                 o.status.success(),
                 "{}: {}",
@@ -382,18 +372,15 @@ fn operation_limit_is_enforced_and_adjustable() {
         "runaway",
         "let s = scene();\nlet i = 0;\nloop { i += 1; }\n",
     );
-    let o = Command::new(env!("CARGO_BIN_EXE_fdem"))
-        .args([
-            "script",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-            "--max-operations",
-            "10000",
-        ])
-        .output()
-        .unwrap();
+    let o = super::run_fdem([
+        "script",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--max-operations",
+        "10000",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("operations") && err.contains(":3:"), "{err}");
