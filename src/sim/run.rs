@@ -339,10 +339,10 @@ impl Simulation {
     /// dissipation as the work absorbed by units with a compression law less their strain
     /// and viscous energy. Linear units book no crushing, so their balance stays a check.
     pub fn refresh_energy(&mut self) {
-        self.energy.strain = self.strain_energy();
+        let [all, crushing_units] = self.strain_energy_split();
+        self.energy.strain = all;
         if !self.curves.is_empty() {
-            self.energy.crushing =
-                self.crush_work - self.strain_energy_split(true) - self.crush_viscous;
+            self.energy.crushing = self.crush_work - crushing_units - self.crush_viscous;
         }
     }
 

@@ -239,27 +239,32 @@ impl Simulation {
 
     /// Elastic energy stored in the triangles (J), summed in fixed chunks.
     pub fn strain_energy(&self) -> f64 {
-        self.strain_energy_split(false)
+        self.strain_energy_split()[0]
     }
 
-    /// Strain energy of all triangles, or only of those with a compression law.
-    pub(crate) fn strain_energy_split(&self, crushing_only: bool) -> f64 {
+    /// Strain energy of all triangles and of those with a compression law, in one pass.
+    pub(crate) fn strain_energy_split(&self) -> [f64; 2] {
         let (x, tris) = (&self.x, &self.model.tris);
         let n = tris.len();
-        let per_chunk: Vec<f64> = (0..n.div_ceil(CHUNK))
+        let per_chunk: Vec<[f64; 2]> = (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
-                (c * CHUNK..((c + 1) * CHUNK).min(n))
-                    .filter(|&i| !crushing_only || self.tri_curve[i] != u32::MAX)
-                    .map(|i| {
-                        let t = tris[i];
-                        let xs = [x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]];
-                        self.triangle_at(i, xs).strain_energy
-                    })
-                    .sum::<f64>()
+                let mut sum = [0.0; 2];
+                for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                    let t = tris[i];
+                    let xs = [x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]];
+                    let e = self.triangle_at(i, xs).strain_energy;
+                    sum[0] += e;
+                    if self.tri_curve[i] != u32::MAX {
+                        sum[1] += e;
+                    }
+                }
+                sum
             })
             .collect();
-        per_chunk.iter().sum()
+        per_chunk
+            .iter()
+            .fold([0.0; 2], |a, p| [a[0] + p[0], a[1] + p[1]])
     }
 
     /// Adds the step's works to the energy ledger and checks stability.
