@@ -189,7 +189,8 @@ pub struct CrackOutput {
 }
 
 /// Forces of a crack element joining edge 0→1 of triangle A (A on its left)
-/// to edge 3→2 of triangle B; nodes 0↔3 and 1↔2 coincide initially.
+/// to edge 3→2 of triangle B; nodes 0↔3 and 1↔2 coincide initially. `pt` holds the
+/// limits `law.point(h0)` for the element's initial length `h0`, computed once.
 ///
 /// ```text
 /// ê = (x1 + x2 − x0 − x3) / ‖·‖,  n = (ê_y, −ê_x)   (points from A to B)
@@ -201,6 +202,7 @@ pub fn crack_forces(
     x: [[f64; 2]; 4],
     state: [PointState; 3],
     h0: f64,
+    pt: &CrackPoint,
     thickness: f64,
     law: &CrackLaw,
 ) -> CrackOutput {
@@ -209,7 +211,6 @@ pub fn crack_forces(
     let h = (ex * ex + ey * ey).sqrt();
     let (ux, uy) = (ex / h, ey / h);
     let (nx, ny) = (uy, -ux);
-    let pt = law.point(h0);
     let d0 = [x[3][0] - x[0][0], x[3][1] - x[0][1]];
     let d1 = [x[2][0] - x[1][0], x[2][1] - x[1][1]];
     let dm = [0.5 * (d0[0] + d1[0]), 0.5 * (d0[1] + d1[1])];
@@ -219,7 +220,7 @@ pub fn crack_forces(
     for (k, d) in [d0, dm, d1].into_iter().enumerate() {
         let o = d[0] * nx + d[1] * ny;
         let s = d[0] * ux + d[1] * uy;
-        let (sig, tau, new) = crack_point_traction(o, s, h0, state[k], law, &pt);
+        let (sig, tau, new) = crack_point_traction(o, s, h0, state[k], law, pt);
         out.state[k] = new;
         let c = -w[k] * thickness;
         fb[k] = [c * (sig * nx + tau * ux), c * (sig * ny + tau * uy)];

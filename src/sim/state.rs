@@ -93,6 +93,8 @@ pub struct Simulation {
     // crack elements
     pub(crate) crack_laws: Vec<CrackLaw>,
     pub(crate) joint_thick: Vec<f64>,
+    /// Limits of each crack element's integration points, from its initial length.
+    pub(crate) joint_points: Vec<crate::joint::CrackPoint>,
     pub joint_state: Vec<[crate::joint::PointState; 3]>,
     pub joint_broken: Vec<bool>,
     pub(crate) joint_new_break: Vec<bool>,
@@ -341,6 +343,11 @@ impl Simulation {
         };
         let nt = m.tris.len();
         let nj = m.joints.len();
+        let joint_points = m
+            .joints
+            .iter()
+            .map(|j| crack_laws[j.solid as usize].point(j.length))
+            .collect();
         let mut sim = Simulation {
             x: m.nodes.clone(),
             v: vec![[0.0; 2]; nn],
@@ -365,6 +372,7 @@ impl Simulation {
             node_crushes: vec![false; nn],
             laws,
             crack_laws,
+            joint_points,
             joint_thick: m
                 .joints
                 .iter()

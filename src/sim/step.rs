@@ -74,11 +74,12 @@ impl Simulation {
 
     /// Stage 2: crack elements, with irreversible damage and breakage.
     pub(crate) fn joint_forces(&mut self) {
-        let (x, joints, laws, thick) = (
+        let (x, joints, laws, thick, points) = (
             &self.x,
             &self.model.joints,
             &self.crack_laws,
             &self.joint_thick,
+            &self.joint_points,
         );
         self.joint_f
             .par_iter_mut()
@@ -104,7 +105,14 @@ impl Simulation {
                     x[n[2] as usize],
                     x[n[3] as usize],
                 ];
-                let o = crack_forces(xs, *d, j.length, thick[i], &laws[j.solid as usize]);
+                let o = crack_forces(
+                    xs,
+                    *d,
+                    j.length,
+                    &points[i],
+                    thick[i],
+                    &laws[j.solid as usize],
+                );
                 *d = o.state;
                 let failed = o.state.iter().filter(|q| q.damage >= 1.0).count();
                 if failed >= 2 {
