@@ -49,6 +49,8 @@ pub fn reference_scene(n: usize, steps: u64) -> ModelBuilder {
     b.numerics.contact_buffer = Some(1e-5);
     b.numerics.contact_damping = 0.0;
     b.numerics.samples_per_phase = 10;
+    // the scene's joints stay intact, but GfI = 100 N/m is below their pre-peak energy
+    b.numerics.allow_snap_back = true;
     let fixed = Some(Dof::Velocity(0.0));
     b.support(MotionSpec {
         nodes: Selector {

@@ -148,6 +148,10 @@ pub struct Numerics {
     pub contact_buffer: Option<f64>,
     /// Rows written to the curve per phase.
     pub samples_per_phase: usize,
+    /// Accept crack elements whose GfI is smaller than their pre-peak elastic energy
+    /// (they would snap back). Only for scenes whose joints never soften, such as the
+    /// reference benchmark; the softening length is then clamped to `op`.
+    pub allow_snap_back: bool,
 }
 
 impl Default for Numerics {
@@ -160,6 +164,7 @@ impl Default for Numerics {
             contact_damping: 0.2,
             contact_buffer: None,
             samples_per_phase: 500,
+            allow_snap_back: false,
         }
     }
 }

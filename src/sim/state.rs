@@ -252,7 +252,12 @@ impl Simulation {
             tri_mass.push(tm);
             tri_ref.push(r);
         }
-        for (i, j) in m.joints.iter().enumerate() {
+        for (i, j) in m
+            .joints
+            .iter()
+            .enumerate()
+            .filter(|_| !m.numerics.allow_snap_back)
+        {
             let law = &crack_laws[j.solid as usize];
             let pt = law.point(j.length);
             if law.gf1 - 2.0 / 3.0 * law.ft * pt.op

@@ -412,3 +412,13 @@ s.run("again");
         "{err}"
     );
 }
+
+/// `fdem bench` runs the reference scene and ends with its triangle-steps per second.
+#[test]
+fn bench_prints_its_rate_last() {
+    let o = super::run_fdem(["bench", "--size", "10", "--steps", "200"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let rate: f64 = text.lines().last().unwrap().trim().parse().unwrap();
+    assert!(rate > 0.0 && text.contains("220 triangles"), "{text}");
+}
