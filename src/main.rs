@@ -122,6 +122,9 @@ enum Command {
         /// Also measure the memory bandwidth (STREAM triad) of the thread pool.
         #[arg(long)]
         bandwidth: bool,
+        /// Also time every stage of the step and print its share.
+        #[arg(long)]
+        stages: bool,
     },
 }
 
@@ -195,6 +198,7 @@ fn main() -> ExitCode {
             size,
             steps,
             bandwidth,
+            stages,
         } => {
             if bandwidth {
                 println!(
@@ -203,7 +207,7 @@ fn main() -> ExitCode {
                     fdem::bench::memory_bandwidth()
                 );
             }
-            bench(size, steps)
+            bench(size, steps, stages)
         }
         Command::Sweep { out, reuse } => exit(sweep::run(&project_root(), &out, reuse), 1),
         Command::Validate { out, reuse } => exit(validate::run(&project_root(), &out, reuse), 1),
@@ -279,7 +283,7 @@ fn script(
     }
 }
 
-fn bench(size: usize, steps: u64) -> ExitCode {
+fn bench(size: usize, steps: u64, stages: bool) -> ExitCode {
     let model = match fdem::bench::reference_scene(size, steps).build() {
         Ok(m) => m,
         Err(e) => {
@@ -297,6 +301,9 @@ fn bench(size: usize, steps: u64) -> ExitCode {
     let (n, t, j) = sim.counts();
     let threads = rayon::current_num_threads();
     println!("reference scene {size}x{size}: {n} nodes, {t} triangles, {j} crack elements, {threads} threads");
+    if stages {
+        sim.time_stages();
+    }
     let r = sim.run(&mut ());
     if let EndState::Unstable(reason) = &r.end {
         eprintln!("error: unstable: {reason}");
@@ -314,6 +321,12 @@ fn bench(size: usize, steps: u64) -> ExitCode {
         "crack-element-steps/s {:.4e}",
         j as f64 * r.steps as f64 / r.wall_time
     );
+    if let Some(c) = sim.stage_times() {
+        let total: f64 = c.seconds.iter().sum();
+        for (name, t) in fdem::sim::StageClock::NAMES.iter().zip(c.seconds) {
+            println!("  {name:<26} {t:>8.3} s {:>5.1} %", 100.0 * t / total);
+        }
+    }
     println!("triangle-steps/s");
     println!("{tps:.0}");
     ExitCode::SUCCESS

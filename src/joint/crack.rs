@@ -134,6 +134,18 @@ pub fn crack_point_traction(
     law: &CrackLaw,
     pt: &CrackPoint,
 ) -> (f64, f64, PointState) {
+    if st.damage == 0.0 && st.kappa == 0.0 && o <= pt.op && st.o_max <= pt.op {
+        // intact and inside the elastic limits: the general path below with D = 0, z = 1
+        let sigma = normal_traction(o, st.o_max, 1.0, h, law, pt);
+        let trial = law.penalty / h * (s - st.slip);
+        if trial.abs() <= law.fs + law.mu * (-sigma).max(0.0) {
+            let next = PointState {
+                o_max: st.o_max.max(o),
+                ..st
+            };
+            return (sigma, trial, next);
+        }
+    }
     let dn = ((o - pt.op) / pt.ot).max(0.0);
     let sigma_at = |z: f64| normal_traction(o, st.o_max, z, h, law, pt);
     // the compression that sets GfII comes from the damage reached so far

@@ -11,5 +11,5 @@ mod timestep;
 pub use checks::INERTIA_RATIO;
 pub use energy::Energy;
 pub use run::{EndState, Progress, RunResult, Sample};
-pub use state::Simulation;
+pub use state::{Simulation, StageClock};
 pub use timestep::StepLimit;

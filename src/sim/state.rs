@@ -9,7 +9,8 @@ use std::sync::Arc;
 /// Node count per chunk of the parallel node loop; fixed so sums do not depend on threads.
 pub(crate) const CHUNK: usize = 1024;
 
-/// Per-chunk partial sums of the node loop.
+/// Per-chunk partial sums of the node loop: powers (W) where the ledger keeps works,
+/// `vmax` and `worst` squared; `account_step` turns them into works, speeds and ratios.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Partial {
     pub kinetic: f64,
@@ -24,6 +25,26 @@ pub(crate) struct Partial {
     pub vmax: f64,
     pub worst: f64,
     pub worst_node: u32,
+}
+
+/// Wall time spent in each stage of the step, when [`Simulation::time_stages`] is on.
+#[derive(Clone, Debug)]
+pub struct StageClock {
+    pub(crate) last: std::time::Instant,
+    /// Seconds per stage, in the order of [`StageClock::NAMES`].
+    pub seconds: [f64; 6],
+}
+
+impl StageClock {
+    /// The stages of one step, in order.
+    pub const NAMES: [&str; 6] = [
+        "contact detection",
+        "triangles",
+        "crack elements",
+        "contact forces",
+        "integration",
+        "energy ledger and checks",
+    ];
 }
 
 /// Contact state: candidates, sorted pairs and their friction history.
@@ -69,6 +90,10 @@ pub struct Simulation {
     pub v: Vec<[f64; 2]>,
     pub mass: Vec<f64>,
     pub(crate) h_node: Vec<f64>,
+    /// `1/h²` of every node, for the motion check of the step loop (1/m²).
+    pub(crate) h_inv2: Vec<f64>,
+    /// Per-stage wall time, off unless [`Simulation::time_stages`] turned it on.
+    pub(crate) stage_clock: Option<StageClock>,
     pub(crate) prescribed: Vec<[bool; 2]>,
     pub(crate) target_v: Vec<[f64; 2]>,
     pub(crate) f_ext: Vec<[f64; 2]>,
@@ -365,6 +390,8 @@ impl Simulation {
             x: m.nodes.clone(),
             v: vec![[0.0; 2]; nn],
             mass,
+            stage_clock: None,
+            h_inv2: h_node.iter().map(|h| 1.0 / (h * h)).collect(),
             h_node,
             prescribed: vec![[false; 2]; nn],
             target_v: vec![[0.0; 2]; nn],
@@ -498,6 +525,19 @@ impl Simulation {
     /// Number of nodes, triangles and crack elements.
     pub fn counts(&self) -> (usize, usize, usize) {
         (self.x.len(), self.tri_ref.len(), self.joint_f.len())
+    }
+
+    /// Turns per-stage timing on (from the next step) and resets it.
+    pub fn time_stages(&mut self) {
+        self.stage_clock = Some(StageClock {
+            last: std::time::Instant::now(),
+            seconds: [0.0; 6],
+        });
+    }
+
+    /// The per-stage wall times, if timing is on.
+    pub fn stage_times(&self) -> Option<&StageClock> {
+        self.stage_clock.as_ref()
     }
 
     /// Number of contact pairs from the last detection.

@@ -16,16 +16,33 @@ impl Simulation {
     /// far, if the step went unstable.
     pub fn step(&mut self) -> Result<(), String> {
         self.update_contacts();
+        self.lap(0);
         self.triangle_forces(true);
+        self.lap(1);
         self.joint_forces();
+        self.lap(2);
         self.contact_forces();
+        self.lap(3);
         if !self.rigid.is_empty() {
             self.x_prev.copy_from_slice(&self.x);
             self.v_prev.copy_from_slice(&self.v);
         }
         self.integrate();
         self.move_rigid_bodies();
-        self.account_step()
+        self.lap(4);
+        let r = self.account_step();
+        self.lap(5);
+        r
+    }
+
+    /// Adds the time since the last lap to stage `k` when stage timing is on.
+    #[inline(always)]
+    fn lap(&mut self, k: usize) {
+        if let Some(c) = &mut self.stage_clock {
+            let now = std::time::Instant::now();
+            c.seconds[k] += (now - c.last).as_secs_f64();
+            c.last = now;
+        }
     }
 
     /// Stage 1: co-rotational CST forces into per-triangle buffers.
@@ -181,7 +198,7 @@ impl Simulation {
             f_ext: fext,
             prescribed: pres,
             target_v: tv,
-            h_node: hn,
+            h_inv2: hi2,
             node_crushes: crushes,
             ..
         } = self;
@@ -200,46 +217,50 @@ impl Simulation {
                     let fc = gather(cs, cl, pair_f, i);
                     let m = mass[i];
                     let fe = [fext[i][0] + m * g[0], fext[i][1] + m * g[1]];
-                    let mut vn = [0.0; 2];
                     let mut avg = [0.0; 2];
+                    let mut speed2 = 0.0;
                     for d in 0..2 {
                         let f = ft[d] + fj[d] + fc[d] + fe[d];
                         let v0 = vc[k][d];
-                        if pres[i][d] {
-                            vn[d] = tv[i][d] * vf;
-                            rc[k][d] = m * (vn[d] - v0) / dt - f;
-                            avg[d] = 0.5 * (v0 + vn[d]);
-                            p.w_sup += rc[k][d] * avg[d] * dt;
+                        let vn = if pres[i][d] {
+                            let vn = tv[i][d] * vf;
+                            rc[k][d] = m * (vn - v0) / dt - f;
+                            p.w_sup += rc[k][d] * (0.5 * (v0 + vn));
+                            vn
                         } else {
-                            vn[d] = ((1.0 - 0.5 * alpha * dt) * v0 + dt * f / m)
+                            let vn = ((1.0 - 0.5 * alpha * dt) * v0 + dt * f / m)
                                 / (1.0 + 0.5 * alpha * dt);
                             rc[k][d] = 0.0;
-                            avg[d] = 0.5 * (v0 + vn[d]);
-                            p.w_mass += alpha * m * avg[d] * avg[d] * dt;
-                        }
-                        p.w_tri += ft[d] * avg[d] * dt;
-                        if crushes[i] {
-                            p.w_crush += ft[d] * avg[d] * dt;
-                        }
-                        p.w_joint += fj[d] * avg[d] * dt;
-                        p.w_contact += fc[d] * avg[d] * dt;
-                        p.w_ext += fe[d] * avg[d] * dt;
-                        xc[k][d] += dt * vn[d];
-                        vc[k][d] = vn[d];
+                            let a = 0.5 * (v0 + vn);
+                            p.w_mass += alpha * m * a * a;
+                            vn
+                        };
+                        avg[d] = 0.5 * (v0 + vn);
+                        xc[k][d] += dt * vn;
+                        vc[k][d] = vn;
+                        speed2 += vn * vn;
                     }
-                    // sqrt of the sum: libm's correctly rounded hypot cost 10 % of a J4D step
-                    let speed2 = vn[0] * vn[0] + vn[1] * vn[1];
-                    let speed = speed2.sqrt();
+                    // works as powers (W); the step's dt multiplies the chunk sums
+                    let power = |f: [f64; 2]| f[0] * avg[0] + f[1] * avg[1];
+                    let p_tri = power(ft);
+                    p.w_tri += p_tri;
+                    if crushes[i] {
+                        p.w_crush += p_tri;
+                    }
+                    p.w_joint += power(fj);
+                    p.w_contact += power(fc);
+                    p.w_ext += power(fe);
                     p.kinetic += 0.5 * m * speed2;
-                    p.vmax = p.vmax.max(speed);
-                    let ratio = speed * dt / hn[i];
-                    let ratio = if ratio.is_finite() {
-                        ratio
+                    p.vmax = p.vmax.max(speed2);
+                    // motion per step over element size, squared: no sqrt or division per node
+                    let ratio2 = speed2 * hi2[i];
+                    let ratio2 = if ratio2.is_finite() {
+                        ratio2
                     } else {
                         f64::INFINITY
                     };
-                    if ratio > p.worst {
-                        p.worst = ratio;
+                    if ratio2 > p.worst {
+                        p.worst = ratio2;
                         p.worst_node = i as u32;
                     }
                 }
@@ -295,6 +316,20 @@ impl Simulation {
             }
         }
         let dt = self.dt;
+        // the chunks summed powers, squared speeds and squared motion ratios per step
+        for w in [
+            &mut s.w_ext,
+            &mut s.w_sup,
+            &mut s.w_mass,
+            &mut s.w_joint,
+            &mut s.w_crush,
+            &mut s.w_contact,
+            &mut s.w_tri,
+        ] {
+            *w *= dt;
+        }
+        s.vmax = s.vmax.sqrt();
+        s.worst = s.worst.sqrt() * dt;
         let e = &mut self.energy;
         e.kinetic = s.kinetic;
         e.external += s.w_ext;
