@@ -55,6 +55,10 @@ pub struct CrackPoint {
     pub ot: f64,
     /// Softening plastic slip `st = GfII / (∫z · fs)` (m).
     pub st: f64,
+    /// Penalty slope `k = p/h` (Pa/m): shear, and opening in compression (`2 ft/op = p/h`).
+    pub k: f64,
+    /// `1/op` (1/m).
+    pub inv_op: f64,
 }
 
 impl CrackLaw {
@@ -67,6 +71,8 @@ impl CrackLaw {
             sp,
             ot: ((self.gf1 - 2.0 / 3.0 * self.ft * op) / (SOFTENING_INTEGRAL * self.ft)).max(op),
             st: (self.gf2 / (SOFTENING_INTEGRAL * self.fs)).max(sp),
+            k: self.penalty / h,
+            inv_op: 1.0 / op,
         }
     }
 }
@@ -101,9 +107,9 @@ fn normal_traction(o: f64, o_max: f64, z: f64, h: f64, law: &CrackLaw, pt: &Crac
         return k * (o - o_p);
     }
     if o < 0.0 {
-        2.0 * o * law.ft / pt.op
+        pt.k * o
     } else if o <= pt.op {
-        let r = o / pt.op;
+        let r = o * pt.inv_op;
         (2.0 * r - r * r) * z * law.ft
     } else {
         z * law.ft
@@ -137,7 +143,7 @@ pub fn crack_point_traction(
     if st.damage == 0.0 && st.kappa == 0.0 && o <= pt.op && st.o_max <= pt.op {
         // intact and inside the elastic limits: the general path below with D = 0, z = 1
         let sigma = normal_traction(o, st.o_max, 1.0, h, law, pt);
-        let trial = law.penalty / h * (s - st.slip);
+        let trial = pt.k * (s - st.slip);
         if trial.abs() <= law.fs + law.mu * (-sigma).max(0.0) {
             let next = PointState {
                 o_max: st.o_max.max(o),
@@ -170,7 +176,7 @@ pub fn crack_point_traction(
     };
     let sigma = sigma_at(z);
     let compression = (-sigma).max(0.0);
-    let k = law.penalty / h;
+    let k = pt.k;
     let mu = law.mu - (law.mu - law.mu_residual) * d0;
     let yield_ = z * law.fs + mu * compression;
     let trial = k * (s - st.slip);
@@ -221,13 +227,14 @@ pub fn crack_forces(
     let ex = 0.5 * (x[1][0] + x[2][0] - x[0][0] - x[3][0]);
     let ey = 0.5 * (x[1][1] + x[2][1] - x[0][1] - x[3][1]);
     let h = (ex * ex + ey * ey).sqrt();
-    let (ux, uy) = (ex / h, ey / h);
+    let inv_h = 1.0 / h;
+    let (ux, uy) = (ex * inv_h, ey * inv_h);
     let (nx, ny) = (uy, -ux);
     let d0 = [x[3][0] - x[0][0], x[3][1] - x[0][1]];
     let d1 = [x[2][0] - x[1][0], x[2][1] - x[1][1]];
     let dm = [0.5 * (d0[0] + d1[0]), 0.5 * (d0[1] + d1[1])];
     let mut out = CrackOutput::default();
-    let w = [h / 6.0, 4.0 * h / 6.0, h / 6.0];
+    let w = [h * (1.0 / 6.0), h * (4.0 / 6.0), h * (1.0 / 6.0)];
     let mut fb = [[0.0; 2]; 3];
     for (k, d) in [d0, dm, d1].into_iter().enumerate() {
         let o = d[0] * nx + d[1] * ny;

@@ -89,9 +89,13 @@ pub struct Simulation {
     pub x: Vec<[f64; 2]>,
     pub v: Vec<[f64; 2]>,
     pub mass: Vec<f64>,
+    /// `1/m` of every node, for the integration (1/kg).
+    pub(crate) inv_mass: Vec<f64>,
     pub(crate) h_node: Vec<f64>,
     /// `1/h²` of every node, for the motion check of the step loop (1/m²).
     pub(crate) h_inv2: Vec<f64>,
+    /// Largest `1/h²` of every chunk of [`CHUNK`] nodes (1/m²).
+    pub(crate) chunk_h_inv2: Vec<f64>,
     /// Per-stage wall time, off unless [`Simulation::time_stages`] turned it on.
     pub(crate) stage_clock: Option<StageClock>,
     pub(crate) prescribed: Vec<[bool; 2]>,
@@ -389,9 +393,14 @@ impl Simulation {
         let mut sim = Simulation {
             x: m.nodes.clone(),
             v: vec![[0.0; 2]; nn],
+            inv_mass: mass.iter().map(|m| 1.0 / m).collect(),
             mass,
             stage_clock: None,
             h_inv2: h_node.iter().map(|h| 1.0 / (h * h)).collect(),
+            chunk_h_inv2: h_node
+                .chunks(CHUNK)
+                .map(|c| c.iter().map(|h| 1.0 / (h * h)).fold(0.0, f64::max))
+                .collect(),
             h_node,
             prescribed: vec![[false; 2]; nn],
             target_v: vec![[0.0; 2]; nn],

@@ -130,7 +130,10 @@ impl Simulation {
                     thick[i],
                     &laws[j.solid as usize],
                 );
-                *d = o.state;
+                // most elements stay in their state: a store would dirty the line for nothing
+                if o.state != *d {
+                    *d = o.state;
+                }
                 let failed = o.state.iter().filter(|q| q.damage >= 1.0).count();
                 if failed >= 2 {
                     *broken = true;
@@ -182,6 +185,12 @@ impl Simulation {
     pub(crate) fn integrate(&mut self) {
         let dt = self.dt;
         let (alpha, g, vf) = (self.mass_damping, self.gravity, self.velocity_factor);
+        // v' = c_v v + c_f f/m, the central difference with mass damping α solved for v'
+        let (c_v, c_f) = (
+            (1.0 - 0.5 * alpha * dt) / (1.0 + 0.5 * alpha * dt),
+            dt / (1.0 + 0.5 * alpha * dt),
+        );
+        let inv_dt = 1.0 / dt;
         let Simulation {
             x,
             v,
@@ -195,10 +204,12 @@ impl Simulation {
             joint_slot_start: js,
             joint_slots: jl,
             mass,
+            inv_mass,
             f_ext: fext,
             prescribed: pres,
             target_v: tv,
             h_inv2: hi2,
+            chunk_h_inv2: chunk_hi2,
             node_crushes: crushes,
             ..
         } = self;
@@ -224,15 +235,18 @@ impl Simulation {
                         let v0 = vc[k][d];
                         let vn = if pres[i][d] {
                             let vn = tv[i][d] * vf;
-                            rc[k][d] = m * (vn - v0) / dt - f;
+                            rc[k][d] = m * (vn - v0) * inv_dt - f;
                             p.w_sup += rc[k][d] * (0.5 * (v0 + vn));
                             vn
                         } else {
-                            let vn = ((1.0 - 0.5 * alpha * dt) * v0 + dt * f / m)
-                                / (1.0 + 0.5 * alpha * dt);
-                            rc[k][d] = 0.0;
-                            let a = 0.5 * (v0 + vn);
-                            p.w_mass += alpha * m * a * a;
+                            let vn = c_v * v0 + c_f * f * inv_mass[i];
+                            if rc[k][d] != 0.0 {
+                                rc[k][d] = 0.0;
+                            }
+                            if alpha > 0.0 {
+                                let a = 0.5 * (v0 + vn);
+                                p.w_mass += alpha * m * a * a;
+                            }
                             vn
                         };
                         avg[d] = 0.5 * (v0 + vn);
@@ -252,17 +266,13 @@ impl Simulation {
                     p.w_ext += power(fe);
                     p.kinetic += 0.5 * m * speed2;
                     p.vmax = p.vmax.max(speed2);
-                    // motion per step over element size, squared: no sqrt or division per node
-                    let ratio2 = speed2 * hi2[i];
-                    let ratio2 = if ratio2.is_finite() {
-                        ratio2
-                    } else {
-                        f64::INFINITY
-                    };
-                    if ratio2 > p.worst {
-                        p.worst = ratio2;
-                        p.worst_node = i as u32;
-                    }
+                }
+                // motion per step over element size, squared: bounded for the chunk by its
+                // fastest node and smallest element, node by node only when that bound fails
+                p.worst = p.vmax * chunk_hi2[c];
+                let limit2 = (MAX_STEP_MOTION * inv_dt) * (MAX_STEP_MOTION * inv_dt);
+                if !(p.worst <= limit2 && p.kinetic.is_finite()) {
+                    (p.worst, p.worst_node) = fastest_over_size(vc, &hi2[c * CHUNK..], c * CHUNK);
                 }
                 *part = p;
             });
@@ -382,4 +392,18 @@ impl Simulation {
         }
         Ok(())
     }
+}
+
+/// Largest `|v|² / h²` over the nodes of a chunk and its node (`first` is the chunk's
+/// first node); a speed that is not finite counts as infinite.
+fn fastest_over_size(v: &[[f64; 2]], h_inv2: &[f64], first: usize) -> (f64, u32) {
+    let mut worst = (0.0, first as u32);
+    for (k, (v, hi2)) in v.iter().zip(h_inv2).enumerate() {
+        let r = (v[0] * v[0] + v[1] * v[1]) * hi2;
+        let r = if r.is_finite() { r } else { f64::INFINITY };
+        if r > worst.0 {
+            worst = (r, (first + k) as u32);
+        }
+    }
+    worst
 }
