@@ -322,10 +322,7 @@ fn bench(size: usize, steps: u64, stages: bool) -> ExitCode {
         j as f64 * r.steps as f64 / r.wall_time
     );
     if let Some(c) = sim.stage_times() {
-        let total: f64 = c.seconds.iter().sum();
-        for (name, t) in fdem::sim::StageClock::NAMES.iter().zip(c.seconds) {
-            println!("  {name:<26} {t:>8.3} s {:>5.1} %", 100.0 * t / total);
-        }
+        print!("{}", c.report());
     }
     println!("triangle-steps/s");
     println!("{tps:.0}");

@@ -7,6 +7,7 @@ mod run;
 mod state;
 mod step;
 mod timestep;
+mod warm;
 
 pub use checks::INERTIA_RATIO;
 pub use energy::Energy;

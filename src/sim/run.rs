@@ -166,10 +166,15 @@ impl Simulation {
         mut recorder: Option<&mut dyn Recorder>,
         rate: FrameRate,
     ) -> RunResult {
-        let mut out = None;
-        // on a worker thread, stages too small to split run inline without a hand-off
-        rayon::scope(|_| out = Some(self.run_phases(progress, &mut recorder, rate)));
-        let mut result = out.unwrap();
+        let timed = std::env::var_os("FDEM_STAGE_TIMES").is_some();
+        if timed && self.stage_clock.is_none() {
+            self.time_stages();
+        }
+        let mut result =
+            super::warm::with_warm_pool(|| self.run_phases(progress, &mut recorder, rate));
+        if let (true, Some(c)) = (timed, &self.stage_clock) {
+            eprint!("stage times (FDEM_STAGE_TIMES):\n{}", c.report());
+        }
         if let Some(r) = recorder.as_mut() {
             let closing = self.record_frame(*r).and_then(|_| r.finish());
             if let (Err(e), EndState::Completed | EndState::Stopped) = (closing, &result.end) {

@@ -45,6 +45,16 @@ impl StageClock {
         "integration",
         "energy ledger and checks",
     ];
+
+    /// One line per stage: seconds and share of the total.
+    pub fn report(&self) -> String {
+        let total: f64 = self.seconds.iter().sum();
+        Self::NAMES
+            .iter()
+            .zip(self.seconds)
+            .map(|(name, t)| format!("  {name:<26} {t:>8.3} s {:>5.1} %\n", 100.0 * t / total))
+            .collect()
+    }
 }
 
 /// Contact state: candidates, sorted pairs and their friction history.
