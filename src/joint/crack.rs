@@ -224,31 +224,84 @@ pub fn crack_forces(
     thickness: f64,
     law: &CrackLaw,
 ) -> CrackOutput {
-    let ex = 0.5 * (x[1][0] + x[2][0] - x[0][0] - x[3][0]);
-    let ey = 0.5 * (x[1][1] + x[2][1] - x[0][1] - x[3][1]);
-    let h = (ex * ex + ey * ey).sqrt();
-    let inv_h = 1.0 / h;
-    let (ux, uy) = (ex * inv_h, ey * inv_h);
-    let (nx, ny) = (uy, -ux);
-    let d0 = [x[3][0] - x[0][0], x[3][1] - x[0][1]];
-    let d1 = [x[2][0] - x[1][0], x[2][1] - x[1][1]];
-    let dm = [0.5 * (d0[0] + d1[0]), 0.5 * (d0[1] + d1[1])];
+    let f = CrackFrame::of(x);
     let mut out = CrackOutput::default();
-    let w = [h * (1.0 / 6.0), h * (4.0 / 6.0), h * (1.0 / 6.0)];
     let mut fb = [[0.0; 2]; 3];
-    for (k, d) in [d0, dm, d1].into_iter().enumerate() {
-        let o = d[0] * nx + d[1] * ny;
-        let s = d[0] * ux + d[1] * uy;
+    for k in 0..3 {
+        let (o, s) = f.opening_sliding(k);
         let (sig, tau, new) = crack_point_traction(o, s, h0, state[k], law, pt);
         out.state[k] = new;
-        let c = -w[k] * thickness;
-        fb[k] = [c * (sig * nx + tau * ux), c * (sig * ny + tau * uy)];
+        let c = -f.w[k] * thickness;
+        let (n, u) = (f.n, f.u);
+        fb[k] = [c * (sig * n[0] + tau * u[0]), c * (sig * n[1] + tau * u[1])];
     }
     // B nodes: end 0 → node 3, end 1 → node 2, middle split; A gets the opposite.
     let f3 = [fb[0][0] + 0.5 * fb[1][0], fb[0][1] + 0.5 * fb[1][1]];
     let f2 = [fb[2][0] + 0.5 * fb[1][0], fb[2][1] + 0.5 * fb[1][1]];
     out.forces = [-f3[0], -f3[1], -f2[0], -f2[1], f2[0], f2[1], f3[0], f3[1]];
     out
+}
+
+/// Elastic energy held by the undamaged points of a crack element (J): the compliance
+/// that the penalty adds to the continuum, `Σ ½ (σ o + τ (s − s_p)) w t` over the Simpson
+/// points with `D = 0` (softening points are left out: their energy is being dissipated).
+pub fn crack_stored_energy(
+    x: [[f64; 2]; 4],
+    state: [PointState; 3],
+    h0: f64,
+    pt: &CrackPoint,
+    thickness: f64,
+    law: &CrackLaw,
+) -> f64 {
+    let f = CrackFrame::of(x);
+    let mut e = 0.0;
+    for k in 0..3 {
+        if state[k].damage == 0.0 {
+            let (o, s) = f.opening_sliding(k);
+            let (sig, tau, _) = crack_point_traction(o, s, h0, state[k], law, pt);
+            e += 0.5 * (sig * o + tau * (s - state[k].slip)) * f.w[k] * thickness;
+        }
+    }
+    e
+}
+
+/// Current geometry of a crack element: unit tangent `u`, normal `n` (from A to B), the
+/// relative displacements `d` of B from A at the three Simpson points and their weights.
+struct CrackFrame {
+    u: [f64; 2],
+    n: [f64; 2],
+    d: [[f64; 2]; 3],
+    w: [f64; 3],
+}
+
+impl CrackFrame {
+    #[inline(always)]
+    fn of(x: [[f64; 2]; 4]) -> Self {
+        let ex = 0.5 * (x[1][0] + x[2][0] - x[0][0] - x[3][0]);
+        let ey = 0.5 * (x[1][1] + x[2][1] - x[0][1] - x[3][1]);
+        let h = (ex * ex + ey * ey).sqrt();
+        let inv_h = 1.0 / h;
+        let (ux, uy) = (ex * inv_h, ey * inv_h);
+        let d0 = [x[3][0] - x[0][0], x[3][1] - x[0][1]];
+        let d1 = [x[2][0] - x[1][0], x[2][1] - x[1][1]];
+        let dm = [0.5 * (d0[0] + d1[0]), 0.5 * (d0[1] + d1[1])];
+        Self {
+            u: [ux, uy],
+            n: [uy, -ux],
+            d: [d0, dm, d1],
+            w: [h * (1.0 / 6.0), h * (4.0 / 6.0), h * (1.0 / 6.0)],
+        }
+    }
+
+    /// Opening `δ·n` and sliding `δ·u` at point `k`.
+    #[inline(always)]
+    fn opening_sliding(&self, k: usize) -> (f64, f64) {
+        let d = self.d[k];
+        (
+            d[0] * self.n[0] + d[1] * self.n[1],
+            d[0] * self.u[0] + d[1] * self.u[1],
+        )
+    }
 }
 
 #[cfg(test)]
@@ -278,6 +331,19 @@ mod tests {
             prev = o;
         }
         assert!((w - l.gf1).abs() < 0.002 * l.gf1, "{w}");
+    }
+
+    /// Uniform closure `o < 0` of an intact element of length h: `½ (p/h) o² h t`.
+    #[test]
+    fn stored_energy_of_uniform_closure() {
+        let l = law();
+        let (h, t, o) = (0.02, 0.1, -1e-7);
+        let pt = l.point(h);
+        // n = (u_y, −u_x) points from A down to B: B moved up by |o| closes the element
+        let x = [[0.0, 0.0], [h, 0.0], [h, -o], [0.0, -o]];
+        let e = crack_stored_energy(x, [PointState::default(); 3], h, &pt, t, &l);
+        let expect = 0.5 * (l.penalty / h) * o * o * h * t;
+        assert!((e / expect - 1.0).abs() < 1e-9, "{e} vs {expect}");
     }
 
     #[test]

@@ -290,6 +290,12 @@ impl ModelBuilder {
         if !(n.contact_penalty_factor > 0.0) {
             return bad("contact penalty factor must be positive".into());
         }
+        if !(n.mass_scaling >= 1.0 && n.mass_scaling.is_finite()) {
+            return bad(format!(
+                "mass scaling {} must be a finite number ≥ 1",
+                n.mass_scaling
+            ));
+        }
         if !(n.penalty_factor > 0.0) {
             return bad("penalty factor must be positive".into());
         }

@@ -157,6 +157,10 @@ pub struct Numerics {
     /// (they would snap back). Only for scenes whose joints never soften, such as the
     /// reference benchmark; the softening length is then clamped to `op`.
     pub allow_snap_back: bool,
+    /// Mass scaling `s ≥ 1`: the inertia of every node is `s` times its mass, so the
+    /// critical step grows by `√s`; gravity still acts on the real mass. Quasi-static
+    /// runs only: the inertia check warns when the kinetic energy this adds is too large.
+    pub mass_scaling: f64,
 }
 
 impl Default for Numerics {
@@ -171,6 +175,7 @@ impl Default for Numerics {
             contact_buffer: None,
             samples_per_phase: 500,
             allow_snap_back: false,
+            mass_scaling: 1.0,
         }
     }
 }

@@ -24,6 +24,7 @@ pub const ENERGY_COLUMNS: &[&str] = &[
     "joint_work_J",
     "contact_work_J",
     "friction_J",
+    "joint_elastic_J",
     "energy_error",
 ];
 
@@ -60,6 +61,7 @@ pub fn write_run(dir: &Path, r: &RunResult) -> Result<()> {
             e.joint,
             e.contact,
             e.friction,
+            e.joint_elastic,
             e.balance_error(),
         ] {
             row.push(format!("{v:.6e}"));

@@ -549,6 +549,7 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
                 "contact_damping",
                 "buffer",
                 "samples",
+                "mass_scaling",
             ],
             "numerics",
         )?;
@@ -562,6 +563,7 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
         n.contact_damping = num_or(&m, "contact_damping", n.contact_damping)?;
         n.contact_buffer = get_num(&m, "buffer")?.or(n.contact_buffer);
         n.samples_per_phase = num_or(&m, "samples", n.samples_per_phase as f64)? as usize;
+        n.mass_scaling = num_or(&m, "mass_scaling", n.mass_scaling)?;
         Ok(())
     });
     let c1 = ctx.clone();

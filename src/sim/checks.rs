@@ -22,48 +22,82 @@ pub fn overlap_warning(max_overlap: f64) -> Option<String> {
     })
 }
 
-/// One warning per phase with prescribed velocities whose median ratio of kinetic to
-/// stored energy exceeds [`INERTIA_RATIO`]. The median ignores the short kinetic bursts
-/// of crack events; a driven rigid motion contributes ½ m v², so it grows with the rate.
-pub fn inertia_warnings(model: &Model, samples: &[Sample]) -> Vec<String> {
-    let mut out = vec![];
-    for (p, phase) in model.phases.iter().enumerate() {
-        let driven = phase.motions.iter().any(|m| {
+/// Median share of the elastic energy held by undamaged crack elements, over a driven
+/// phase, above which the joint penalty is reported as too low. A crack element in series
+/// with its triangles adds the compliance `h/p` to their `h/E`: the share is about `E/p`.
+pub const COMPLIANCE_RATIO: f64 = 0.20;
+
+/// Phases with prescribed motion, by index.
+fn driven_phases(model: &Model) -> impl Iterator<Item = (usize, &crate::model::Phase)> {
+    model.phases.iter().enumerate().filter(|(_, phase)| {
+        phase.motions.iter().any(|m| {
             m.dof.iter().any(|d| {
                 matches!(d, Some(Dof::Velocity(v)) if *v != 0.0)
                     || matches!(d, Some(Dof::History(_)))
             })
-        });
-        if !driven {
-            continue;
-        }
-        let mut ratios: Vec<f64> = samples
-            .iter()
-            .filter(|s| s.phase == p)
-            .map(|s| {
+        })
+    })
+}
+
+/// Median of `ratio` over the curve rows of phase `p` (None below 5 rows).
+fn phase_median(samples: &[Sample], p: usize, ratio: impl Fn(&Sample) -> f64) -> Option<f64> {
+    let mut r: Vec<f64> = samples.iter().filter(|s| s.phase == p).map(ratio).collect();
+    if r.len() < 5 {
+        return None;
+    }
+    r.sort_by(f64::total_cmp);
+    Some(r[r.len() / 2])
+}
+
+/// One warning per driven phase in which undamaged crack elements hold a median share of
+/// the elastic energy above [`COMPLIANCE_RATIO`]: the joint penalty then softens the model.
+pub fn compliance_warnings(model: &Model, samples: &[Sample]) -> Vec<String> {
+    driven_phases(model)
+        .filter_map(|(p, phase)| {
+            let share = phase_median(samples, p, |s| {
+                let total = s.energy.strain + s.energy.joint_elastic;
+                if total > 0.0 {
+                    s.energy.joint_elastic / total
+                } else {
+                    0.0
+                }
+            })?;
+            (share > COMPLIANCE_RATIO).then(|| {
+                format!(
+                    "phase `{}`: undamaged crack elements hold {:.0} % of the elastic energy (median over the phase; {:.0} % is the limit of this check): the joint penalty adds that much compliance, raise `penalty`",
+                    phase.name,
+                    100.0 * share,
+                    100.0 * COMPLIANCE_RATIO
+                )
+            })
+        })
+        .collect()
+}
+
+/// One warning per phase with prescribed velocities whose median ratio of kinetic to
+/// stored energy exceeds [`INERTIA_RATIO`]. The median ignores the short kinetic bursts
+/// of crack events; a driven rigid motion contributes ½ m v², so it grows with the rate.
+pub fn inertia_warnings(model: &Model, samples: &[Sample]) -> Vec<String> {
+    driven_phases(model)
+        .filter_map(|(p, phase)| {
+            let median = phase_median(samples, p, |s| {
                 let stored = s.energy.strain + s.energy.joint.max(0.0);
                 if stored > 0.0 {
                     s.energy.kinetic / stored
                 } else {
                     0.0
                 }
+            })?;
+            (median > INERTIA_RATIO).then(|| {
+                format!(
+                    "phase `{}`: the kinetic energy is {:.0} % of the stored energy (median over the phase; quasi-static runs stay below {:.0} %): the loading may be too fast, so inertia can change the result; check with a slower rate",
+                    phase.name,
+                    100.0 * median,
+                    100.0 * INERTIA_RATIO
+                )
             })
-            .collect();
-        if ratios.len() < 5 {
-            continue;
-        }
-        ratios.sort_by(f64::total_cmp);
-        let median = ratios[ratios.len() / 2];
-        if median > INERTIA_RATIO {
-            out.push(format!(
-                "phase `{}`: the kinetic energy is {:.0} % of the stored energy (median over the phase; quasi-static runs stay below {:.0} %): the loading may be too fast, so inertia can change the result; check with a slower rate",
-                phase.name,
-                100.0 * median,
-                100.0 * INERTIA_RATIO
-            ));
-        }
-    }
-    out
+        })
+        .collect()
 }
 
 /// Stress over strength of a triangle: `max(σ1/ft, −σ3/fc)` from the principal values
@@ -117,6 +151,27 @@ impl Simulation {
                 self.max_overlap = ratio;
             }
         }
+    }
+
+    /// Elastic energy held by the undamaged points of the unbroken crack elements (J).
+    pub(crate) fn joint_elastic_energy(&self) -> f64 {
+        self.model
+            .joints
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !self.joint_broken[*i])
+            .map(|(i, j)| {
+                let n = j.nodes.map(|k| self.x[k as usize]);
+                crate::joint::crack_stored_energy(
+                    n,
+                    self.joint_state[i],
+                    j.length,
+                    &self.joint_points[i],
+                    self.joint_thick[i],
+                    &self.crack_laws[j.solid as usize],
+                )
+            })
+            .sum()
     }
 
     /// The largest stress-over-strength ratio reached in each body.

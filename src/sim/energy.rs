@@ -20,6 +20,9 @@ pub struct Energy {
     /// Dissipated by compression crushing of the units: the work absorbed by the
     /// triangles less their stored strain energy and viscous dissipation (0 for linear units).
     pub crushing: f64,
+    /// Part of `joint` held elastically by undamaged crack-element points: the compliance
+    /// the joint penalty adds (a state, not a work; not a term of the balance).
+    pub joint_elastic: f64,
 }
 
 impl Energy {

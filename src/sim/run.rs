@@ -376,6 +376,7 @@ impl Simulation {
             detections: self.detections(),
             warnings: super::checks::inertia_warnings(&model, &samples)
                 .into_iter()
+                .chain(super::checks::compliance_warnings(&model, &samples))
                 .chain(super::checks::overlap_warning(self.max_overlap))
                 .collect(),
             block_strength: model
@@ -429,6 +430,7 @@ impl Simulation {
         self.refresh_energy_from(&tri);
         self.track_strength(&tri);
         self.track_overlap();
+        self.energy.joint_elastic = self.joint_elastic_energy();
         Sample {
             step: self.step,
             time: self.time,

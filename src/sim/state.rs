@@ -265,7 +265,8 @@ impl Simulation {
                 })
                 .fold(0.0, f64::max);
             let h = 2.0 * r.area / longest;
-            let tm = solid.density * body.thickness * r.area;
+            // inertial mass: the real mass times the mass scaling
+            let tm = solid.density * m.numerics.mass_scaling * body.thickness * r.area;
             for &n in t {
                 mass[n as usize] += tm / 3.0;
                 h_node[n as usize] = h_node[n as usize].min(h);
@@ -274,7 +275,8 @@ impl Simulation {
             tri_visc.push(
                 2.0 * solid.damping_ratio
                     * h
-                    * (solid.elastic.max_modulus() * solid.density).sqrt(),
+                    * (solid.elastic.max_modulus() * solid.density * m.numerics.mass_scaling)
+                        .sqrt(),
             );
             match &solid.compression {
                 Some(spec) => {

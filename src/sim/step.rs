@@ -184,7 +184,10 @@ impl Simulation {
     /// velocities and positions, and sums the works of the step per fixed-size chunk.
     pub(crate) fn integrate(&mut self) {
         let dt = self.dt;
-        let (alpha, g, vf) = (self.mass_damping, self.gravity, self.velocity_factor);
+        let (alpha, vf) = (self.mass_damping, self.velocity_factor);
+        // the nodal masses are inertial (scaled); gravity acts on the real mass
+        let s = self.model.numerics.mass_scaling;
+        let g = [self.gravity[0] / s, self.gravity[1] / s];
         // v' = c_v v + c_f f/m, the central difference with mass damping α solved for v'
         let (c_v, c_f) = (
             (1.0 - 0.5 * alpha * dt) / (1.0 + 0.5 * alpha * dt),

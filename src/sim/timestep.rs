@@ -34,7 +34,7 @@ impl Simulation {
             if c {
                 let s = self.tri_solid[t] as usize;
                 let p = self.contacts.laws[s * self.laws.len() + s].penalty;
-                let rho = self.model.solids[s].density;
+                let rho = self.model.solids[s].density * self.model.numerics.mass_scaling;
                 let n = self.model.tris[t];
                 let h = n
                     .iter()

@@ -136,6 +136,27 @@ fn fast_loading_is_reported_as_inertial() {
     );
 }
 
+/// A joint penalty of 5 E makes the crack elements hold about a quarter of the elastic
+/// energy (10 E about 14 %, below the 20 % limit; the J4D test above has no warning).
+#[test]
+fn low_joint_penalty_is_reported_as_compliant() {
+    let (_, s) = run_script(
+        "j4d.rhai",
+        &["mesh=[2, 1]", "push=3*mm", "numerics=#{ penalty: 5.0 }"],
+        &[],
+    );
+    let w: Vec<&str> = s["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|w| w.as_str())
+        .collect();
+    assert!(
+        w.len() == 1 && w[0].contains("joint penalty") && w[0].contains("`push`"),
+        "{w:?}"
+    );
+}
+
 /// `fracturable: []` keeps every unit elastic: only the bonded (mortar) joints remain.
 #[test]
 fn elastic_units_keep_only_mortar_joints() {

@@ -126,6 +126,44 @@ fn stacked_blocks_rest_without_drift() {
     assert!((y1 - 0.125).abs() < 1e-4, "upper block centre at {y1}");
 }
 
+/// Mass scaling s = 4 doubles the step (√s) and leaves the weight carried by the base
+/// unchanged: gravity acts on the real mass, inertia on the scaled one.
+#[test]
+fn mass_scaling_doubles_the_step_and_keeps_the_weight() {
+    let weigh = |scaling: f64| {
+        let mut b = on_base(0.6, &[("block", [0.1, 0.0, 0.2, 0.1])]);
+        b.numerics.mass_scaling = scaling;
+        let mut s = sim(&b);
+        s.begin_phase(0);
+        s.set_mass_damping(100.0);
+        for _ in 0..((0.05 / s.dt) as usize) {
+            s.step().unwrap();
+        }
+        let base = nodes_of(&s, "base");
+        let n = (0.01 / s.dt) as usize;
+        let mut reaction = 0.0;
+        for _ in 0..n {
+            s.step().unwrap();
+            reaction += base.clone().map(|i| s.reaction[i][1]).sum::<f64>() / n as f64;
+        }
+        (s.dt, reaction)
+    };
+    let (dt1, r1) = weigh(1.0);
+    let (dt4, r4) = weigh(4.0);
+    assert!((dt4 / dt1 - 2.0).abs() < 2e-3, "Δt {dt1:e} → {dt4:e}");
+    let weight = 2000.0 * 0.1 * (0.6 * 0.05 + 0.2 * 0.1) * 9.81;
+    for r in [r1, r4] {
+        assert!(
+            (r / weight - 1.0).abs() < 0.005,
+            "base carries {r} N of {weight} N ({r1}, {r4})"
+        );
+    }
+    let mut bad = on_base(0.6, &[]);
+    bad.numerics.mass_scaling = 0.5;
+    let e = bad.build().unwrap_err().to_string();
+    assert!(e.contains("mass scaling 0.5"), "{e}");
+}
+
 /// A block dropped onto the base: the energy ledger balances.
 #[test]
 fn energy_balances_in_an_impact() {
