@@ -15,6 +15,7 @@ walls::tu_eindhoven_test(s, "J4D", #{
     push: param("push", 24*mm),
     vertical: param("vertical", "hold"),
     numerics: param("numerics", #{}),
+    damping: param("damping", 20.0),
     fracturable: param("fracturable", ())
 });
 let r = s.run();

@@ -105,39 +105,70 @@ impl Outcome {
 /// crack events and during sliding are averaged out of the reported peak.
 pub const SMOOTH_MM: f64 = 0.125;
 
-/// Peak of the force (kN) averaged over ±SMOOTH_MM of displacement, and where it is (mm).
-pub fn peak(r: &Outcome) -> (f64, f64) {
-    let (f, d) = (
+/// The force magnitude (N) averaged over ±SMOOTH_MM of displacement at every row.
+fn smoothed_force(f: &[f64], d: &[f64]) -> Vec<f64> {
+    let (mut lo, mut hi, mut sum) = (0, 0, 0.0);
+    (0..f.len())
+        .map(|k| {
+            while hi < f.len() && d[hi] * 1e3 <= d[k] * 1e3 + SMOOTH_MM {
+                sum += f[hi].abs();
+                hi += 1;
+            }
+            while lo < hi && d[lo] * 1e3 < d[k] * 1e3 - SMOOTH_MM {
+                sum -= f[lo].abs();
+                lo += 1;
+            }
+            sum / (hi - lo).max(1) as f64
+        })
+        .collect()
+}
+
+fn force_and_displacement(r: &Outcome) -> (Vec<f64>, Vec<f64>) {
+    (
         r.column("force_N").unwrap_or_default(),
         r.column("displacement_m").unwrap_or_default(),
-    );
-    let mut best = (0.0, 0.0);
-    let mut lo = 0;
-    let mut sum = 0.0;
-    let mut hi = 0;
-    for k in 0..f.len() {
-        while hi < f.len() && d[hi] * 1e3 <= d[k] * 1e3 + SMOOTH_MM {
-            sum += f[hi].abs();
-            hi += 1;
-        }
-        while lo < hi && d[lo] * 1e3 < d[k] * 1e3 - SMOOTH_MM {
-            sum -= f[lo].abs();
-            lo += 1;
-        }
-        let mean = sum / (hi - lo).max(1) as f64 / 1e3;
-        if mean > best.0 {
-            best = (mean, d[k] * 1e3);
-        }
+    )
+}
+
+/// Peak of the force (kN) averaged over ±SMOOTH_MM of displacement, and where it is (mm).
+pub fn peak(r: &Outcome) -> (f64, f64) {
+    let (f, d) = force_and_displacement(r);
+    smoothed_force(&f, &d)
+        .into_iter()
+        .zip(&d)
+        .fold((0.0, 0.0), |best, (m, d)| {
+            if m / 1e3 > best.0 {
+                (m / 1e3, d * 1e3)
+            } else {
+                best
+            }
+        })
+}
+
+/// Ringing of the force in phase `phase`: the RMS of its departure from the ±SMOOTH_MM
+/// average, over the smoothed peak (%). Oscillations that damping should remove show here.
+pub fn ringing(r: &Outcome, phase: f64) -> f64 {
+    let (f, d) = force_and_displacement(r);
+    let ph = r.column("phase").unwrap_or_default();
+    let m = smoothed_force(&f, &d);
+    let rows: Vec<usize> = (0..f.len())
+        .filter(|&k| ph.get(k) == Some(&phase))
+        .collect();
+    let top = rows.iter().map(|&k| m[k]).fold(0.0, f64::max);
+    if rows.is_empty() || top <= 0.0 {
+        return f64::NAN;
     }
-    best
+    let ms = rows
+        .iter()
+        .map(|&k| (f[k].abs() - m[k]).powi(2))
+        .sum::<f64>()
+        / rows.len() as f64;
+    100.0 * ms.sqrt() / top
 }
 
 /// Largest single value of the force (kN) and where it is (mm), spikes included.
 pub fn raw_peak(r: &Outcome) -> (f64, f64) {
-    let (f, d) = (
-        r.column("force_N").unwrap_or_default(),
-        r.column("displacement_m").unwrap_or_default(),
-    );
+    let (f, d) = force_and_displacement(r);
     let k = (0..f.len())
         .max_by(|&a, &b| f[a].abs().total_cmp(&f[b].abs()))
         .unwrap_or(0);

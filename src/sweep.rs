@@ -1,5 +1,6 @@
-//! `fdem sweep`: the speed–accuracy chart of J4D, written to docs/speed-accuracy.md.
-use crate::cases::{io, peak, run_case, Case, Outcome};
+//! `fdem sweep`: the speed–accuracy charts of J4D and of the dry-stone wall, written to
+//! docs/speed-accuracy.md.
+use crate::cases::{io, peak, ringing, run_case, Case, Outcome};
 use fdem::output::{markers_png, pareto_png, Marker, Trial};
 use fdem::Result;
 use std::fmt::Write as _;
@@ -8,10 +9,15 @@ use std::path::Path;
 const J4D: &str = "scripts/j4d.rhai";
 const PUSH: (&str, &str) = ("push", "6*mm");
 
-macro_rules! case {
-    ($id:expr, $label:expr, $($k:expr => $v:expr),*) => {
-        Case { id: $id, script: J4D, sets: &[PUSH, $(($k, $v)),*], label: $label, record: false, analysis: None }
+/// A case of `script` pushed as `push`, with `--set` values.
+macro_rules! case_of {
+    ($script:expr, $push:expr, $id:expr, $label:expr, $($k:expr => $v:expr),*) => {
+        Case { id: $id, script: $script, sets: &[$push, $(($k, $v)),*], label: $label, record: false, analysis: None }
     };
+}
+
+macro_rules! case {
+    ($($t:tt)*) => { case_of!(J4D, PUSH, $($t)*) };
 }
 
 /// The reference (finest) run first, then one change at a time from the defaults.
@@ -37,6 +43,13 @@ const CASES: &[Case] = &[
     case!("contact_0.3", "contact penalty 0.3 E", "numerics" => "#{ contact_penalty: 0.3 }"),
     case!("contact_10", "contact penalty 10 E (the joint's)", "numerics" => "#{ contact_penalty: 10.0 }"),
     case!("elastic_units", "fidelity: every unit elastic (only mortar joints crack)", "fracturable" => "[]"),
+    case!("mass_2", "mass scaling 2 (Δt × 1.41)", "numerics" => "#{ mass_scaling: 2.0 }"),
+    case!("mass_4", "mass scaling 4 (Δt × 2)", "numerics" => "#{ mass_scaling: 4.0 }"),
+    case!("mass_16", "mass scaling 16 (Δt × 4)", "numerics" => "#{ mass_scaling: 16.0 }"),
+    case!("damping_0", "no mass damping in the push (default 20 /s)", "damping" => "0.0"),
+    case!("damping_5", "mass damping 5 /s", "damping" => "5.0"),
+    case!("damping_100", "mass damping 100 /s", "damping" => "100.0"),
+    case!("damping_400", "mass damping 400 /s", "damping" => "400.0"),
     Case {
         id: "screened_0.8",
         script: "scripts/j4d_screened.rhai",
@@ -45,6 +58,27 @@ const CASES: &[Case] = &[
         record: false,
         analysis: Some("analysis"),
     },
+];
+
+const DRY: &str = "scripts/dry_stone_wall.rhai";
+const DRY_PUSH: (&str, &str) = ("push", "4*mm");
+
+macro_rules! dry {
+    ($($t:tt)*) => { case_of!(DRY, DRY_PUSH, $($t)*) };
+}
+
+/// The dry-stone wall to 4 mm: the reference (slowest, smallest step) first.
+const DRY_CASES: &[Case] = &[
+    dry!("dry_ref", "reference: 50 mm/s, dt_safety 0.3", "rate" => "50*mm_s", "numerics" => "#{ dt_safety: 0.3 }"),
+    dry!(
+        "dry_default",
+        "defaults: 100 mm/s, dt_safety 0.5, contact penalty 1 E",
+    ),
+    dry!("dry_rate_200", "loading rate 200 mm/s", "rate" => "200*mm_s"),
+    dry!("dry_safety_0.8", "dt_safety 0.8", "numerics" => "#{ dt_safety: 0.8 }"),
+    dry!("dry_mass_4", "mass scaling 4 (Δt × 2)", "numerics" => "#{ mass_scaling: 4.0 }"),
+    dry!("dry_contact_0.3", "contact penalty 0.3 E", "numerics" => "#{ contact_penalty: 0.3 }"),
+    dry!("dry_contact_3", "contact penalty 3 E", "numerics" => "#{ contact_penalty: 3.0 }"),
 ];
 
 /// Experimental J4D peak (kN), tests/data/validation_peaks.csv.
@@ -59,14 +93,7 @@ pub fn run(root: &Path, out: &Path, reuse: bool) -> Result<()> {
     let (reference, _) = peak(&results[0].1);
     let img = root.join("docs/img");
     std::fs::create_dir_all(&img).map_err(io(&img))?;
-    let trials: Vec<Trial> = results
-        .iter()
-        .filter(|(_, o)| o.end == "completed" && o.warnings.is_empty())
-        .map(|(c, o)| {
-            let (p, _) = peak(o);
-            (c.id.to_string(), o.wall_time, 100.0 * (p / reference - 1.0))
-        })
-        .collect();
+    let trials = trials(&results, reference, |o| o.warnings.is_empty());
     pareto_png(
         &img.join("speed_accuracy.png"),
         "J4D to 6 mm: peak error against wall time",
@@ -141,31 +168,61 @@ pub fn run(root: &Path, out: &Path, reuse: bool) -> Result<()> {
         &ke_markers,
         Some(("warning threshold (5 %)", 100.0 * fdem::sim::INERTIA_RATIO)),
     )?;
+    // damping: the peak error and the ringing of the force; mass scaling: error and inertia
+    let damping = [
+        ("damping_0", 0.0),
+        ("damping_5", 5.0),
+        ("default", 20.0),
+        ("damping_100", 100.0),
+        ("damping_400", 400.0),
+    ];
+    let series = |ids: &[(&str, f64)], y: &dyn Fn(&Outcome) -> f64, tag: &str| -> Vec<Marker> {
+        ids.iter()
+            .filter_map(|(id, x)| {
+                let o = &results.iter().find(|r| r.0.id == *id)?.1;
+                Some((format!("{tag} {id}"), *x, y(o), true))
+            })
+            .collect()
+    };
+    let error = |o: &Outcome| 100.0 * (peak(o).0 / reference - 1.0);
+    let mut m = series(&damping, &error, "peak error");
+    m.extend(series(&damping, &|o| ringing(o, 1.0), "ringing"));
+    markers_png(
+        &img.join("stability_damping.png"),
+        "J4D: peak error and ringing (RMS about the ±0.125 mm mean, % of peak) against mass damping",
+        ("mass damping of the push α (1/s)", "%"),
+        &m,
+        None,
+    )?;
+    let mass = [
+        ("default", 1.0),
+        ("mass_2", 2.0),
+        ("mass_4", 4.0),
+        ("mass_16", 16.0),
+    ];
+    let mut m = series(&mass, &error, "peak error");
+    m.extend(series(
+        &mass,
+        &|o| 100.0 * o.kinetic_ratio(1.0),
+        "kinetic/stored",
+    ));
+    markers_png(
+        &img.join("stability_mass.png"),
+        "J4D: peak error and kinetic over stored energy against mass scaling",
+        ("mass scaling s", "%"),
+        &m,
+        Some((
+            "inertia warning threshold (5 %)",
+            100.0 * fdem::sim::INERTIA_RATIO,
+        )),
+    )?;
     let mut md = String::new();
     let _ = writeln!(md, "# Speed against accuracy (J4D)\n\nGenerated by `fdem sweep` (it reruns every analysis, about {:.0} minutes on the 2-core VM; `--reuse` only redraws). Each run is `scripts/j4d.rhai` pushed to 6 mm (past the peak) with one setting changed from the defaults. The error is that of the peak (force averaged over ±0.125 mm of displacement, as on the validation page) against the reference run, the finest mesh; the error against the experiment (50 kN, see `docs/validation.md`) is given too. Wall times are single runs on 2 threads and vary by about ±10 % from run to run on this VM.\n", results.iter().map(|r| r.1.wall_time).sum::<f64>() / 60.0);
     let _ = writeln!(md, "![speed against accuracy](img/speed_accuracy.png)\n\nRed line and labels: the Pareto front (no other run is both faster and closer to the reference). Runs that did not complete, or that carry a warning (inertia), are left off the chart: their peak is not a quasi-static one, however close it lands.\n");
-    let _ = writeln!(md, "| run | change | steps | wall time (s) | end | warnings | peak (kN) | against reference | against experiment |\n|---|---|---|---|---|---|---|---|---|");
-    for (c, o) in &results {
-        let (p, _) = peak(o);
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} | {:.1} | {} | {} | {:.1} | {:+.1} % | {:+.0} % |",
-            c.id,
-            c.label,
-            o.steps,
-            o.wall_time,
-            o.end,
-            if o.warnings.is_empty() {
-                "–"
-            } else {
-                "inertia"
-            },
-            p,
-            100.0 * (p / reference - 1.0),
-            100.0 * (p / EXPERIMENT_KN - 1.0)
-        );
-    }
+    write_table(&mut md, &results, reference, Some(EXPERIMENT_KN));
     let _ = writeln!(md, "\n## Stability map\n\nWhere the method fails, from the same runs. Hollow markers: runs stopped as unstable (drawn at 0 error). Δt/Δt_crit is the run's own ratio; Δt_crit is the smaller of the elements' estimate and the contact bound, which sets it here.\n\n![peak error against dt](img/stability_dt.png)\n\n![peak error against the loading rate](img/stability_rate.png)\n\n![kinetic energy against the loading rate](img/stability_kinetic.png)\n");
+    let _ = writeln!(md, "![peak error and ringing against mass damping](img/stability_damping.png)\n\n![peak error and kinetic energy against mass scaling](img/stability_mass.png)\n");
+    dry_section(root, out, reuse, &img, &mut md)?;
     md.push_str(NOTES);
     let path = root.join("docs/speed-accuracy.md");
     std::fs::write(&path, md).map_err(io(&path))?;
@@ -174,3 +231,95 @@ pub fn run(root: &Path, out: &Path, reuse: bool) -> Result<()> {
 }
 
 const NOTES: &str = include_str!("sweep_notes.md");
+
+/// The checks a run's warnings come from, for the tables.
+fn warning_kinds(o: &Outcome) -> String {
+    let kinds: Vec<&str> = o
+        .warnings
+        .iter()
+        .map(|w| {
+            if w.contains("kinetic energy") {
+                "inertia"
+            } else if w.contains("joint penalty") {
+                "compliance"
+            } else if w.contains("overlap") {
+                "overlap"
+            } else {
+                "other"
+            }
+        })
+        .collect();
+    if kinds.is_empty() {
+        "–".into()
+    } else {
+        kinds.join(", ")
+    }
+}
+
+/// The dry-stone cases: their table and Pareto chart.
+fn dry_section(root: &Path, out: &Path, reuse: bool, img: &Path, md: &mut String) -> Result<()> {
+    let mut results: Vec<(&Case, Outcome)> = vec![];
+    for c in DRY_CASES {
+        results.push((c, run_case(root, out, c, reuse, "sweep")?));
+    }
+    let (reference, _) = peak(&results[0].1);
+    // a sliding wall is a driven rigid motion: every run carries the inertia warning, so
+    // the chart keeps all completed runs and the table says which warned
+    let trials = trials(&results, reference, |_| true);
+    pareto_png(
+        &img.join("speed_accuracy_dry.png"),
+        "dry-stone wall to 4 mm: peak error against wall time",
+        &trials,
+    )?;
+    let _ = writeln!(md, "## Second case: the dry-stone wall\n\n`scripts/dry_stone_wall.rhai` pushed to 4 mm (its peak comes at 1–3 mm), one setting changed at a time; the reference is the slowest run with the smallest step. No experimental peak is known for it (`docs/validation.md`).\n\n![dry-stone speed against accuracy](img/speed_accuracy_dry.png)\n");
+    write_table(md, &results, reference, None);
+    let _ = writeln!(md);
+    Ok(())
+}
+
+/// Completed runs that `keep` accepts, as (id, wall time, peak error against `reference`).
+fn trials(results: &[(&Case, Outcome)], reference: f64, keep: fn(&Outcome) -> bool) -> Vec<Trial> {
+    results
+        .iter()
+        .filter(|(_, o)| o.end == "completed" && keep(o))
+        .map(|(c, o)| {
+            let (p, _) = peak(o);
+            (c.id.to_string(), o.wall_time, 100.0 * (p / reference - 1.0))
+        })
+        .collect()
+}
+
+/// The table of runs: errors against `reference` and, if given, the experiment (kN).
+fn write_table(
+    md: &mut String,
+    results: &[(&Case, Outcome)],
+    reference: f64,
+    experiment: Option<f64>,
+) {
+    let exp_head = if experiment.is_some() {
+        " against experiment |"
+    } else {
+        ""
+    };
+    let exp_rule = if experiment.is_some() { "---|" } else { "" };
+    let _ = writeln!(md, "| run | change | steps | wall time (s) | end | warnings | peak (kN) | against reference |{exp_head} ringing |\n|---|---|---|---|---|---|---|---|{exp_rule}---|");
+    for (c, o) in results {
+        let (p, _) = peak(o);
+        let exp = experiment.map_or(String::new(), |e| {
+            format!(" {:+.0} % |", 100.0 * (p / e - 1.0))
+        });
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {:.1} | {} | {} | {:.1} | {:+.1} % |{exp} {:.1} % |",
+            c.id,
+            c.label,
+            o.steps,
+            o.wall_time,
+            o.end,
+            warning_kinds(o),
+            p,
+            100.0 * (p / reference - 1.0),
+            ringing(o, 1.0)
+        );
+    }
+}

@@ -65,7 +65,8 @@ fn tu_eindhoven_geometry(variant, law, size) {
 /// horizontally with its rotation prevented. Options (all optional): law ("nonlinear"),
 /// mesh ([4, 2] per unit, or an element size in m), rate (m/s, 0.1), push (m, 8 mm),
 /// vertical ("hold": the top beam cannot move vertically, as in the test; "free": the
-/// pre-compression stays constant), fracturable (unit names that may split; the others
+/// pre-compression stays constant), damping (mass damping of the push, 1/s, 20),
+/// fracturable (unit names that may split; the others
 /// stay elastic; default all), numerics (a map for s.numerics; dt_safety defaults
 /// to 0.8 here: Δt is set by the contact bound, 1.5–2 times below the contact limit, and
 /// the J4D sweep in docs/speed-accuracy.md gives the same peak at 0.3–1.0). Measures
@@ -80,6 +81,7 @@ fn tu_eindhoven_test(s, variant, o) {
     let rate = if "rate" in o { o.rate } else { 0.1 };
     let push = if "push" in o { o.push } else { 0.008 };
     let vertical = if "vertical" in o { o.vertical } else { "hold" };
+    let damping = if "damping" in o { o.damping } else { 20.0 };
     let wall = tu_eindhoven_geometry(variant, law, mesh);
     if "fracturable" in o && type_of(o.fracturable) == "array" { wall.fracturable = o.fracturable; }
     let w = beam_wall(s, wall);
@@ -89,7 +91,7 @@ fn tu_eindhoven_test(s, variant, o) {
         duration: push / rate,
         move: [#{ nodes: #{ body: "beam" }, x: rate, y: vertical }],
         velocity_ramp: 0.005,
-        mass_damping: 20.0
+        mass_damping: damping
     });
     w
 }
