@@ -90,7 +90,7 @@ enum Command {
         #[arg(long)]
         reuse: bool,
     },
-    /// Runs the J4D speed–accuracy sweep (about 5 minutes) and rewrites docs/speed-accuracy.md.
+    /// Runs the J4D and dry-stone speed–accuracy sweeps (about 8 minutes) and rewrites docs/speed-accuracy.md.
     Sweep {
         /// Folder for the runs.
         #[arg(long, default_value = "out/sweep")]
