@@ -130,10 +130,7 @@ impl Simulation {
                     thick[i],
                     &laws[j.solid as usize],
                 );
-                // most elements stay in their state: a store would dirty the line for nothing
-                if o.state != *d {
-                    *d = o.state;
-                }
+                *d = o.state;
                 let failed = o.state.iter().filter(|q| q.damage >= 1.0).count();
                 if failed >= 2 {
                     *broken = true;
@@ -243,9 +240,7 @@ impl Simulation {
                             vn
                         } else {
                             let vn = c_v * v0 + c_f * f * inv_mass[i];
-                            if rc[k][d] != 0.0 {
-                                rc[k][d] = 0.0;
-                            }
+                            rc[k][d] = 0.0;
                             if alpha > 0.0 {
                                 let a = 0.5 * (v0 + vn);
                                 p.w_mass += alpha * m * a * a;
