@@ -7,7 +7,7 @@ use crate::model::Model;
 use std::sync::Arc;
 
 /// Node count per chunk of the parallel node loop; fixed so sums do not depend on threads.
-pub(crate) const CHUNK: usize = 1024;
+pub(crate) const CHUNK: usize = 256;
 
 /// Per-chunk partial sums of the node loop: powers (W) where the ledger keeps works,
 /// `vmax` and `worst` squared; `account_step` turns them into works, speeds and ratios.
