@@ -9,7 +9,8 @@ s.phase("load", #{ duration: 20*ms, ramp: [#{ load: w.vertical, to: 1.0, over: 1
 // pushed to `push` (default 10 mm) with no end condition: dry walls shed and regain load
 // in stick-slip while they slide, so a drop-below stop would end the run at the first slip
 let push = param("push", 10*mm);
-let rate = param("rate", 100*mm_s);
+// 50 mm/s: at 100 mm/s the sliding wall is inertial (docs/speed-accuracy.md: +7.5 %)
+let rate = param("rate", 50*mm_s);
 s.phase("push", #{ duration: push / rate, move: [#{ nodes: #{ body: "beam" }, x: rate }],
                    velocity_ramp: 3*ms, mass_damping: param("damping", 30.0) });
 let r = s.run();

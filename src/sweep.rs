@@ -69,11 +69,12 @@ macro_rules! dry {
 
 /// The dry-stone wall to 4 mm: the reference (slowest, smallest step) first.
 const DRY_CASES: &[Case] = &[
-    dry!("dry_ref", "reference: 50 mm/s, dt_safety 0.3", "rate" => "50*mm_s", "numerics" => "#{ dt_safety: 0.3 }"),
+    dry!("dry_ref", "reference: 25 mm/s, dt_safety 0.3", "rate" => "25*mm_s", "numerics" => "#{ dt_safety: 0.3 }"),
     dry!(
         "dry_default",
-        "defaults: 100 mm/s, dt_safety 0.5, contact penalty 1 E",
+        "defaults: 50 mm/s, dt_safety 0.5, contact penalty 1 E",
     ),
+    dry!("dry_rate_100", "loading rate 100 mm/s", "rate" => "100*mm_s"),
     dry!("dry_rate_200", "loading rate 200 mm/s", "rate" => "200*mm_s"),
     dry!("dry_safety_0.8", "dt_safety 0.8", "numerics" => "#{ dt_safety: 0.8 }"),
     dry!("dry_mass_4", "mass scaling 4 (Δt × 2)", "numerics" => "#{ mass_scaling: 4.0 }"),

@@ -3,6 +3,10 @@ use super::state::Simulation;
 use crate::contact::pair_forces;
 use rayon::prelude::*;
 
+/// Smallest number of contact pairs handed to one parallel task: a pair costs about ten
+/// times a triangle (≈ 100 ns), so J4D's few hundred pairs still split over two threads.
+const MIN_PAIRS: usize = 64;
+
 impl Simulation {
     /// Stage 0: re-detects contact pairs when a crack opened or nodes may have
     /// travelled further than the buffer since the last detection.
@@ -124,7 +128,7 @@ impl Simulation {
             .zip(c.slip.par_iter_mut())
             .zip(c.friction.par_iter_mut().zip(c.normal.par_iter_mut()))
             .enumerate()
-            .with_min_len(super::step::MIN_LEN)
+            .with_min_len(MIN_PAIRS)
             .for_each(|(i, ((f, slip), (fw, fnorm)))| {
                 let [a, b] = pairs[i];
                 let (ta, tb) = (tris[a as usize], tris[b as usize]);
