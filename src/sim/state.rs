@@ -195,12 +195,12 @@ pub(crate) fn gather<const W: usize>(
     if start.is_empty() {
         return f;
     }
-    let per = (W / 2) as u32;
+    // slot s is element s / (W/2), node s % (W/2): pair s of the flattened buffer
+    let flat = buf.as_flattened();
     for &s in &slots[start[node] as usize..start[node + 1] as usize] {
-        let e = &buf[(s / per) as usize];
-        let l = 2 * (s % per) as usize;
-        f[0] += e[l];
-        f[1] += e[l + 1];
+        let l = 2 * s as usize;
+        f[0] += flat[l];
+        f[1] += flat[l + 1];
     }
     f
 }
