@@ -1,5 +1,6 @@
 //! Checks on a run that the step loop cannot make alone: passive elements that give
-//! energy back (a step above the critical one), and loading that is not quasi-static.
+//! energy back (a step above the critical one), loading that is not quasi-static, too
+//! little damping, and penalties too low for the stresses (contact overlap, joint compliance).
 use super::{Energy, Sample, Simulation};
 use crate::model::{Dof, Model};
 
@@ -26,6 +27,46 @@ pub fn overlap_warning(max_overlap: f64) -> Option<String> {
 /// phase, above which the joint penalty is reported as too low. A crack element in series
 /// with its triangles adds the compliance `h/p` to their `h/E`: the share is about `E/p`.
 pub const COMPLIANCE_RATIO: f64 = 0.20;
+
+/// Kinetic over stored energy at the end of an undriven phase above which the model is
+/// reported as still moving (ringing for want of damping, or collapsing).
+pub const RINGING_RATIO: f64 = 0.05;
+
+/// One warning per phase without prescribed motion whose last fifth of rows (at least
+/// two) reaches kinetic / stored energy above [`RINGING_RATIO`]: a phase meant to bring
+/// the model to rest (pre-compression, settling) that ends with it still vibrating. A run
+/// that did not complete is not judged on the phase it stopped in.
+pub fn ringing_warnings(model: &Model, samples: &[Sample], completed: bool) -> Vec<String> {
+    let mut skip: Vec<usize> = driven_phases(model).map(|(p, _)| p).collect();
+    if let (false, Some(last)) = (completed, samples.last()) {
+        skip.push(last.phase);
+    }
+    model
+        .phases
+        .iter()
+        .enumerate()
+        .filter(|(p, _)| !skip.contains(p))
+        .filter_map(|(p, phase)| {
+            let rows: Vec<&Sample> = samples.iter().filter(|s| s.phase == p).collect();
+            if rows.len() < 5 {
+                return None;
+            }
+            let tail = &rows[rows.len() - (rows.len() / 5).max(2)..];
+            let ratio = tail
+                .iter()
+                .map(|s| s.energy.kinetic / (s.energy.strain + s.energy.joint.max(0.0)).max(f64::MIN_POSITIVE))
+                .fold(0.0, f64::max);
+            (ratio > RINGING_RATIO).then(|| {
+                format!(
+                    "phase `{}` ends with the kinetic energy at {:.0} % of the stored energy ({:.0} % is the limit of this check): the model is still moving — ringing for want of damping, or collapsing; if the phase should bring it to rest, raise its mass_damping or lengthen it",
+                    phase.name,
+                    100.0 * ratio,
+                    100.0 * RINGING_RATIO
+                )
+            })
+        })
+        .collect()
+}
 
 /// Phases with prescribed motion, by index.
 fn driven_phases(model: &Model) -> impl Iterator<Item = (usize, &crate::model::Phase)> {

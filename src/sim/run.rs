@@ -364,6 +364,7 @@ impl Simulation {
             }
             before += phase.duration;
         }
+        let completed = matches!(end, EndState::Completed);
         RunResult {
             measures: model.measures.iter().map(|m| m.name.clone()).collect(),
             end,
@@ -377,6 +378,11 @@ impl Simulation {
             warnings: super::checks::inertia_warnings(&model, &samples)
                 .into_iter()
                 .chain(super::checks::compliance_warnings(&model, &samples))
+                .chain(super::checks::ringing_warnings(
+                    &model,
+                    &samples,
+                    completed,
+                ))
                 .chain(super::checks::overlap_warning(self.max_overlap))
                 .collect(),
             block_strength: model

@@ -164,6 +164,26 @@ fn mass_scaling_doubles_the_step_and_keeps_the_weight() {
     assert!(e.contains("mass scaling 0.5"), "{e}");
 }
 
+/// A block set on the base without damping keeps bouncing on its contact spring, and the
+/// run says the settling phase ended still moving; with mass damping it comes to rest.
+#[test]
+fn undamped_settling_is_reported_as_ringing() {
+    let warnings = |alpha: f64| {
+        let mut b = on_base(0.6, &[("block", [0.1, 0.0, 0.2, 0.1])]);
+        b.phases[0].mass_damping = alpha;
+        sim(&b).run(&mut ()).warnings
+    };
+    let undamped = warnings(0.0);
+    assert!(
+        undamped.len() == 1
+            && undamped[0].contains("still moving")
+            && undamped[0].contains("`settle`"),
+        "{undamped:?}"
+    );
+    let damped = warnings(300.0);
+    assert!(damped.is_empty(), "{damped:?}");
+}
+
 /// A block dropped onto the base: the energy ledger balances.
 #[test]
 fn energy_balances_in_an_impact() {
