@@ -7,7 +7,7 @@ use std::path::Path;
 
 /// Throughput used for the run-time estimate: the reference benchmark's 1-thread rate
 /// (docs/performance.md), with 85 % parallel efficiency per extra thread.
-const TRIANGLE_STEPS_PER_S: f64 = 5.0e6;
+const TRIANGLE_STEPS_PER_S: f64 = 7.5e6;
 
 /// Counts crack elements inside units and joints between different blocks.
 fn joint_kinds(sim: &Simulation) -> (usize, usize) {
