@@ -80,6 +80,15 @@ fn driven_phases(model: &Model) -> impl Iterator<Item = (usize, &crate::model::P
     })
 }
 
+/// `part / whole`, or 0 when `whole` is not positive (nothing stored yet).
+fn share_of(part: f64, whole: f64) -> f64 {
+    if whole > 0.0 {
+        part / whole
+    } else {
+        0.0
+    }
+}
+
 /// Median of `ratio` over the curve rows of phase `p` (None below 5 rows).
 fn phase_median(samples: &[Sample], p: usize, ratio: impl Fn(&Sample) -> f64) -> Option<f64> {
     let mut r: Vec<f64> = samples.iter().filter(|s| s.phase == p).map(ratio).collect();
@@ -96,12 +105,7 @@ pub fn compliance_warnings(model: &Model, samples: &[Sample]) -> Vec<String> {
     driven_phases(model)
         .filter_map(|(p, phase)| {
             let share = phase_median(samples, p, |s| {
-                let total = s.energy.strain + s.energy.joint_elastic;
-                if total > 0.0 {
-                    s.energy.joint_elastic / total
-                } else {
-                    0.0
-                }
+                share_of(s.energy.joint_elastic, s.energy.strain + s.energy.joint_elastic)
             })?;
             (share > COMPLIANCE_RATIO).then(|| {
                 format!(
@@ -122,12 +126,7 @@ pub fn inertia_warnings(model: &Model, samples: &[Sample]) -> Vec<String> {
     driven_phases(model)
         .filter_map(|(p, phase)| {
             let median = phase_median(samples, p, |s| {
-                let stored = s.energy.strain + s.energy.joint.max(0.0);
-                if stored > 0.0 {
-                    s.energy.kinetic / stored
-                } else {
-                    0.0
-                }
+                share_of(s.energy.kinetic, s.energy.strain + s.energy.joint.max(0.0))
             })?;
             (median > INERTIA_RATIO).then(|| {
                 format!(
