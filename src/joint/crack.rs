@@ -226,20 +226,53 @@ pub fn crack_forces(
 ) -> CrackOutput {
     let f = CrackFrame::of(x);
     let mut out = CrackOutput::default();
-    let mut fb = [[0.0; 2]; 3];
+    let mut traction = [[0.0; 2]; 3];
     for k in 0..3 {
         let (o, s) = f.opening_sliding(k);
         let (sig, tau, new) = crack_point_traction(o, s, h0, state[k], law, pt);
         out.state[k] = new;
-        let c = -f.w[k] * thickness;
-        let (n, u) = (f.n, f.u);
-        fb[k] = [c * (sig * n[0] + tau * u[0]), c * (sig * n[1] + tau * u[1])];
+        traction[k] = [sig, tau];
     }
-    // B nodes: end 0 → node 3, end 1 → node 2, middle split; A gets the opposite.
-    let f3 = [fb[0][0] + 0.5 * fb[1][0], fb[0][1] + 0.5 * fb[1][1]];
-    let f2 = [fb[2][0] + 0.5 * fb[1][0], fb[2][1] + 0.5 * fb[1][1]];
-    out.forces = [-f3[0], -f3[1], -f2[0], -f2[1], f2[0], f2[1], f3[0], f3[1]];
+    out.forces = f.nodal_forces(traction, thickness);
     out
+}
+
+/// Forces of an intact crack element (every point at `D = 0`, `κ = 0`, `s_p = 0`) while
+/// its three points stay inside the elastic limits, else `None`:
+///
+/// ```text
+/// o ≤ op,  σ = (p/h) o (o < 0) or (2 o/op − (o/op)²) ft,  τ = (p/h) s,  |τ| ≤ fs + μ (−σ)⁺
+/// ```
+/// The same forces as [`crack_forces`]; no state is read or changed (while `o_max ≤ op`
+/// the largest opening does not enter the law).
+#[inline(always)]
+pub fn intact_crack_forces(
+    x: [[f64; 2]; 4],
+    pt: &CrackPoint,
+    thickness: f64,
+    law: &CrackLaw,
+) -> Option<[f64; 8]> {
+    let f = CrackFrame::of(x);
+    let mut traction = [[0.0; 2]; 3];
+    let mut inside = true;
+    for (k, t) in traction.iter_mut().enumerate() {
+        let (o, s) = f.opening_sliding(k);
+        let r = o * pt.inv_op;
+        let sig = if o < 0.0 {
+            pt.k * o
+        } else {
+            (2.0 * r - r * r) * law.ft
+        };
+        let tau = pt.k * s;
+        inside &= o <= pt.op && tau.abs() <= law.fs + law.mu * (-sig).max(0.0);
+        *t = [sig, tau];
+    }
+    inside.then(|| f.nodal_forces(traction, thickness))
+}
+
+/// Whether a point state is still intact in the sense of [`intact_crack_forces`].
+pub fn point_is_intact(st: &PointState, pt: &CrackPoint) -> bool {
+    st.damage == 0.0 && st.kappa == 0.0 && st.slip == 0.0 && st.o_max <= pt.op
 }
 
 /// Elastic energy held by the undamaged points of a crack element (J): the compliance
@@ -291,6 +324,22 @@ impl CrackFrame {
             d: [d0, dm, d1],
             w: [h * (1.0 / 6.0), h * (4.0 / 6.0), h * (1.0 / 6.0)],
         }
+    }
+
+    /// Nodal forces from the tractions `[σ, τ]` at the three points:
+    /// `f_B = −(σ n + τ u) w t` per point, ends to their nodes, the middle split; A opposite.
+    #[inline(always)]
+    fn nodal_forces(&self, traction: [[f64; 2]; 3], thickness: f64) -> [f64; 8] {
+        let (n, u) = (self.n, self.u);
+        let fb = std::array::from_fn::<_, 3, _>(|k| {
+            let [sig, tau] = traction[k];
+            let c = -self.w[k] * thickness;
+            [c * (sig * n[0] + tau * u[0]), c * (sig * n[1] + tau * u[1])]
+        });
+        // B nodes: end 0 → node 3, end 1 → node 2, middle split
+        let f3 = [fb[0][0] + 0.5 * fb[1][0], fb[0][1] + 0.5 * fb[1][1]];
+        let f2 = [fb[2][0] + 0.5 * fb[1][0], fb[2][1] + 0.5 * fb[1][1]];
+        [-f3[0], -f3[1], -f2[0], -f2[1], f2[0], f2[1], f3[0], f3[1]]
     }
 
     /// Opening `δ·n` and sliding `δ·u` at point `k`.

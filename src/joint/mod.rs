@@ -3,7 +3,7 @@ mod crack;
 mod softening;
 
 pub use crack::{
-    crack_forces, crack_point_traction, crack_stored_energy, CrackLaw, CrackOutput, CrackPoint,
-    PointState,
+    crack_forces, crack_point_traction, crack_stored_energy, intact_crack_forces, point_is_intact,
+    CrackLaw, CrackOutput, CrackPoint, PointState,
 };
 pub use softening::{softening, SOFTENING_INTEGRAL};

@@ -137,6 +137,9 @@ pub struct Simulation {
     /// Limits of each crack element's integration points, from its initial length.
     pub(crate) joint_points: Vec<crate::joint::CrackPoint>,
     pub joint_state: Vec<[crate::joint::PointState; 3]>,
+    /// Crack elements whose three points are intact (`point_is_intact`): their forces come
+    /// from `intact_crack_forces` without touching `joint_state`.
+    pub(crate) joint_intact: Vec<bool>,
     pub joint_broken: Vec<bool>,
     pub(crate) joint_new_break: Vec<bool>,
     pub(crate) joint_f: Vec<[f64; 8]>,
@@ -440,6 +443,7 @@ impl Simulation {
                 .map(|j| m.bodies[m.tri_body[j.tris[0] as usize] as usize].thickness)
                 .collect(),
             joint_state: vec![[Default::default(); 3]; nj],
+            joint_intact: vec![true; nj],
             joint_broken: vec![false; nj],
             joint_new_break: vec![false; nj],
             joint_f: vec![[0.0; 8]; nj],

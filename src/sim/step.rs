@@ -1,7 +1,7 @@
 //! One explicit step: every stage is one call.
 use super::state::{gather, Partial, Simulation, CHUNK};
 use crate::fem::cst_forces;
-use crate::joint::crack_forces;
+use crate::joint::{crack_forces, intact_crack_forces, point_is_intact};
 use rayon::prelude::*;
 
 /// Largest fraction of its element size a node may move in one step before the run
@@ -101,6 +101,7 @@ impl Simulation {
         self.joint_f
             .par_iter_mut()
             .zip(self.joint_state.par_iter_mut())
+            .zip(self.joint_intact.par_iter_mut())
             .zip(
                 self.joint_broken
                     .par_iter_mut()
@@ -108,7 +109,7 @@ impl Simulation {
             )
             .enumerate()
             .with_min_len(MIN_LEN)
-            .for_each(|(i, ((f, d), (broken, fresh)))| {
+            .for_each(|(i, (((f, d), intact), (broken, fresh)))| {
                 *fresh = false;
                 if *broken {
                     *f = [0.0; 8];
@@ -122,15 +123,17 @@ impl Simulation {
                     x[n[2] as usize],
                     x[n[3] as usize],
                 ];
-                let o = crack_forces(
-                    xs,
-                    *d,
-                    j.length,
-                    &points[i],
-                    thick[i],
-                    &laws[j.solid as usize],
-                );
+                let (pt, law) = (&points[i], &laws[j.solid as usize]);
+                if *intact {
+                    // the common case: no state to read or write
+                    if let Some(forces) = intact_crack_forces(xs, pt, thick[i], law) {
+                        *f = forces;
+                        return;
+                    }
+                }
+                let o = crack_forces(xs, *d, j.length, pt, thick[i], law);
                 *d = o.state;
+                *intact = o.state.iter().all(|q| point_is_intact(q, pt));
                 let failed = o.state.iter().filter(|q| q.damage >= 1.0).count();
                 if failed >= 2 {
                     *broken = true;
