@@ -579,7 +579,11 @@ impl Simulation {
     pub fn set_dof(&mut self, node: u32, dir: usize, dof: crate::model::Dof) {
         self.node_history[node as usize][dir] = u32::MAX;
         match dof {
-            crate::model::Dof::Free => self.prescribed[node as usize][dir] = false,
+            crate::model::Dof::Free => {
+                // the step writes reactions of prescribed directions only
+                self.prescribed[node as usize][dir] = false;
+                self.reaction[node as usize][dir] = 0.0;
+            }
             crate::model::Dof::Velocity(v) => {
                 self.prescribed[node as usize][dir] = true;
                 self.target_v[node as usize][dir] = v;

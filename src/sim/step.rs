@@ -231,30 +231,35 @@ impl Simulation {
                     let fc = gather(cs, cl, pair_f, i);
                     let m = mass[i];
                     let fe = [fext[i][0] + m * g[0], fext[i][1] + m * g[1]];
-                    let mut avg = [0.0; 2];
-                    let mut speed2 = 0.0;
-                    for d in 0..2 {
-                        let f = ft[d] + fj[d] + fc[d] + fe[d];
-                        let v0 = vc[k][d];
-                        let vn = if pres[i][d] {
-                            let vn = tv[i][d] * vf;
-                            rc[k][d] = m * (vn - v0) * inv_dt - f;
-                            p.w_sup += rc[k][d] * (0.5 * (v0 + vn));
-                            vn
-                        } else {
-                            let vn = c_v * v0 + c_f * f * inv_mass[i];
-                            rc[k][d] = 0.0;
-                            if alpha > 0.0 {
-                                let a = 0.5 * (v0 + vn);
-                                p.w_mass += alpha * m * a * a;
+                    let f = [ft[0] + fj[0] + fc[0] + fe[0], ft[1] + fj[1] + fc[1] + fe[1]];
+                    let v0 = vc[k];
+                    let vn = if pres[i] == [false; 2] {
+                        // the common case, without branches per direction
+                        let im = inv_mass[i];
+                        [c_v * v0[0] + c_f * f[0] * im, c_v * v0[1] + c_f * f[1] * im]
+                    } else {
+                        std::array::from_fn(|d| {
+                            if pres[i][d] {
+                                let vn = tv[i][d] * vf;
+                                rc[k][d] = m * (vn - v0[d]) * inv_dt - f[d];
+                                p.w_sup += rc[k][d] * (0.5 * (v0[d] + vn));
+                                vn
+                            } else {
+                                c_v * v0[d] + c_f * f[d] * inv_mass[i]
                             }
-                            vn
-                        };
-                        avg[d] = 0.5 * (v0 + vn);
-                        xc[k][d] += dt * vn;
-                        vc[k][d] = vn;
-                        speed2 += vn * vn;
+                        })
+                    };
+                    let avg = [0.5 * (v0[0] + vn[0]), 0.5 * (v0[1] + vn[1])];
+                    if alpha > 0.0 {
+                        for d in 0..2 {
+                            if !pres[i][d] {
+                                p.w_mass += alpha * m * avg[d] * avg[d];
+                            }
+                        }
                     }
+                    xc[k] = [xc[k][0] + dt * vn[0], xc[k][1] + dt * vn[1]];
+                    vc[k] = vn;
+                    let speed2 = vn[0] * vn[0] + vn[1] * vn[1];
                     // works as powers (W); the step's dt multiplies the chunk sums
                     let power = |f: [f64; 2]| f[0] * avg[0] + f[1] * avg[1];
                     let p_tri = power(ft);
