@@ -405,7 +405,9 @@ mod tests {
         let pt = l.point(h);
         let mut seed = 7u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
         let (mut inside, mut outside) = (0, 0);
@@ -432,7 +434,10 @@ mod tests {
                 }
             }
         }
-        assert!(inside > 100 && outside > 100, "{inside} inside, {outside} outside");
+        assert!(
+            inside > 100 && outside > 100,
+            "{inside} inside, {outside} outside"
+        );
     }
 
     #[test]

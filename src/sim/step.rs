@@ -1,7 +1,10 @@
 //! One explicit step: every stage is one call.
 use super::state::{gather, Partial, Simulation, CHUNK};
 use crate::fem::cst_forces;
-use crate::joint::{crack_forces, intact_crack_forces, point_is_intact};
+use crate::joint::{
+    crack_forces, intact_crack_forces, intact_crack_forces_lanes, point_is_intact, PointState,
+    LANES,
+};
 use rayon::prelude::*;
 
 /// Largest fraction of its element size a node may move in one step before the run
@@ -98,49 +101,78 @@ impl Simulation {
             &self.joint_thick,
             &self.joint_points,
         );
-        self.joint_f
-            .par_iter_mut()
-            .zip(self.joint_state.par_iter_mut())
-            .zip(self.joint_intact.par_iter_mut())
-            .zip(
-                self.joint_broken
-                    .par_iter_mut()
-                    .zip(self.joint_new_break.par_iter_mut()),
-            )
-            .enumerate()
-            .with_min_len(MIN_LEN)
-            .for_each(|(i, (((f, d), intact), (broken, fresh)))| {
-                *fresh = false;
-                if *broken {
-                    *f = [0.0; 8];
+        let nodes_of = |i: usize| joints[i].nodes.map(|n| x[n as usize]);
+        // one element: intact path if it holds, else the general law with its states
+        let one = |i: usize,
+                   f: &mut [f64; 8],
+                   d: &mut [PointState; 3],
+                   intact: &mut bool,
+                   broken: &mut bool,
+                   fresh: &mut bool| {
+            *fresh = false;
+            if *broken {
+                *f = [0.0; 8];
+                return;
+            }
+            let j = &joints[i];
+            let xs = nodes_of(i);
+            let (pt, law) = (&points[i], &laws[j.solid as usize]);
+            if *intact {
+                if let Some(forces) = intact_crack_forces(xs, pt, thick[i], law) {
+                    *f = forces;
                     return;
                 }
-                let j = &joints[i];
-                let n = j.nodes;
-                let xs = [
-                    x[n[0] as usize],
-                    x[n[1] as usize],
-                    x[n[2] as usize],
-                    x[n[3] as usize],
-                ];
-                let (pt, law) = (&points[i], &laws[j.solid as usize]);
-                if *intact {
-                    // the common case: no state to read or write
-                    if let Some(forces) = intact_crack_forces(xs, pt, thick[i], law) {
-                        *f = forces;
+            }
+            let o = crack_forces(xs, *d, j.length, pt, thick[i], law);
+            *d = o.state;
+            *intact = o.state.iter().all(|q| point_is_intact(q, pt));
+            let failed = o.state.iter().filter(|q| q.damage >= 1.0).count();
+            if failed >= 2 {
+                *broken = true;
+                *fresh = true;
+                *f = [0.0; 8];
+            } else {
+                *f = o.forces;
+            }
+        };
+        self.joint_f
+            .par_chunks_mut(LANES)
+            .zip(self.joint_state.par_chunks_mut(LANES))
+            .zip(self.joint_intact.par_chunks_mut(LANES))
+            .zip(
+                self.joint_broken
+                    .par_chunks_mut(LANES)
+                    .zip(self.joint_new_break.par_chunks_mut(LANES)),
+            )
+            .enumerate()
+            .with_min_len(MIN_LEN / LANES)
+            .for_each(|(c, (((f, d), intact), (broken, fresh)))| {
+                let first = c * LANES;
+                // the common case: a full group of intact elements, no state read or written
+                // (an intact element is never broken)
+                if f.len() == LANES && intact.iter().all(|&b| b) {
+                    let lane = |l: usize| first + l;
+                    let (forces, inside) = intact_crack_forces_lanes(
+                        &std::array::from_fn(|l| nodes_of(lane(l))),
+                        std::array::from_fn(|l| &points[lane(l)]),
+                        std::array::from_fn(|l| thick[lane(l)]),
+                        std::array::from_fn(|l| &laws[joints[lane(l)].solid as usize]),
+                    );
+                    if inside.iter().all(|&b| b) {
+                        f.copy_from_slice(&forces);
+                        fresh.fill(false);
                         return;
                     }
                 }
-                let o = crack_forces(xs, *d, j.length, pt, thick[i], law);
-                *d = o.state;
-                *intact = o.state.iter().all(|q| point_is_intact(q, pt));
-                let failed = o.state.iter().filter(|q| q.damage >= 1.0).count();
-                if failed >= 2 {
-                    *broken = true;
-                    *fresh = true;
-                    *f = [0.0; 8];
-                } else {
-                    *f = o.forces;
+                for l in 0..f.len() {
+                    one(
+                        first + l,
+                        &mut f[l],
+                        &mut d[l],
+                        &mut intact[l],
+                        &mut broken[l],
+                        &mut fresh[l],
+                    );
                 }
             });
         if self.joint_new_break.iter().any(|&b| b) {
