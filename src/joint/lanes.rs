@@ -1,7 +1,8 @@
 //! Intact crack elements several at a time: [`intact_crack_forces`] in lanes.
 //!
 //! Each quantity is an array over the lanes and every formula a loop over them, so the
-//! compiler keeps the lanes in vector registers (one `sqrtpd`/`divpd` for all of them).
+//! compiler keeps the lanes in vector registers and the latencies of their square roots
+//! and divisions overlap.
 //! The operations per lane are those of [`intact_crack_forces`] in the same order, so the
 //! forces are the same bit for bit.
 #[cfg(doc)]
@@ -9,7 +10,7 @@ use super::intact_crack_forces;
 use super::{CrackLaw, CrackPoint};
 
 /// Number of crack elements evaluated together.
-pub const LANES: usize = 4;
+pub const LANES: usize = 8;
 
 type Lanes = [f64; LANES];
 

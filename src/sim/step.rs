@@ -148,9 +148,10 @@ impl Simulation {
             .with_min_len(MIN_LEN / LANES)
             .for_each(|(c, (((f, d), intact), (broken, fresh)))| {
                 let first = c * LANES;
-                // the common case: a full group of intact elements, no state read or written
-                // (an intact element is never broken)
-                if f.len() == LANES && intact.iter().all(|&b| b) {
+                // the common case: intact elements evaluated together, no state read or
+                // written; the others, and those that leave the limits, one by one
+                let mut done = [false; LANES];
+                if f.len() == LANES && intact.iter().any(|&b| b) {
                     let lane = |l: usize| first + l;
                     let (forces, inside) = intact_crack_forces_lanes(
                         &std::array::from_fn(|l| nodes_of(lane(l))),
@@ -158,13 +159,15 @@ impl Simulation {
                         std::array::from_fn(|l| thick[lane(l)]),
                         std::array::from_fn(|l| &laws[joints[lane(l)].solid as usize]),
                     );
-                    if inside.iter().all(|&b| b) {
-                        f.copy_from_slice(&forces);
-                        fresh.fill(false);
-                        return;
+                    for l in 0..LANES {
+                        if intact[l] && inside[l] {
+                            f[l] = forces[l];
+                            fresh[l] = false;
+                            done[l] = true;
+                        }
                     }
                 }
-                for l in 0..f.len() {
+                for l in (0..f.len()).filter(|&l| !done[l]) {
                     one(
                         first + l,
                         &mut f[l],
