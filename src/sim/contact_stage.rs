@@ -1,11 +1,5 @@
-//! Contact stages: broad phase when the buffer is used up, then pair forces.
+//! Contact detection: the broad phase, when a crack opened or the buffer is used up.
 use super::state::Simulation;
-use crate::contact::pair_forces;
-use rayon::prelude::*;
-
-/// Smallest number of contact pairs handed to one parallel task: a pair costs about ten
-/// times a triangle (≈ 100 ns), so J4D's few hundred pairs still split over two threads.
-const MIN_PAIRS: usize = 64;
 
 impl Simulation {
     /// Stage 0: re-detects contact pairs when a crack opened or nodes may have
@@ -114,44 +108,5 @@ impl Simulation {
                 }
             }
         }
-    }
-
-    /// Stage 3: potential contact forces with friction for every pair.
-    pub(crate) fn contact_forces(&mut self) {
-        let (x, v, tris, dt) = (&self.x, &self.v, &self.model.tris, self.dt);
-        let (solid, thick, tmass) = (&self.tri_solid, &self.tri_thick, &self.tri_mass);
-        let ns = self.laws.len();
-        let c = &mut self.contacts;
-        let (pairs, laws, free) = (&c.pairs, &c.laws, &c.free_edges);
-        c.forces
-            .par_iter_mut()
-            .zip(c.slip.par_iter_mut())
-            .zip(c.friction.par_iter_mut().zip(c.normal.par_iter_mut()))
-            .enumerate()
-            .with_min_len(MIN_PAIRS)
-            .for_each(|(i, ((f, slip), (fw, fnorm)))| {
-                let [a, b] = pairs[i];
-                let (ta, tb) = (tris[a as usize], tris[b as usize]);
-                let get = |arr: &Vec<[f64; 2]>, t: [u32; 3]| {
-                    [arr[t[0] as usize], arr[t[1] as usize], arr[t[2] as usize]]
-                };
-                let law = &laws[solid[a as usize] as usize * ns + solid[b as usize] as usize];
-                let o = pair_forces(
-                    get(x, ta),
-                    get(x, tb),
-                    [free[a as usize], free[b as usize]],
-                    get(v, ta),
-                    get(v, tb),
-                    [tmass[a as usize], tmass[b as usize]],
-                    thick[a as usize].min(thick[b as usize]),
-                    law,
-                    *slip,
-                    dt,
-                );
-                *f = o.forces;
-                *slip = o.slip;
-                *fw = o.friction_work;
-                *fnorm = o.normal;
-            });
     }
 }

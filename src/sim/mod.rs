@@ -2,6 +2,7 @@
 mod checks;
 mod contact_stage;
 mod energy;
+mod forces;
 mod rigid;
 mod run;
 mod state;

@@ -1,18 +1,10 @@
 //! One explicit step: every stage is one call.
 use super::state::{gather, Partial, Simulation, CHUNK};
-use crate::fem::cst_forces;
-use crate::joint::{
-    crack_forces, intact_crack_forces, intact_crack_forces_lanes, point_is_intact, PointState,
-    LANES,
-};
 use rayon::prelude::*;
 
 /// Largest fraction of its element size a node may move in one step before the run
 /// is declared unstable.
 pub(crate) const MAX_STEP_MOTION: f64 = 0.05;
-
-/// Smallest number of elements handed to one parallel task.
-pub(crate) const MIN_LEN: usize = 256;
 
 impl Simulation {
     /// Advances one time step (central difference). Returns the node that moved too
@@ -48,143 +40,11 @@ impl Simulation {
         }
     }
 
-    /// Stage 1: co-rotational CST forces into per-triangle buffers.
-    pub(crate) fn triangle_forces(&mut self, damping: bool) {
-        let (x, v, tris) = (&self.x, &self.v, &self.model.tris);
-        let (refs, solid, thick, visc, laws) = (
-            &self.tri_ref,
-            &self.tri_solid,
-            &self.tri_thick,
-            &self.tri_visc,
-            &self.laws,
-        );
-        let (curve, curves, rigid) = (&self.tri_curve, &self.curves, &self.tri_rigid);
-        self.tri_f
-            .par_iter_mut()
-            .zip(self.tri_power.par_iter_mut())
-            .zip(self.tri_history.par_iter_mut())
-            .enumerate()
-            .with_min_len(MIN_LEN)
-            .for_each(|(i, ((f, pw), hist))| {
-                let t = tris[i];
-                let xs = [x[t[0] as usize], x[t[1] as usize], x[t[2] as usize]];
-                let vs = [v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]];
-                let eta = if damping { visc[i] } else { 0.0 };
-                if rigid[i] {
-                    *f = [0.0; 6];
-                    *pw = 0.0;
-                    return;
-                }
-                let law = &laws[solid[i] as usize];
-                let o = cst_forces(
-                    xs,
-                    vs,
-                    &refs[i],
-                    law,
-                    thick[i],
-                    eta,
-                    curves.get(curve[i] as usize),
-                    *hist,
-                );
-                *f = o.forces;
-                *pw = o.damping_power;
-                *hist = o.history;
-            });
-    }
-
-    /// Stage 2: crack elements, with irreversible damage and breakage.
-    pub(crate) fn joint_forces(&mut self) {
-        let (x, joints, laws, thick, points) = (
-            &self.x,
-            &self.model.joints,
-            &self.crack_laws,
-            &self.joint_thick,
-            &self.joint_points,
-        );
-        let nodes_of = |i: usize| joints[i].nodes.map(|n| x[n as usize]);
-        // one element: intact path if it holds, else the general law with its states
-        let one = |i: usize,
-                   f: &mut [f64; 8],
-                   d: &mut [PointState; 3],
-                   intact: &mut bool,
-                   broken: &mut bool,
-                   fresh: &mut bool| {
-            *fresh = false;
-            if *broken {
-                *f = [0.0; 8];
-                return;
-            }
-            let j = &joints[i];
-            let xs = nodes_of(i);
-            let (pt, law) = (&points[i], &laws[j.solid as usize]);
-            if *intact {
-                if let Some(forces) = intact_crack_forces(xs, pt, thick[i], law) {
-                    *f = forces;
-                    return;
-                }
-            }
-            let o = crack_forces(xs, *d, j.length, pt, thick[i], law);
-            *d = o.state;
-            *intact = o.state.iter().all(|q| point_is_intact(q, pt));
-            let failed = o.state.iter().filter(|q| q.damage >= 1.0).count();
-            if failed >= 2 {
-                *broken = true;
-                *fresh = true;
-                *f = [0.0; 8];
-            } else {
-                *f = o.forces;
-            }
-        };
-        self.joint_f
-            .par_chunks_mut(LANES)
-            .zip(self.joint_state.par_chunks_mut(LANES))
-            .zip(self.joint_intact.par_chunks_mut(LANES))
-            .zip(
-                self.joint_broken
-                    .par_chunks_mut(LANES)
-                    .zip(self.joint_new_break.par_chunks_mut(LANES)),
-            )
-            .enumerate()
-            .with_min_len(MIN_LEN / LANES)
-            .for_each(|(c, (((f, d), intact), (broken, fresh)))| {
-                let first = c * LANES;
-                // the common case: intact elements evaluated together, no state read or
-                // written; the others, and those that leave the limits, one by one
-                let mut done = [false; LANES];
-                if f.len() == LANES && intact.iter().any(|&b| b) {
-                    let lane = |l: usize| first + l;
-                    let (forces, inside) = intact_crack_forces_lanes(
-                        &std::array::from_fn(|l| nodes_of(lane(l))),
-                        std::array::from_fn(|l| &points[lane(l)]),
-                        std::array::from_fn(|l| thick[lane(l)]),
-                        std::array::from_fn(|l| &laws[joints[lane(l)].solid as usize]),
-                    );
-                    for l in 0..LANES {
-                        if intact[l] && inside[l] {
-                            f[l] = forces[l];
-                            fresh[l] = false;
-                            done[l] = true;
-                        }
-                    }
-                }
-                for l in (0..f.len()).filter(|&l| !done[l]) {
-                    one(
-                        first + l,
-                        &mut f[l],
-                        &mut d[l],
-                        &mut intact[l],
-                        &mut broken[l],
-                        &mut fresh[l],
-                    );
-                }
-            });
-        if self.joint_new_break.iter().any(|&b| b) {
-            self.open_broken_faces();
-        }
-    }
-
     /// Triangles on both sides of newly broken crack elements become contact candidates.
-    fn open_broken_faces(&mut self) {
+    pub(crate) fn open_faces_of_new_breaks(&mut self) {
+        if !self.joint_new_break.iter().any(|&b| b) {
+            return;
+        }
         for (i, &fresh) in self.joint_new_break.iter().enumerate() {
             if fresh {
                 let j = &self.model.joints[i];

@@ -1,0 +1,308 @@
+//! The force stages: triangles, crack elements and contact pairs into per-element buffers.
+//!
+//! Each stage is its own parallel loop over fixed-size tasks: running the three as one
+//! region was tried and was slower on two threads (a node's forces then come from the
+//! other core's cache more often).
+use super::state::Simulation;
+use crate::contact::{pair_forces, ContactLaw};
+use crate::fem::{cst_forces, CompressionCurve, CstReference, Orthotropic};
+use crate::joint::{
+    crack_forces, intact_crack_forces, intact_crack_forces_lanes, point_is_intact, CrackLaw,
+    CrackPoint, PointState, LANES,
+};
+use crate::model::Joint;
+use rayon::prelude::*;
+
+/// Triangles per task.
+const TRI_TASK: usize = 256;
+/// Crack elements per task (whole groups of [`LANES`]).
+const JOINT_TASK: usize = 32 * LANES;
+/// Contact pairs per task: a pair costs about ten triangles (≈ 100 ns), so J4D's few
+/// hundred pairs still split over two threads.
+const PAIR_TASK: usize = 64;
+
+/// What the force stages read.
+struct Inputs<'a> {
+    x: &'a [[f64; 2]],
+    v: &'a [[f64; 2]],
+    tris: &'a [[u32; 3]],
+    tri_ref: &'a [CstReference],
+    tri_solid: &'a [u32],
+    tri_thick: &'a [f64],
+    tri_visc: &'a [f64],
+    tri_mass: &'a [f64],
+    tri_rigid: &'a [bool],
+    tri_curve: &'a [u32],
+    curves: &'a [[CompressionCurve; 2]],
+    laws: &'a [Orthotropic],
+    damping: bool,
+    joints: &'a [Joint],
+    crack_laws: &'a [CrackLaw],
+    joint_thick: &'a [f64],
+    joint_points: &'a [CrackPoint],
+    pairs: &'a [[u32; 2]],
+    pair_laws: &'a [ContactLaw],
+    free_edges: &'a [u8],
+    dt: f64,
+}
+
+/// What the force stages write, per element.
+struct Outputs<'a> {
+    tri_f: &'a mut [[f64; 6]],
+    tri_power: &'a mut [f64],
+    tri_history: &'a mut [[f64; 2]],
+    joint_f: &'a mut [[f64; 8]],
+    joint_state: &'a mut [[PointState; 3]],
+    joint_intact: &'a mut [bool],
+    joint_broken: &'a mut [bool],
+    joint_new_break: &'a mut [bool],
+    pair_f: &'a mut [[f64; 12]],
+    slip: &'a mut [f64],
+    friction: &'a mut [f64],
+    normal: &'a mut [f64],
+}
+
+type JointChunk<'a> = (
+    &'a mut [[f64; 8]],
+    &'a mut [[PointState; 3]],
+    &'a mut [bool],
+    &'a mut [bool],
+    &'a mut [bool],
+);
+type PairChunk<'a> = (
+    &'a mut [[f64; 12]],
+    &'a mut [f64],
+    &'a mut [f64],
+    &'a mut [f64],
+);
+
+impl Simulation {
+    /// Splits the simulation into what the force stages read and what they write.
+    fn force_stage_parts(&mut self, damping: bool) -> (Inputs<'_>, Outputs<'_>) {
+        let c = &mut self.contacts;
+        let inputs = Inputs {
+            x: &self.x,
+            v: &self.v,
+            tris: &self.model.tris,
+            tri_ref: &self.tri_ref,
+            tri_solid: &self.tri_solid,
+            tri_thick: &self.tri_thick,
+            tri_visc: &self.tri_visc,
+            tri_mass: &self.tri_mass,
+            tri_rigid: &self.tri_rigid,
+            tri_curve: &self.tri_curve,
+            curves: &self.curves,
+            laws: &self.laws,
+            damping,
+            joints: &self.model.joints,
+            crack_laws: &self.crack_laws,
+            joint_thick: &self.joint_thick,
+            joint_points: &self.joint_points,
+            pairs: &c.pairs,
+            pair_laws: &c.laws,
+            free_edges: &c.free_edges,
+            dt: self.dt,
+        };
+        let outputs = Outputs {
+            tri_f: &mut self.tri_f,
+            tri_power: &mut self.tri_power,
+            tri_history: &mut self.tri_history,
+            joint_f: &mut self.joint_f,
+            joint_state: &mut self.joint_state,
+            joint_intact: &mut self.joint_intact,
+            joint_broken: &mut self.joint_broken,
+            joint_new_break: &mut self.joint_new_break,
+            pair_f: &mut c.forces,
+            slip: &mut c.slip,
+            friction: &mut c.friction,
+            normal: &mut c.normal,
+        };
+        (inputs, outputs)
+    }
+
+    /// Stage 1: co-rotational CST forces, with viscous damping if `damping`.
+    pub(crate) fn triangle_forces(&mut self, damping: bool) {
+        let (inp, out) = self.force_stage_parts(damping);
+        out.tri_f
+            .par_chunks_mut(TRI_TASK)
+            .zip(out.tri_power.par_chunks_mut(TRI_TASK))
+            .zip(out.tri_history.par_chunks_mut(TRI_TASK))
+            .enumerate()
+            .for_each(|(c, ((f, p), h))| inp.triangles(c * TRI_TASK, f, p, h));
+    }
+
+    /// Stage 2, then the faces of elements that broke become contact candidates.
+    pub(crate) fn joint_forces(&mut self) {
+        self.crack_stage();
+        self.open_faces_of_new_breaks();
+    }
+
+    /// Crack elements, with irreversible damage and breakage.
+    fn crack_stage(&mut self) {
+        let (inp, out) = self.force_stage_parts(true);
+        joint_chunks(out.joint_f, out.joint_state, out.joint_intact)
+            .zip(joint_flags(out.joint_broken, out.joint_new_break))
+            .enumerate()
+            .for_each(|(c, ((f, d, i), (b, n)))| inp.cracks(c * JOINT_TASK, (f, d, i, b, n)));
+    }
+
+    /// Stage 3: potential contact forces with friction for every pair.
+    pub(crate) fn contact_forces(&mut self) {
+        let (inp, out) = self.force_stage_parts(true);
+        pair_chunks(out.pair_f, out.slip, out.friction, out.normal)
+            .enumerate()
+            .for_each(|(c, chunk)| inp.pairs(c * PAIR_TASK, chunk));
+    }
+}
+
+fn joint_chunks<'a>(
+    f: &'a mut [[f64; 8]],
+    d: &'a mut [[PointState; 3]],
+    intact: &'a mut [bool],
+) -> impl IndexedParallelIterator<
+    Item = (
+        &'a mut [[f64; 8]],
+        &'a mut [[PointState; 3]],
+        &'a mut [bool],
+    ),
+> {
+    f.par_chunks_mut(JOINT_TASK)
+        .zip(d.par_chunks_mut(JOINT_TASK))
+        .zip(intact.par_chunks_mut(JOINT_TASK))
+        .map(|((f, d), i)| (f, d, i))
+}
+
+fn joint_flags<'a>(
+    broken: &'a mut [bool],
+    fresh: &'a mut [bool],
+) -> impl IndexedParallelIterator<Item = (&'a mut [bool], &'a mut [bool])> {
+    broken
+        .par_chunks_mut(JOINT_TASK)
+        .zip(fresh.par_chunks_mut(JOINT_TASK))
+}
+
+fn pair_chunks<'a>(
+    f: &'a mut [[f64; 12]],
+    slip: &'a mut [f64],
+    friction: &'a mut [f64],
+    normal: &'a mut [f64],
+) -> impl IndexedParallelIterator<Item = PairChunk<'a>> {
+    f.par_chunks_mut(PAIR_TASK)
+        .zip(slip.par_chunks_mut(PAIR_TASK))
+        .zip(friction.par_chunks_mut(PAIR_TASK))
+        .zip(normal.par_chunks_mut(PAIR_TASK))
+        .map(|(((f, s), w), n)| (f, s, w, n))
+}
+
+impl Inputs<'_> {
+    /// Triangles `first..`: forces, viscous power and compression history.
+    fn triangles(&self, first: usize, f: &mut [[f64; 6]], pw: &mut [f64], h: &mut [[f64; 2]]) {
+        for (k, ((f, pw), hist)) in f.iter_mut().zip(pw).zip(h).enumerate() {
+            let i = first + k;
+            if self.tri_rigid[i] {
+                *f = [0.0; 6];
+                *pw = 0.0;
+                continue;
+            }
+            let t = self.tris[i];
+            let at = |a: &[[f64; 2]]| t.map(|n| a[n as usize]);
+            let eta = if self.damping { self.tri_visc[i] } else { 0.0 };
+            let o = cst_forces(
+                at(self.x),
+                at(self.v),
+                &self.tri_ref[i],
+                &self.laws[self.tri_solid[i] as usize],
+                self.tri_thick[i],
+                eta,
+                self.curves.get(self.tri_curve[i] as usize),
+                *hist,
+            );
+            *f = o.forces;
+            *pw = o.damping_power;
+            *hist = o.history;
+        }
+    }
+
+    /// Crack elements `first..`: intact ones [`LANES`] at a time with no state read or
+    /// written; the others, and those that leave the elastic limits, one by one.
+    fn cracks(&self, first: usize, (f, d, intact, broken, fresh): JointChunk<'_>) {
+        let nodes_of = |i: usize| self.joints[i].nodes.map(|n| self.x[n as usize]);
+        for g in (0..f.len()).step_by(LANES) {
+            let mut done = [false; LANES];
+            if g + LANES <= f.len() && intact[g..g + LANES].iter().any(|&b| b) {
+                let e = |l: usize| first + g + l;
+                let (forces, inside) = intact_crack_forces_lanes(
+                    &std::array::from_fn(|l| nodes_of(e(l))),
+                    std::array::from_fn(|l| &self.joint_points[e(l)]),
+                    std::array::from_fn(|l| self.joint_thick[e(l)]),
+                    std::array::from_fn(|l| &self.crack_laws[self.joints[e(l)].solid as usize]),
+                );
+                for l in 0..LANES {
+                    if intact[g + l] && inside[l] {
+                        f[g + l] = forces[l];
+                        fresh[g + l] = false;
+                        done[l] = true;
+                    }
+                }
+            }
+            for k in (g..(g + LANES).min(f.len())).filter(|&k| !done[k - g]) {
+                let i = first + k;
+                fresh[k] = false;
+                if broken[k] {
+                    f[k] = [0.0; 8];
+                    continue;
+                }
+                let (j, xs) = (&self.joints[i], nodes_of(i));
+                let (pt, law, t) = (
+                    &self.joint_points[i],
+                    &self.crack_laws[j.solid as usize],
+                    self.joint_thick[i],
+                );
+                if intact[k] {
+                    if let Some(forces) = intact_crack_forces(xs, pt, t, law) {
+                        f[k] = forces;
+                        continue;
+                    }
+                }
+                let o = crack_forces(xs, d[k], j.length, pt, t, law);
+                d[k] = o.state;
+                intact[k] = o.state.iter().all(|q| point_is_intact(q, pt));
+                if o.state.iter().filter(|q| q.damage >= 1.0).count() >= 2 {
+                    broken[k] = true;
+                    fresh[k] = true;
+                    f[k] = [0.0; 8];
+                } else {
+                    f[k] = o.forces;
+                }
+            }
+        }
+    }
+
+    /// Contact pairs `first..`: forces, slip history, friction work and normal force.
+    fn pairs(&self, first: usize, (f, slip, fw, fnorm): PairChunk<'_>) {
+        let ns = self.laws.len();
+        for k in 0..f.len() {
+            let [a, b] = self.pairs[first + k];
+            let (a, b) = (a as usize, b as usize);
+            let (ta, tb) = (self.tris[a], self.tris[b]);
+            let at = |arr: &[[f64; 2]], t: [u32; 3]| t.map(|n| arr[n as usize]);
+            let law = &self.pair_laws[self.tri_solid[a] as usize * ns + self.tri_solid[b] as usize];
+            let o = pair_forces(
+                at(self.x, ta),
+                at(self.x, tb),
+                [self.free_edges[a], self.free_edges[b]],
+                at(self.v, ta),
+                at(self.v, tb),
+                [self.tri_mass[a], self.tri_mass[b]],
+                self.tri_thick[a].min(self.tri_thick[b]),
+                law,
+                slip[k],
+                self.dt,
+            );
+            f[k] = o.forces;
+            slip[k] = o.slip;
+            fw[k] = o.friction_work;
+            fnorm[k] = o.normal;
+        }
+    }
+}
