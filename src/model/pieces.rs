@@ -112,6 +112,7 @@ pub(super) fn add_group(m: &mut Model, g: &Group) -> Result<()> {
         });
     }
     // edges: crack elements inside fracturable blocks, bonds between blocks, outline otherwise
+    let first_joint = m.joints.len();
     let mut edges: HashMap<(u32, u32), (usize, usize)> = HashMap::new();
     let mut paired = vec![[false; 3]; piece.tris.len()];
     for (t, tri) in piece.tris.iter().enumerate() {
@@ -153,6 +154,10 @@ pub(super) fn add_group(m: &mut Model, g: &Group) -> Result<()> {
             });
         }
     }
+    // in node order, like the triangles: a thread's share of the crack elements then
+    // touches mostly the nodes it integrates (found in the mesh's order, they spread
+    // over the whole group)
+    m.joints[first_joint..].sort_by_key(|j| j.nodes.iter().min().copied());
     if g.bond.is_some() && g.blocks.len() > 1 {
         let mut bonded = vec![false; g.blocks.len()];
         let first_body = m.bodies.len() - g.blocks.len();
