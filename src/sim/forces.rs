@@ -13,13 +13,13 @@ use crate::joint::{
 use crate::model::Joint;
 use rayon::prelude::*;
 
-/// Triangles per task.
-const TRI_TASK: usize = 256;
-/// Crack elements per task (whole groups of [`LANES`]).
-const JOINT_TASK: usize = 32 * LANES;
-/// Contact pairs per task: a pair costs about ten triangles (≈ 100 ns), so J4D's few
-/// hundred pairs still split over two threads.
-const PAIR_TASK: usize = 64;
+/// Triangles per chunk. Rayon splits the chunks between threads as they steal; small
+/// chunks let J4D's 1,224 triangles split evenly over two threads.
+const TRI_TASK: usize = 64;
+/// Crack elements per chunk (whole groups of [`LANES`]).
+const JOINT_TASK: usize = 8 * LANES;
+/// Contact pairs per chunk: a pair costs about ten triangles (≈ 100 ns).
+const PAIR_TASK: usize = 16;
 
 /// What the force stages read.
 struct Inputs<'a> {
