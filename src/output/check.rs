@@ -5,9 +5,11 @@ use crate::sim::Simulation;
 use plotters::prelude::*;
 use std::path::Path;
 
-/// Throughput used for the run-time estimate: the reference benchmark's 1-thread rate
-/// (docs/performance.md), with 85 % parallel efficiency per extra thread.
-const TRIANGLE_STEPS_PER_S: f64 = 7.5e6;
+/// Throughput used for the run-time estimate, in element-steps per second (triangles and
+/// crack elements counted alike): the reference benchmark's 1-thread rate
+/// (docs/performance.md), with 85 % parallel efficiency per extra thread. J4D to collapse:
+/// estimated 19 s on 2 threads, measured 19.1 s.
+const TRIANGLE_STEPS_PER_S: f64 = 1.1e7;
 
 /// Counts crack elements inside units and joints between different blocks.
 fn joint_kinds(sim: &Simulation) -> (usize, usize) {
