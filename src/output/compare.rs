@@ -129,12 +129,14 @@ pub fn pareto_png(path: &Path, title: &str, trials: &[Trial]) -> Result<()> {
             .x_label_area_size(44)
             .y_label_area_size(64)
             .build_cartesian_2d(
-                (0.7 * t0..1.4 * t1).log_scale(),
+                // from a power of ten, so that the axis is labelled below its first decade
+                (10f64.powf((0.7 * t0).log10().floor())..1.4 * t1).log_scale(),
                 (0.7 * floor..2.0 * e1).log_scale(),
             )?;
         chart
             .configure_mesh()
             .x_desc("wall time (s, 2 threads)")
+            .x_label_formatter(&one_two_five)
             .y_desc("|peak error| against the reference run (%)")
             .label_style(("sans-serif", 15))
             .draw()?;
@@ -219,4 +221,15 @@ pub fn markers_png(
         }
         Ok(())
     })
+}
+
+/// Labels of a log axis at 1, 2 and 5 times a power of ten only (plotters offers every
+/// integer multiple, which crowd together near the next decade).
+fn one_two_five(v: &f64) -> String {
+    let m = v / 10f64.powf(v.log10().floor());
+    if [1.0, 2.0, 5.0].iter().any(|k| (m - k).abs() < 1e-6) {
+        format!("{v}")
+    } else {
+        String::new()
+    }
 }
