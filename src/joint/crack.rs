@@ -403,23 +403,10 @@ mod tests {
         let l = law();
         let (h, t) = (0.02, 0.1);
         let pt = l.point(h);
-        let mut seed = 7u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut rnd = crate::joint::random::uniform(7);
         let (mut inside, mut outside) = (0, 0);
         for _ in 0..2000 {
-            // rotate the element and move the nodes by up to ±1.5 op
-            let a = 6.0 * rnd();
-            let (c, sn) = (a.cos(), a.sin());
-            let base = [[0.0, 0.0], [h, 0.0], [h, 0.0], [0.0, 0.0]];
-            let x = base.map(|p| {
-                let q = [p[0] + 3.0 * pt.op * rnd(), p[1] + 3.0 * pt.op * rnd()];
-                [c * q[0] - sn * q[1], sn * q[0] + c * q[1]]
-            });
+            let x = crate::joint::random::element(&mut rnd, h, pt.op);
             let general = crack_forces(x, [PointState::default(); 3], h, &pt, t, &l);
             let stays = general.state.iter().all(|q| point_is_intact(q, &pt));
             match intact_crack_forces(x, &pt, t, &l) {

@@ -107,31 +107,15 @@ mod tests {
                 ..CrackLaw::new(0.3e6, 0.4e6, 10.0, 50.0, 0.6)
             },
         ];
-        let mut seed = 11u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut rnd = crate::joint::random::uniform(11);
         let (mut inside, mut outside) = (0, 0);
         for _ in 0..500 {
             let law: [&CrackLaw; LANES] = std::array::from_fn(|l| &laws[l % 2]);
             let h: Lanes = std::array::from_fn(|_| 0.02 + 0.01 * rnd());
             let pts: [CrackPoint; LANES] = std::array::from_fn(|l| law[l].point(h[l]));
             let t: Lanes = std::array::from_fn(|_| 0.1 + 0.05 * rnd());
-            let x: [[[f64; 2]; 4]; LANES] = std::array::from_fn(|l| {
-                let a = 6.0 * rnd();
-                let (c, sn) = (a.cos(), a.sin());
-                let base = [[0.0, 0.0], [h[l], 0.0], [h[l], 0.0], [0.0, 0.0]];
-                base.map(|p| {
-                    let q = [
-                        p[0] + 3.0 * pts[l].op * rnd(),
-                        p[1] + 3.0 * pts[l].op * rnd(),
-                    ];
-                    [c * q[0] - sn * q[1], sn * q[0] + c * q[1]]
-                })
-            });
+            let x: [[[f64; 2]; 4]; LANES] =
+                std::array::from_fn(|l| crate::joint::random::element(&mut rnd, h[l], pts[l].op));
             let (f, ok) = intact_crack_forces_lanes(&x, std::array::from_fn(|l| &pts[l]), t, law);
             for l in 0..LANES {
                 match intact_crack_forces(x[l], &pts[l], t[l], law[l]) {

@@ -9,3 +9,29 @@ pub use crack::{
 };
 pub use lanes::{intact_crack_forces_lanes, LANES};
 pub use softening::{softening, SOFTENING_INTEGRAL};
+
+/// Random intact-path test cases shared by the crack and lane tests.
+#[cfg(test)]
+pub(crate) mod random {
+    /// Uniform numbers in [−½, ½) from a 64-bit LCG (deterministic per seed).
+    pub fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        }
+    }
+
+    /// A crack element of length `h` turned by a random angle, its nodes moved by up to
+    /// ±1.5 `op`: about as often inside its elastic limits as outside.
+    pub fn element(rnd: &mut impl FnMut() -> f64, h: f64, op: f64) -> [[f64; 2]; 4] {
+        let a = 6.0 * rnd();
+        let (c, sn) = (a.cos(), a.sin());
+        let base = [[0.0, 0.0], [h, 0.0], [h, 0.0], [0.0, 0.0]];
+        base.map(|p| {
+            let q = [p[0] + 3.0 * op * rnd(), p[1] + 3.0 * op * rnd()];
+            [c * q[0] - sn * q[1], sn * q[0] + c * q[1]]
+        })
+    }
+}
