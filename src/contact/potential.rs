@@ -162,6 +162,29 @@ pub fn pair_forces(
     slip: f64,
     dt: f64,
 ) -> PairOutput {
+    if boxes_apart(&xa, &xb) {
+        // no point of either triangle can lie inside the other: the evaluation would find
+        // nothing, and the pair's elastic slip resets as for any pair out of touch
+        return PairOutput::default();
+    }
+    overlapping_pair_forces(xa, xb, free, va, vb, masses, thickness, law, slip, dt)
+}
+
+/// [`pair_forces`] without the bounding-box cull.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn overlapping_pair_forces(
+    xa: [[f64; 2]; 3],
+    xb: [[f64; 2]; 3],
+    free: [u8; 2],
+    va: [[f64; 2]; 3],
+    vb: [[f64; 2]; 3],
+    masses: [f64; 2],
+    thickness: f64,
+    law: &ContactLaw,
+    slip: f64,
+    dt: f64,
+) -> PairOutput {
     let pt = law.penalty * thickness;
     let mut ab = Acc::default();
     for i in 0..3 {
@@ -232,6 +255,21 @@ pub fn pair_forces(
     out
 }
 
+/// Whether the bounding boxes of two triangles are strictly apart.
+#[inline(always)]
+fn boxes_apart(a: &[[f64; 2]; 3], b: &[[f64; 2]; 3]) -> bool {
+    let range = |t: &[[f64; 2]; 3], d: usize| {
+        (
+            t[0][d].min(t[1][d]).min(t[2][d]),
+            t[0][d].max(t[1][d]).max(t[2][d]),
+        )
+    };
+    (0..2).any(|d| {
+        let ((a0, a1), (b0, b1)) = (range(a, d), range(b, d));
+        a1 < b0 || b1 < a0
+    })
+}
+
 #[inline(always)]
 fn clamp_coords(l: [f64; 3]) -> [f64; 3] {
     let c = [l[0].max(0.0), l[1].max(0.0), l[2].max(0.0)];
@@ -253,6 +291,69 @@ mod tests {
         mu: 0.0,
         damping_ratio: 0.0,
     };
+
+    /// The cull changes nothing: pairs of random triangles a little apart or just
+    /// touching give the full evaluation's output exactly, and the culled ones get none.
+    #[test]
+    fn bounding_box_cull_is_exact() {
+        let law = ContactLaw {
+            tangential: 1e8,
+            mu: 0.6,
+            damping_ratio: 0.1,
+            ..LAW
+        };
+        let mut seed = 3u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut culled, mut touching) = (0, 0);
+        for _ in 0..20_000 {
+            // two small counter-clockwise triangles with corners near each other
+            let tri = |r: &mut dyn FnMut() -> f64, cx: f64| {
+                let (x, y) = (cx + 0.02 * r(), 0.02 * r());
+                [
+                    [x, y],
+                    [x + 0.5 + 0.1 * r(), y + 0.1 * r()],
+                    [x + 0.1 * r(), y + 0.5],
+                ]
+            };
+            let a = tri(&mut rnd, 0.0);
+            let shift = 0.45 + 0.2 * rnd();
+            let b = tri(&mut rnd, shift);
+            let v = [[0.01, -0.02], [0.0, 0.01], [0.02, 0.0]];
+            let args = (
+                a,
+                b,
+                [7, 7],
+                v,
+                [[0.0; 2]; 3],
+                [1.0, 2.0],
+                0.1,
+                &law,
+                1e-7,
+                1e-6,
+            );
+            let full = overlapping_pair_forces(
+                args.0, args.1, args.2, args.3, args.4, args.5, args.6, args.7, args.8, args.9,
+            );
+            let fast = pair_forces(
+                args.0, args.1, args.2, args.3, args.4, args.5, args.6, args.7, args.8, args.9,
+            );
+            assert_eq!(fast, full);
+            if boxes_apart(&a, &b) {
+                culled += 1;
+            } else if full.normal > 0.0 {
+                touching += 1;
+            }
+        }
+        assert!(
+            culled > 2000 && touching > 2000,
+            "{culled} culled, {touching} touching"
+        );
+    }
 
     #[test]
     fn separated_triangles_feel_nothing() {
