@@ -8,7 +8,7 @@ use std::path::Path;
 /// Throughput used for the run-time estimate, in element-steps per second (triangles and
 /// crack elements counted alike): the reference benchmark's 1-thread rate
 /// (docs/performance.md), with 85 % parallel efficiency per extra thread. J4D to collapse:
-/// estimated 19 s on 2 threads, measured 21–24 s.
+/// estimated 19 s on 2 threads, measured 17 s.
 const TRIANGLE_STEPS_PER_S: f64 = 1.1e7;
 
 /// Counts crack elements inside units and joints between different blocks.
