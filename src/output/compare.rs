@@ -129,8 +129,8 @@ pub fn pareto_png(path: &Path, title: &str, trials: &[Trial]) -> Result<()> {
             .x_label_area_size(44)
             .y_label_area_size(64)
             .build_cartesian_2d(
-                // from a power of ten, so that the axis is labelled below its first decade
-                (10f64.powf((0.7 * t0).log10().floor())..1.4 * t1).log_scale(),
+                // from a power of ten, so that the axis is labelled below its first point
+                (decade_below(t0)..1.4 * t1).log_scale(),
                 (0.7 * floor..2.0 * e1).log_scale(),
             )?;
         chart
@@ -232,4 +232,9 @@ fn one_two_five(v: &f64) -> String {
     } else {
         String::new()
     }
+}
+
+/// The power of ten at or below `0.9 v` (> 0): a margin left of the first point.
+fn decade_below(v: f64) -> f64 {
+    10f64.powf((0.9 * v).log10().floor())
 }
