@@ -10,6 +10,8 @@ pub mod output;
 pub mod record;
 pub mod script;
 pub mod sim;
+#[cfg(test)]
+mod testing;
 
 pub use error::{FdemError, Result};
 pub use model::{Model, ModelBuilder};

@@ -112,13 +112,7 @@ mod tests {
 
     #[test]
     fn finds_the_same_pairs_as_brute_force() {
-        let mut seed = 12345u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::testing::uniform01(12345);
         let boxes: Vec<[f64; 4]> = (0..400)
             .map(|_| {
                 let (x, y, s) = (rnd() * 10.0, rnd() * 10.0, 0.05 + rnd() * 0.3);

@@ -302,13 +302,7 @@ mod tests {
             damping_ratio: 0.1,
             ..LAW
         };
-        let mut seed = 3u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::testing::uniform01(3);
         let (mut culled, mut touching) = (0, 0);
         for _ in 0..20_000 {
             // two small counter-clockwise triangles with corners near each other

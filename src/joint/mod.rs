@@ -13,14 +13,10 @@ pub use softening::{softening, SOFTENING_INTEGRAL};
 /// Random intact-path test cases shared by the crack and lane tests.
 #[cfg(test)]
 pub(crate) mod random {
-    /// Uniform numbers in [−½, ½) from a 64-bit LCG (deterministic per seed).
-    pub fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
-        move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        }
+    /// Uniform numbers in [−½, ½), the same sequence for the same seed.
+    pub fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut u = crate::testing::uniform01(seed);
+        move || u() - 0.5
     }
 
     /// A crack element of length `h` turned by a random angle, its nodes moved by up to
