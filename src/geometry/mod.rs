@@ -1,4 +1,4 @@
-//! Block outlines (lyon paths) and their triangulation into CST meshes.
+//! Block outlines (exact predicates, lyon paths) and their triangulation into CST meshes.
 mod merge;
 mod mesh;
 mod overlap;

@@ -1,6 +1,6 @@
 //! Whether two blocks' outlines overlap: robust f64 predicates, touching is not overlapping.
+use super::polygon::{orientation, winding_number};
 use super::Polygon;
-use robust::{orient2d, Coord};
 
 /// Where a point lies against a polygon, with boundary distances below a tolerance
 /// counted as on the boundary.
@@ -14,9 +14,7 @@ pub enum Place {
 /// Signed distance of `c` from the line through `a` and `b` (left positive), from the
 /// exactly rounded orientation determinant (Shewchuk's `orient2d`).
 fn side_distance(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
-    let co = |p: [f64; 2]| Coord { x: p[0], y: p[1] };
-    let det = orient2d(co(a), co(b), co(c));
-    det / (b[0] - a[0]).hypot(b[1] - a[1]).max(f64::MIN_POSITIVE)
+    orientation(a, b, c) / (b[0] - a[0]).hypot(b[1] - a[1]).max(f64::MIN_POSITIVE)
 }
 
 /// Distance from `p` to the segment `a`–`b`.
@@ -36,22 +34,10 @@ fn segment_distance(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> f64 {
 pub fn place(poly: &Polygon, p: [f64; 2], eps: f64) -> Place {
     let pts = &poly.points;
     let n = pts.len();
-    let mut winding = 0i32;
-    for i in 0..n {
-        let (a, b) = (pts[i], pts[(i + 1) % n]);
-        if segment_distance(a, b, p) <= eps {
-            return Place::Boundary;
-        }
-        let co = |q: [f64; 2]| Coord { x: q[0], y: q[1] };
-        if a[1] <= p[1] {
-            if b[1] > p[1] && orient2d(co(a), co(b), co(p)) > 0.0 {
-                winding += 1;
-            }
-        } else if b[1] <= p[1] && orient2d(co(a), co(b), co(p)) < 0.0 {
-            winding -= 1;
-        }
+    if (0..n).any(|i| segment_distance(pts[i], pts[(i + 1) % n], p) <= eps) {
+        return Place::Boundary;
     }
-    if winding != 0 {
+    if winding_number(pts, p) != 0 {
         Place::Inside
     } else {
         Place::Outside
