@@ -208,6 +208,8 @@ pub fn run_case(root: &Path, out: &Path, c: &Case, reuse: bool, tag: &str) -> Re
         out: dir.clone(),
         quiet: true,
         stdlib: None,
+        import_path: vec![],
+        max_triangles: None,
         check: false,
         max_steps: None,
         record,

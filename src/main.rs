@@ -51,15 +51,8 @@ enum Command {
         /// Record at most F frames per simulated second instead.
         #[arg(long)]
         fps: Option<f64>,
-        /// A value for the script's `param(name, default)`, as name=value (repeatable).
-        #[arg(long = "set", value_name = "NAME=VALUE")]
-        set: Vec<String>,
-        /// Raise the script's operation limit (default 1e8).
-        #[arg(long)]
-        max_operations: Option<u64>,
-        /// A folder whose modules replace the embedded stdlib's (also FDEM_STDLIB).
-        #[arg(long, value_name = "DIR")]
-        stdlib: Option<PathBuf>,
+        #[command(flatten)]
+        script: ScriptArgs,
     },
     /// Writes the stdlib modules embedded in this binary into a folder, to read or copy.
     Stdlib {
@@ -118,6 +111,8 @@ enum Command {
         file: PathBuf,
         #[arg(long)]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        script: ScriptArgs,
     },
     /// Prints the reference of the scene language (docs/dsl.md) as markdown.
     Api,
@@ -140,6 +135,28 @@ enum Command {
         #[arg(long)]
         stages: bool,
     },
+}
+
+/// What `fdem script` and `fdem check` share: parameters, limits and where modules are found.
+#[derive(clap::Args)]
+struct ScriptArgs {
+    /// A value for the script's `param(name, default)`, as name=value (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+    /// Raise the script's operation limit (default 1e8).
+    #[arg(long)]
+    max_operations: Option<u64>,
+    /// Refuse meshes of more triangles than this, before meshing (default 4e6; overrides
+    /// the script's numerics `max_triangles`).
+    #[arg(long, value_name = "N")]
+    max_triangles: Option<f64>,
+    /// A folder of your own modules, searched after the script's folder (repeatable; also
+    /// FDEM_PATH, a list like PATH).
+    #[arg(long = "import-path", value_name = "DIR")]
+    import_path: Vec<PathBuf>,
+    /// A folder whose modules replace the embedded stdlib's (also FDEM_STDLIB).
+    #[arg(long, value_name = "DIR")]
+    stdlib: Option<PathBuf>,
 }
 
 fn main() -> ExitCode {
@@ -168,21 +185,8 @@ fn main() -> ExitCode {
             rrd,
             every,
             fps,
-            set,
-            max_operations,
-            stdlib,
+            script: args,
         } => {
-            let mut params = vec![];
-            for s in set {
-                let Some((k, v)) = s.split_once('=') else {
-                    eprintln!("error: --set {s}: use name=value");
-                    return ExitCode::from(2);
-                };
-                params.push((k.trim().to_string(), v.trim().to_string()));
-            }
-            if let Some(n) = max_operations {
-                fdem::script::MAX_OPERATIONS.store(n, std::sync::atomic::Ordering::Relaxed);
-            }
             let rate = match fps {
                 Some(f) if !(f > 0.0) => {
                     eprintln!("error: --fps {f} must be positive");
@@ -197,27 +201,13 @@ fn main() -> ExitCode {
                 return ExitCode::from(2);
             }
             let record = RecordSpec { mcap, rrd, rate };
-            let runs = Runs {
-                quiet,
-                check: false,
-                max_steps,
-                record,
-                params,
-                stdlib,
-            };
-            script(file, out, runs)
+            script(file, out, quiet, false, max_steps, record, args)
         }
-        Command::Check { file, out } => {
-            let runs = Runs {
-                quiet: true,
-                check: true,
-                max_steps: None,
-                record: RecordSpec::default(),
-                params: vec![],
-                stdlib: None,
-            };
-            script(file, out, runs)
-        }
+        Command::Check {
+            file,
+            out,
+            script: args,
+        } => script(file, out, true, true, None, RecordSpec::default(), args),
         Command::Stdlib { out } => match fdem::script::write_stdlib(&out) {
             Ok(()) => {
                 println!(
@@ -273,32 +263,49 @@ fn main() -> ExitCode {
     }
 }
 
-/// How `fdem script` and `fdem check` run a script.
-struct Runs {
+/// Runs a script (`check`: builds and reports its models only) and turns the outcome into
+/// one line and an exit code.
+fn script(
+    file: PathBuf,
+    out: Option<PathBuf>,
     quiet: bool,
     check: bool,
     max_steps: Option<u64>,
     record: RecordSpec,
-    params: Vec<(String, String)>,
-    /// `--stdlib DIR`; else `FDEM_STDLIB`; else the embedded modules alone.
-    stdlib: Option<PathBuf>,
-}
-
-fn script(file: PathBuf, out: Option<PathBuf>, runs: Runs) -> ExitCode {
-    let Runs {
-        quiet,
-        check,
-        max_steps,
-        record,
-        params,
-        stdlib,
-    } = runs;
+    args: ScriptArgs,
+) -> ExitCode {
+    let mut params = vec![];
+    for s in &args.set {
+        let Some((k, v)) = s.split_once('=') else {
+            eprintln!("error: --set {s}: use name=value");
+            return ExitCode::from(2);
+        };
+        params.push((k.trim().to_string(), v.trim().to_string()));
+    }
+    if let Some(n) = args.max_operations {
+        fdem::script::MAX_OPERATIONS.store(n, std::sync::atomic::Ordering::Relaxed);
+    }
+    if let Some(n) = args.max_triangles.filter(|n| !(*n >= 1.0)) {
+        eprintln!("error: --max-triangles {n} must be at least 1");
+        return ExitCode::from(2);
+    }
     let stem = file
         .file_stem()
         .map(|s| s.to_string_lossy().to_string())
         .unwrap_or_else(|| "run".into());
     let out = out.unwrap_or_else(|| PathBuf::from("out").join(stem));
-    let stdlib = stdlib.or_else(|| std::env::var_os("FDEM_STDLIB").map(PathBuf::from));
+    // `--stdlib DIR`; else `FDEM_STDLIB`; else the embedded modules alone
+    let stdlib = args
+        .stdlib
+        .or_else(|| std::env::var_os("FDEM_STDLIB").map(PathBuf::from));
+    let mut import_path = args.import_path;
+    if let Some(list) = std::env::var_os("FDEM_PATH") {
+        import_path.extend(std::env::split_paths(&list).filter(|p| !p.as_os_str().is_empty()));
+    }
+    if let Some(missing) = import_path.iter().find(|p| !p.is_dir()) {
+        eprintln!("error: import path {} is not a folder", missing.display());
+        return ExitCode::from(2);
+    }
     let _ = ctrlc::set_handler(|| {
         fdem::record::INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed)
     });
@@ -306,6 +313,8 @@ fn script(file: PathBuf, out: Option<PathBuf>, runs: Runs) -> ExitCode {
         out,
         quiet,
         stdlib,
+        import_path,
+        max_triangles: args.max_triangles,
         check,
         max_steps,
         record,

@@ -168,9 +168,19 @@ pub struct ModelBuilder {
     pub bonds: Vec<(String, String, String)>,
     /// Velocity histories for `Dof::History`.
     pub histories: Vec<Vec<[f64; 2]>>,
-    /// Where a script made each item, `[line, column]`, keyed `block `NAME``,
-    /// `material `NAME`` or `selection #{ … }`: an error found at `build()` is reported there.
-    pub origins: std::collections::HashMap<String, [u32; 2]>,
+    /// Where a script made each item, keyed `block `NAME``, `material `NAME`` or
+    /// `selection #{ … }`: an error found at `build()` is reported there.
+    pub origins: std::collections::HashMap<String, Origin>,
+}
+
+/// A script position: the line and column of the script's own call, and, when the item
+/// was made inside a module function, the module lines it went through.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Origin {
+    pub line: u32,
+    pub col: u32,
+    /// `"typologies.rhai:128:5 in tu_eindhoven_test"`, one per call inside modules.
+    pub via: Vec<String>,
 }
 
 impl ModelBuilder {

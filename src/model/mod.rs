@@ -4,5 +4,5 @@ pub mod builder;
 mod pieces;
 mod types;
 
-pub use builder::ModelBuilder;
+pub use builder::{ModelBuilder, Origin};
 pub use types::*;

@@ -5,7 +5,7 @@ use super::runner::Context;
 use crate::fem::{CompressionSpec, HillSpec, Orthotropic};
 use crate::geometry::{Mesher, Polygon};
 use crate::joint::CrackLaw;
-use crate::model::builder::{BlockSpec, LoadSpec, MeasureSpec, MotionSpec, PhaseSpec};
+use crate::model::builder::{BlockSpec, LoadSpec, MeasureSpec, MotionSpec, Origin, PhaseSpec};
 use crate::model::{Dof, EndCondition, Fidelity, LoadRamp, ModelBuilder, Solid};
 use rhai::{Array, Dynamic, Engine, Map, NativeCallContext};
 use std::cell::RefCell;
@@ -308,23 +308,56 @@ fn phase(name: &str, m: &Map) -> RResult<PhaseSpec> {
     Ok(p)
 }
 
-/// Registers every scene function on the engine.
-/// Notes where the script made `key`, for errors found later at `build()`. Calls made
-/// inside modules are not noted: their lines are not the script's, and the error then
-/// points at the `run` call.
+/// Notes where the script made `key`, for errors found later at `build()`. A call made
+/// inside a module function is noted at the script's own call into the module, with the
+/// module lines it went through (from Rhai's call stack).
 fn note_origin(ctx: &NativeCallContext, s: &Scene, key: String) {
-    if ctx.call_source().is_some() {
-        return;
-    }
-    let p = ctx.call_position();
-    if let (Some(line), Some(col)) = (p.line(), p.position()) {
-        s.0.borrow_mut()
-            .origins
-            .entry(key)
-            .or_insert([line as u32, col as u32]);
+    let line_col = |p: rhai::Position| Some([p.line()? as u32, p.position()? as u32]);
+    let at = |src: &str, p: rhai::Position| {
+        let file = if src.ends_with(".rhai") {
+            src.to_string()
+        } else {
+            format!("{src}.rhai")
+        };
+        line_col(p).map_or(file.clone(), |[l, c]| format!("{file}:{l}:{c}"))
+    };
+    let origin = match ctx.call_source() {
+        None => line_col(ctx.call_position()).map(|[line, col]| Origin {
+            line,
+            col,
+            via: vec![],
+        }),
+        Some(_) => ctx.debugger().and_then(|dbg| {
+            // each frame is a call, named with the source of the function called; a call's
+            // position lies in its caller's source (the script's for the first frame)
+            let frames = dbg.call_stack();
+            let caller = |k: usize| {
+                if k == 0 {
+                    None
+                } else {
+                    frames[k - 1].source.as_deref()
+                }
+            };
+            let first = (0..frames.len()).rev().find(|&k| caller(k).is_none())?;
+            let [line, col] = line_col(frames[first].pos)?;
+            let via = (first + 1..frames.len())
+                .map(|k| {
+                    format!(
+                        "{} in {}",
+                        at(caller(k).unwrap_or("?"), frames[k].pos),
+                        frames[k - 1].fn_name
+                    )
+                })
+                .collect();
+            Some(Origin { line, col, via })
+        }),
+    };
+    if let Some(o) = origin {
+        s.0.borrow_mut().origins.entry(key).or_insert(o);
     }
 }
 
+/// Registers every scene function on the engine.
 pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
     super::options::register(engine);
     engine.register_type_with_name::<Scene>("Scene");
@@ -439,6 +472,11 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
     engine.register_fn(
         "block",
         |ctx: NativeCallContext, s: &mut Scene, name: &str, shape: Shape, m: Map| -> RResult<i64> {
+            if s.0.borrow().blocks.iter().any(|b| b.name == name) {
+                return err(format!(
+                    "a block named `{name}` already exists: give each block its own name"
+                ));
+            }
             let k = s.0.borrow_mut().block(block(name, &shape, &m)?) as i64;
             note_origin(&ctx, s, format!("block `{name}`"));
             Ok(k)

@@ -49,6 +49,8 @@ fn engine() -> Engine {
         out: ".".into(),
         quiet: true,
         stdlib: None,
+        import_path: vec![],
+        max_triangles: None,
         check: true,
         max_steps: None,
         record: Default::default(),

@@ -55,6 +55,9 @@ fn run_with(
     name: Option<&str>,
     record: Option<super::RecordSpec>,
 ) -> RResult<RunHandle> {
+    if let Some(n) = ctx.borrow().opts.max_triangles {
+        s.0.borrow_mut().numerics.max_triangles = n;
+    }
     let model = {
         let b = s.0.borrow();
         b.build().map_err(|e| at_origin(&b, &e))?
@@ -104,10 +107,13 @@ fn at_origin(b: &crate::ModelBuilder, e: &crate::FdemError) -> Box<rhai::EvalAlt
             }),
         _ => None,
     };
-    let pos = key
-        .and_then(|k| b.origins.get(&k))
-        .map_or(rhai::Position::NONE, |[l, c]| {
-            rhai::Position::new(*l as u16, *c as u16)
-        });
-    Box::new(rhai::EvalAltResult::ErrorRuntime(e.to_string().into(), pos))
+    let origin = key.and_then(|k| b.origins.get(&k));
+    let pos = origin.map_or(rhai::Position::NONE, |o| {
+        rhai::Position::new(o.line as u16, o.col as u16)
+    });
+    let mut msg = e.to_string();
+    if let Some(o) = origin.filter(|o| !o.via.is_empty()) {
+        msg += &format!(" (through {})", o.via.join(", "));
+    }
+    Box::new(rhai::EvalAltResult::ErrorRuntime(msg.into(), pos))
 }

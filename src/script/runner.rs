@@ -18,6 +18,11 @@ pub struct ScriptOptions {
     pub quiet: bool,
     /// A folder whose modules override the embedded stdlib's (`FDEM_STDLIB`, `--stdlib`).
     pub stdlib: Option<PathBuf>,
+    /// Folders of the user's own modules, searched in order after the script's folder
+    /// (`--import-path`, then `FDEM_PATH`).
+    pub import_path: Vec<PathBuf>,
+    /// Overrides every model's numerics `max_triangles` (`--max-triangles`).
+    pub max_triangles: Option<f64>,
     /// Build each model and report it, with a mesh picture, instead of running it.
     pub check: bool,
     /// Stop every run after this many steps (to try a script quickly).
@@ -94,7 +99,7 @@ pub struct RunRecord {
 }
 
 pub(super) struct Context {
-    opts: ScriptOptions,
+    pub opts: ScriptOptions,
     pub records: Vec<RunRecord>,
     /// Every scene the script created, in order.
     pub scenes: Vec<Rc<RefCell<crate::ModelBuilder>>>,
@@ -302,6 +307,49 @@ impl Context {
     }
 }
 
+/// A script error in one line: the innermost message, then the lines of the function calls
+/// it went through (`typologies.rhai:34:7 in beam_wall`), the script's own line first.
+fn one_line(e: &rhai::EvalAltResult, file: &str) -> String {
+    use rhai::EvalAltResult::ErrorInFunctionCall;
+    let place = |src: &str, p: rhai::Position| {
+        let f = match src {
+            "" => file.to_string(),
+            s if s.ends_with(".rhai") => s.to_string(),
+            s => format!("{s}.rhai"),
+        };
+        match (p.line(), p.position()) {
+            (Some(l), Some(c)) => format!("{f}:{l}:{c}"),
+            _ => f,
+        }
+    };
+    let (mut e, mut via, mut inside) = (e, Vec::new(), None::<(String, String)>);
+    while let ErrorInFunctionCall(name, src, inner, pos) = e {
+        if let Some((caller_src, caller)) = &inside {
+            via.push(format!("{} in {caller}", place(caller_src, *pos)));
+        }
+        inside = Some((src.clone(), name.clone()));
+        e = inner;
+    }
+    if let Some((src, caller)) = &inside {
+        via.push(format!("{} in {caller}", place(src, e.position())));
+    }
+    let mut msg = e.to_string();
+    if let Some(i) = msg.rfind(" (line ") {
+        msg.truncate(i);
+    }
+    if let Some(i) = msg.rfind(" @ '") {
+        msg.truncate(i);
+    }
+    // a thrown or native error needs no "Runtime error: " in front of it
+    if let Some(rest) = msg.strip_prefix("Runtime error: ") {
+        msg = rest.to_string();
+    }
+    if !via.is_empty() {
+        msg += &format!(" (through {})", via.join(", "));
+    }
+    msg
+}
+
 /// Runs a script file; returns the analyses it ran and the scenes it built.
 pub fn run_script(
     path: &Path,
@@ -325,11 +373,18 @@ pub fn run_script(
             .then(|| rhai::Dynamic::from("interrupted (Ctrl-C)"))
     });
     engine.set_max_call_levels(256);
+    // a debugger that never stops: it keeps the call stack, so that what a module function
+    // made can be traced back to the script's own line
+    #[allow(deprecated)] // volatile, not deprecated (Rhai marks it so)
+    engine.register_debugger(
+        |_, dbg| dbg,
+        |_, _, _, _, _| Ok(rhai::debugger::DebuggerCommand::Continue),
+    );
     let mut resolvers = ModuleResolversCollection::new();
     resolvers.push(FileModuleResolver::new_with_path(
         path.parent().unwrap_or(Path::new(".")),
     ));
-    if let Some(dir) = &opts.stdlib {
+    for dir in opts.import_path.iter().chain(&opts.stdlib) {
         resolvers.push(FileModuleResolver::new_with_path(dir));
     }
     resolvers.push(super::stdlib::EmbeddedStdlib::default());
@@ -345,10 +400,7 @@ pub fn run_script(
     }
     let script_error = |e: Box<rhai::EvalAltResult>| {
         let pos = e.position();
-        let mut msg = e.to_string();
-        if let Some(i) = msg.rfind(" (line ") {
-            msg.truncate(i);
-        }
+        let msg = one_line(&e, &file);
         FdemError::Script {
             file: file.clone(),
             line: pos.line().unwrap_or(0),

@@ -12,6 +12,8 @@ fn scenes(body: &str) -> Vec<fdem::ModelBuilder> {
         out: dir.join("out"),
         quiet: true,
         stdlib: None,
+        import_path: vec![],
+        max_triangles: None,
         check: true,
         max_steps: None,
         record: Default::default(),

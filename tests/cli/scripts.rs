@@ -224,6 +224,13 @@ fn user_errors_have_messages_and_lines() {
         ("s.block(\"h\", rect(0.0, 0.2, 0.3, 0.05), #{ material: \"stone\", size: 0.05, thickness: 0.1 });\ns.block(\"v\", rect(0.1, 0.1, 0.05, 0.3), #{ material: \"stone\", size: 0.05, thickness: 0.1 });\ns.fix(#{ body: \"base\" });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "blocks `h` and `v` overlap", 6),
         // a selection of a block that does not exist, printed as written, with the blocks
         ("s.fix(#{ body: \"nosuchbody\" });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "selection `#{ body: \"nosuchbody\" }` matches no node (there is no block `nosuchbody`; blocks: base)", 5),
+        // a build error about a block made inside a stdlib function: the script's line, then
+        // the module lines the call went through
+        ("import \"bonds\" as bonds;\nbonds::running_bond(s, #{ x0: 0.0, y0: -0.02, length: 0.4, courses: 1, unit_w: 0.2, unit_h: 0.05, material: \"stone\", size: 0.05, thickness: 0.1 });\ns.fix(#{ body: \"base\" });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "overlap (through bonds.rhai:", 6),
+        // a block name used twice, at the second one
+        ("s.block(\"base\", rect(0, 0.1, 0.1, 0.1), #{ material: \"stone\", size: 0.05, thickness: 0.1 });\n", "a block named `base` already exists", 5),
+        // an error thrown inside a stdlib function: one line, the script's line first
+        ("import \"materials\" as materials;\nmaterials::tu_eindhoven(s, \"J9D\", \"linear\");\n", "unknown TU Eindhoven wall \"J9D\" (J4D, J5D, J7D) (through materials.rhai:", 6),
     ];
     for (k, (tail, needle, line)) in cases.iter().enumerate() {
         let (file, out) = write_script(&format!("usererr{k}"), &format!("{BASE}{tail}"));
@@ -237,6 +244,11 @@ fn user_errors_have_messages_and_lines() {
         assert!(
             err.contains(&format!("{}:{line}:", file.display())),
             "case {k}: expected line {line} in {err}"
+        );
+        assert_eq!(
+            err.trim_end().lines().count(),
+            1,
+            "case {k}: one line: {err}"
         );
     }
 }
