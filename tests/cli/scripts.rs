@@ -566,3 +566,74 @@ fn the_stdlib_travels_with_the_binary() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("the office's own typologies"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// An office keeps its modules in folders of its own: `--import-path` (repeatable) and
+/// `FDEM_PATH` (a list like PATH) are searched after the script's folder, in order;
+/// a missing folder is an error, and `--max-triangles` refuses a mesh before meshing.
+#[test]
+fn import_paths_and_the_triangle_limit() {
+    let dir = std::env::temp_dir().join(format!("fdem-path-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    for sub in ["proj", "lib1", "lib2"] {
+        std::fs::create_dir_all(dir.join(sub)).unwrap();
+    }
+    std::fs::write(dir.join("lib1/office.rhai"), "fn who() { \"lib1\" }\n").unwrap();
+    std::fs::write(dir.join("lib2/office.rhai"), "fn who() { \"lib2\" }\n").unwrap();
+    std::fs::write(dir.join("lib2/extra.rhai"), "fn more() { 7 }\n").unwrap();
+    let script = dir.join("proj/t.rhai");
+    std::fs::write(
+        &script,
+        "import \"office\" as o;\nimport \"extra\" as e;\nprint(`from ${o::who()} ${e::more()}`);\n",
+    )
+    .unwrap();
+    let run = |args: &[&str], path: Option<&std::path::Path>| {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_fdem"));
+        c.args(["script", script.to_str().unwrap(), "--quiet"])
+            .args(args);
+        c.env_remove("FDEM_PATH");
+        if let Some(p) = path {
+            c.env("FDEM_PATH", p);
+        }
+        c.output().unwrap()
+    };
+    let (l1, l2) = (dir.join("lib1"), dir.join("lib2"));
+    let o = run(
+        &[
+            "--import-path",
+            l1.to_str().unwrap(),
+            "--import-path",
+            l2.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("from lib1 7"));
+    let list = std::env::join_paths([&l2, &l1]).unwrap();
+    let o = run(&[], Some(std::path::Path::new(&list)));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("from lib2 7"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    // the command line comes before FDEM_PATH
+    let o = run(&["--import-path", l1.to_str().unwrap()], Some(&l2));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("from lib1 7"));
+    let o = run(&[], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("office"));
+    let o = run(&["--import-path", dir.join("nope").to_str().unwrap()], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is not a folder"));
+    // a 1 x 1 m block of 20 mm elements makes about 5,800 triangles
+    std::fs::write(&script, format!("{BASE}s.block(\"b\", rect(0, 0, 1, 1), #{{ material: \"stone\", size: 0.02, thickness: 0.1 }});\ns.fix(#{{ body: \"base\" }});\ns.phase(\"p\", #{{ duration: 1e-5 }});\ns.run();\n")).unwrap();
+    let o = run(&["--max-triangles", "1000"], None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("past the limit of 1e3"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let o = run(&["--max-triangles", "1e5"], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let _ = std::fs::remove_dir_all(&dir);
+}
