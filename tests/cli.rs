@@ -13,6 +13,7 @@ mod cli {
     }
 
     mod bonds;
+    mod fuzz;
     mod record;
     mod scripts;
     mod validation;

@@ -40,6 +40,22 @@ pub(crate) fn png(
     })
 }
 
+/// An axis range plotters can label: `[0, 1]` when no value was finite, one unit wide
+/// around a single value, and within ±1e300 so that its width stays finite.
+fn axis_range(lo: f64, hi: f64) -> (f64, f64) {
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (0.0, 1.0);
+    }
+    let (lo, hi) = (lo.clamp(-1e300, 1e300), hi.clamp(-1e300, 1e300));
+    let scale = lo.abs().max(hi.abs());
+    if hi - lo > 1e-9 * scale {
+        (lo, hi)
+    } else {
+        let half = 0.5 * scale.max(1.0);
+        (lo - half, lo + half)
+    }
+}
+
 pub(crate) fn panel(
     area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
     title: &str,
@@ -62,12 +78,8 @@ pub(crate) fn panel(
             y1 = y1.max(y);
         }
     }
-    if !(x1 > x0) {
-        x1 = x0 + 1.0;
-    }
-    if !(y1 > y0) {
-        y1 = y0 + 1.0;
-    }
+    (x0, x1) = axis_range(x0, x1);
+    (y0, y1) = axis_range(y0, y1);
     let pad = 0.05 * (y1 - y0);
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", 22))
@@ -84,7 +96,12 @@ pub(crate) fn panel(
     for (i, (name, data)) in series.iter().enumerate() {
         let color = Palette99::pick(i).to_rgba();
         chart
-            .draw_series(LineSeries::new(data.iter().copied(), color.stroke_width(2)))?
+            .draw_series(LineSeries::new(
+                data.iter()
+                    .copied()
+                    .filter(|(x, y)| x.is_finite() && y.is_finite()),
+                color.stroke_width(2),
+            ))?
             .label(name.clone())
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
@@ -155,4 +172,33 @@ pub fn write_curve_png(dir: &Path, r: &RunResult, kinds: &[MeasureKind]) -> Resu
         }
         panel(&right, "Energy", "time (s)", "energy (J)", &energies)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn axis_ranges_are_finite_and_wide() {
+        assert_eq!(axis_range(f64::INFINITY, f64::NEG_INFINITY), (0.0, 1.0));
+        assert_eq!(axis_range(2.0, 5.0), (2.0, 5.0));
+        assert_eq!(axis_range(3.0, 3.0), (1.5, 4.5));
+        let (a, b) = axis_range(1e305, 1e305);
+        assert!(a.is_finite() && b.is_finite() && b - a >= 1e299, "{a} {b}");
+        let (a, b) = axis_range(-1e308, 1e308);
+        assert!((b - a).is_finite());
+    }
+
+    /// A curve of NaN values (a run fed a NaN) is drawn empty instead of hanging plotters.
+    #[test]
+    fn a_curve_of_nan_is_drawn() {
+        let path = std::env::temp_dir().join(format!("fdem-nan-{}.png", std::process::id()));
+        let nan: Series = ("f".into(), vec![(f64::NAN, f64::NAN); 3]);
+        png(&path, (300, 200), |root| {
+            panel(root, "t", "x", "y", std::slice::from_ref(&nan))
+        })
+        .unwrap();
+        assert!(std::fs::metadata(&path).unwrap().len() > 0);
+        let _ = std::fs::remove_file(&path);
+    }
 }

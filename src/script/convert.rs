@@ -11,9 +11,12 @@ pub fn err<T>(msg: impl Into<String>) -> RResult<T> {
     )))
 }
 
-/// A number, integer or float.
+/// A finite number, integer or float (NaN and infinities are refused).
 pub fn num(v: &Dynamic, what: &str) -> RResult<f64> {
     if let Some(f) = v.clone().try_cast::<f64>() {
+        if !f.is_finite() {
+            return err(format!("`{what}` must be a finite number, got {f}"));
+        }
         Ok(f)
     } else if let Some(i) = v.clone().try_cast::<i64>() {
         Ok(i as f64)
