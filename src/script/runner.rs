@@ -333,7 +333,13 @@ fn one_line(e: &rhai::EvalAltResult, file: &str) -> String {
     if let Some((src, caller)) = &inside {
         via.push(format!("{} in {caller}", place(src, e.position())));
     }
-    let mut msg = e.to_string();
+    let mut msg = match e {
+        rhai::EvalAltResult::ErrorTooManyOperations(_) => format!(
+            "the script went past its limit of {:.0e} operations (an endless loop?); `--max-operations N` raises it",
+            MAX_OPERATIONS.load(std::sync::atomic::Ordering::Relaxed) as f64
+        ),
+        _ => e.to_string(),
+    };
     if let Some(i) = msg.rfind(" (line ") {
         msg.truncate(i);
     }

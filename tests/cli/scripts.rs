@@ -227,6 +227,8 @@ fn user_errors_have_messages_and_lines() {
         // a build error about a block made inside a stdlib function: the script's line, then
         // the module lines the call went through
         ("import \"bonds\" as bonds;\nbonds::running_bond(s, #{ x0: 0.0, y0: -0.02, length: 0.4, courses: 1, unit_w: 0.2, unit_h: 0.05, material: \"stone\", size: 0.05, thickness: 0.1 });\ns.fix(#{ body: \"base\" });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "overlap (through bonds.rhai:", 6),
+        // an endless loop stops at the operation limit, within seconds
+        ("let i = 0;\nloop { i += 1; }\n", "limit of 1e8 operations (an endless loop?)", 6),
         // a block name used twice, at the second one
         ("s.block(\"base\", rect(0, 0.1, 0.1, 0.1), #{ material: \"stone\", size: 0.05, thickness: 0.1 });\n", "a block named `base` already exists", 5),
         // an error thrown inside a stdlib function: one line, the script's line first
