@@ -107,20 +107,8 @@ pub const SMOOTH_MM: f64 = 0.125;
 
 /// The force magnitude (N) averaged over ±SMOOTH_MM of displacement at every row.
 fn smoothed_force(f: &[f64], d: &[f64]) -> Vec<f64> {
-    let (mut lo, mut hi, mut sum) = (0, 0, 0.0);
-    (0..f.len())
-        .map(|k| {
-            while hi < f.len() && d[hi] * 1e3 <= d[k] * 1e3 + SMOOTH_MM {
-                sum += f[hi].abs();
-                hi += 1;
-            }
-            while lo < hi && d[lo] * 1e3 < d[k] * 1e3 - SMOOTH_MM {
-                sum -= f[lo].abs();
-                lo += 1;
-            }
-            sum / (hi - lo).max(1) as f64
-        })
-        .collect()
+    let d_mm: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
+    fdem::output::peak::moving_magnitude(f, &d_mm, SMOOTH_MM)
 }
 
 fn force_and_displacement(r: &Outcome) -> (Vec<f64>, Vec<f64>) {
@@ -133,16 +121,9 @@ fn force_and_displacement(r: &Outcome) -> (Vec<f64>, Vec<f64>) {
 /// Peak of the force (kN) averaged over ±SMOOTH_MM of displacement, and where it is (mm).
 pub fn peak(r: &Outcome) -> (f64, f64) {
     let (f, d) = force_and_displacement(r);
-    smoothed_force(&f, &d)
-        .into_iter()
-        .zip(&d)
-        .fold((0.0, 0.0), |best, (m, d)| {
-            if m / 1e3 > best.0 {
-                (m / 1e3, d * 1e3)
-            } else {
-                best
-            }
-        })
+    let d_mm: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
+    fdem::output::peak::smoothed_peak(&f, &d_mm, SMOOTH_MM)
+        .map_or((0.0, 0.0), |(k, m)| (m / 1e3, d_mm[k]))
 }
 
 /// Ringing of the force in phase `phase`: the RMS of its departure from the ±SMOOTH_MM
@@ -169,13 +150,9 @@ pub fn ringing(r: &Outcome, phase: f64) -> f64 {
 /// Largest single value of the force (kN) and where it is (mm), spikes included.
 pub fn raw_peak(r: &Outcome) -> (f64, f64) {
     let (f, d) = force_and_displacement(r);
-    let k = (0..f.len())
-        .max_by(|&a, &b| f[a].abs().total_cmp(&f[b].abs()))
-        .unwrap_or(0);
-    (
-        f.get(k).map_or(0.0, |v| v.abs() / 1e3),
-        d.get(k).map_or(0.0, |v| v * 1e3),
-    )
+    fdem::output::peak::largest(&f).map_or((0.0, 0.0), |k| {
+        (f[k].abs() / 1e3, d.get(k).map_or(0.0, |v| v * 1e3))
+    })
 }
 
 /// The outcome of `c` in `dir`: its first run, or its named analysis run with the first

@@ -2,6 +2,7 @@
 mod check;
 mod compare;
 mod laws;
+pub mod peak;
 mod plot;
 
 use crate::error::{FdemError, Result};

@@ -67,12 +67,10 @@ impl RunResult {
         Some(self.samples.iter().map(|s| s.values[i]).collect())
     }
 
-    /// Value of largest magnitude of a measure.
+    /// Value of largest magnitude of a measure (0 for a run without rows).
     pub fn peak(&self, name: &str) -> Option<f64> {
-        self.column(name).map(|c| {
-            c.into_iter()
-                .fold(0.0, |a: f64, b| if b.abs() > a.abs() { b } else { a })
-        })
+        self.column(name)
+            .map(|c| crate::output::peak::largest(&c).map_or(0.0, |k| c[k]))
     }
 
     /// Largest energy residual over the rows relative to the largest energy term reached

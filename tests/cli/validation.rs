@@ -40,9 +40,7 @@ fn wall(script: &str, sets: &[&str]) -> (f64, f64, fdem::record::Recording, Vec<
         rec.column("force_N").unwrap(),
         rec.column("displacement_m").unwrap(),
     );
-    let k = (0..f.len())
-        .max_by(|&a, &b| f[a].abs().total_cmp(&f[b].abs()))
-        .unwrap();
+    let k = fdem::output::peak::largest(&f).unwrap();
     let warnings = summary["warnings"]
         .as_array()
         .unwrap()
