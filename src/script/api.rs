@@ -1,5 +1,6 @@
 //! Functions registered with Rhai. They only fill the builder; `run()` hands it over once.
 use super::convert::*;
+use super::docs::named;
 use super::run_api::{run, run_options};
 use super::runner::Context;
 use crate::fem::{CompressionSpec, HillSpec, Orthotropic};
@@ -364,14 +365,16 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
     engine.register_type_with_name::<Shape>("Shape");
     engine.register_type_with_name::<RunHandle>("RunResult");
     let c0 = ctx.clone();
-    engine.register_fn("scene", move || {
+    named(engine, "scene", &["Scene"], move || {
         let s = Rc::new(RefCell::new(ModelBuilder::new()));
         c0.borrow_mut().scenes.push(s.clone());
         Scene(s)
     });
     let cp = ctx.clone();
-    engine.register_fn(
+    named(
+        engine,
         "param",
+        &["name: string", "default: value", "value"],
         move |name: &str, default: rhai::Dynamic| -> RResult<rhai::Dynamic> {
             let mut c = cp.borrow_mut();
             let Some((v, used)) = c.params.get_mut(name) else {
@@ -386,49 +389,64 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
         },
     );
     let c3 = ctx.clone();
-    engine.register_fn("csv_row", move |table: &str, row: Map| -> RResult<()> {
-        let cells: Vec<(String, String)> = row
-            .iter()
-            .map(|(k, v)| {
-                let text = if let Ok(f) = num(v, k) {
-                    format!("{f:.9e}")
-                } else {
-                    v.to_string()
-                };
-                (k.to_string(), text)
-            })
-            .collect();
-        c3.borrow_mut()
-            .append_row(table, &cells)
-            .or_else(|e| err(e.to_string()))
-    });
+    named(
+        engine,
+        "csv_row",
+        &["table: string", "row: map"],
+        move |table: &str, row: Map| -> RResult<()> {
+            let cells: Vec<(String, String)> = row
+                .iter()
+                .map(|(k, v)| {
+                    let text = if let Ok(f) = num(v, k) {
+                        format!("{f:.9e}")
+                    } else {
+                        v.to_string()
+                    };
+                    (k.to_string(), text)
+                })
+                .collect();
+            c3.borrow_mut()
+                .append_row(table, &cells)
+                .or_else(|e| err(e.to_string()))
+        },
+    );
     let c4 = ctx.clone();
-    engine.register_fn("out_dir", move || {
+    named(engine, "out_dir", &["string"], move || {
         c4.borrow().out_dir().display().to_string()
     });
-    engine.register_get("block_count", |s: &mut Scene| {
-        s.0.borrow().blocks.len() as i64
-    });
-    engine.register_fn("blocks", |s: &mut Scene| -> Array {
-        s.0.borrow()
-            .blocks
-            .iter()
-            .map(|b| {
-                let bb = b.outline.bounds();
-                let mut m = Map::new();
-                m.insert("name".into(), b.name.clone().into());
-                m.insert("tag".into(), b.tag.clone().into());
-                m.insert("area".into(), Dynamic::from(b.outline.area()));
-                m.insert(
-                    "bounds".into(),
-                    Dynamic::from(bb.iter().map(|v| Dynamic::from(*v)).collect::<Array>()),
-                );
-                Dynamic::from(m)
-            })
-            .collect()
-    });
-    engine.register_fn(
+    named(
+        engine,
+        "get$block_count",
+        &["s: Scene", "int"],
+        |s: &mut Scene| s.0.borrow().blocks.len() as i64,
+    );
+    named(
+        engine,
+        "blocks",
+        &["s: Scene", "array"],
+        |s: &mut Scene| -> Array {
+            s.0.borrow()
+                .blocks
+                .iter()
+                .map(|b| {
+                    let bb = b.outline.bounds();
+                    let mut m = Map::new();
+                    m.insert("name".into(), b.name.clone().into());
+                    m.insert("tag".into(), b.tag.clone().into());
+                    m.insert("area".into(), Dynamic::from(b.outline.area()));
+                    m.insert(
+                        "bounds".into(),
+                        Dynamic::from(bb.iter().map(|v| Dynamic::from(*v)).collect::<Array>()),
+                    );
+                    Dynamic::from(m)
+                })
+                .collect()
+        },
+    );
+    named(
+        engine,
         "rect",
+        &["x: m", "y: m", "width: m", "height: m", "Shape"],
         |x: Dynamic, y: Dynamic, w: Dynamic, h: Dynamic| -> RResult<Shape> {
             let (x, y, w, h) = (
                 num(&x, "x")?,
@@ -442,17 +460,24 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
             Ok(Shape(Polygon::rectangle(x, y, w, h)))
         },
     );
-    engine.register_fn("polygon", |a: Array| -> RResult<Shape> {
-        Ok(Shape(Polygon::new(points(&a)?)))
-    });
-    engine.register_fn(
+    named(
+        engine,
+        "polygon",
+        &["points: [[m,m]]", "Shape"],
+        |a: Array| -> RResult<Shape> { Ok(Shape(Polygon::new(points(&a)?))) },
+    );
+    named(
+        engine,
         "translate",
+        &["shape: Shape", "dx: m", "dy: m", "Shape"],
         |s: &mut Shape, dx: Dynamic, dy: Dynamic| -> RResult<Shape> {
             Ok(Shape(s.0.translated(num(&dx, "dx")?, num(&dy, "dy")?)))
         },
     );
-    engine.register_fn(
+    named(
+        engine,
         "rotate",
+        &["shape: Shape", "degrees: °", "cx: m", "cy: m", "Shape"],
         |s: &mut Shape, deg: Dynamic, cx: Dynamic, cy: Dynamic| -> RResult<Shape> {
             Ok(Shape(s.0.rotated(
                 num(&deg, "angle")?.to_radians(),
@@ -460,17 +485,32 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
             )))
         },
     );
-    engine.register_get("area", |s: &mut Shape| s.0.area());
-    engine.register_fn(
+    named(
+        engine,
+        "get$area",
+        &["shape: Shape", "m²"],
+        |s: &mut Shape| s.0.area(),
+    );
+    named(
+        engine,
         "material",
+        &["s: Scene", "name: string", "properties: map"],
         |ctx: NativeCallContext, s: &mut Scene, name: &str, m: Map| -> RResult<()> {
             s.0.borrow_mut().solid(material(name, &m)?);
             note_origin(&ctx, s, format!("material `{name}`"));
             Ok(())
         },
     );
-    engine.register_fn(
+    named(
+        engine,
         "block",
+        &[
+            "s: Scene",
+            "name: string",
+            "shape: Shape",
+            "options: map",
+            "int",
+        ],
         |ctx: NativeCallContext, s: &mut Scene, name: &str, shape: Shape, m: Map| -> RResult<i64> {
             if s.0.borrow().blocks.iter().any(|b| b.name == name) {
                 return err(format!(
@@ -482,8 +522,10 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
             Ok(k)
         },
     );
-    engine.register_fn(
+    named(
+        engine,
         "fix",
+        &["s: Scene", "nodes: selection"],
         |ctx: NativeCallContext, s: &mut Scene, sel: Map| -> RResult<()> {
             let v = Some(Dof::Velocity(0.0));
             let nodes = selector(&sel)?;
@@ -492,8 +534,10 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
             Ok(())
         },
     );
-    engine.register_fn(
+    named(
+        engine,
         "support",
+        &["s: Scene", "support: map"],
         |ctx: NativeCallContext, s: &mut Scene, m: Map| -> RResult<()> {
             let spec = motion(&m)?;
             note_origin(&ctx, s, format!("selection {}", spec.nodes));
@@ -501,13 +545,20 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
             Ok(())
         },
     );
-    engine.register_fn("gravity", |s: &mut Scene, g: Dynamic| -> RResult<i64> {
-        Ok(s.0
-            .borrow_mut()
-            .load(LoadSpec::Gravity([0.0, -num(&g, "g")?]), 1.0) as i64)
-    });
-    engine.register_fn(
+    named(
+        engine,
+        "gravity",
+        &["s: Scene", "g: m/s²", "int"],
+        |s: &mut Scene, g: Dynamic| -> RResult<i64> {
+            Ok(s.0
+                .borrow_mut()
+                .load(LoadSpec::Gravity([0.0, -num(&g, "g")?]), 1.0) as i64)
+        },
+    );
+    named(
+        engine,
         "pressure",
+        &["s: Scene", "nodes: selection", "pressure: Pa", "int"],
         |ctx: NativeCallContext, s: &mut Scene, sel: Map, p: Dynamic| -> RResult<i64> {
             let pressure = num(&p, "pressure")?;
             let on = selector(&sel)?;
@@ -517,8 +568,10 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
                 .load(LoadSpec::Pressure { on, pressure }, 0.0) as i64)
         },
     );
-    engine.register_fn(
+    named(
+        engine,
         "force",
+        &["s: Scene", "nodes: selection", "fx: N", "fy: N", "int"],
         |s: &mut Scene, sel: Map, fx: Dynamic, fy: Dynamic| -> RResult<i64> {
             let force = [num(&fx, "fx")?, num(&fy, "fy")?];
             Ok(s.0.borrow_mut().load(
@@ -531,8 +584,10 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
         },
     );
     let c5 = ctx.clone();
-    engine.register_fn(
+    named(
+        engine,
         "acceleration_csv",
+        &["s: Scene", "file: string", "scale: m/s²", "int"],
         move |s: &mut Scene, file: &str, scale: Dynamic| -> RResult<i64> {
             let scale = num(&scale, "scale")?;
             let rel = std::path::Path::new(file);
@@ -575,24 +630,40 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
                 .or_else(|e| err(format!("{}: {e}", path.display())))
         },
     );
-    engine.register_fn("bond", |s: &mut Scene, group: &str, material: &str| {
-        s.0.borrow_mut().bond(group, material, material);
-    });
-    engine.register_fn(
+    named(
+        engine,
         "bond",
+        &["s: Scene", "group: string", "mortar: string"],
+        |s: &mut Scene, group: &str, material: &str| {
+            s.0.borrow_mut().bond(group, material, material);
+        },
+    );
+    named(
+        engine,
+        "bond",
+        &["s: Scene", "group: string", "bed: string", "head: string"],
         |s: &mut Scene, group: &str, bed: &str, head: &str| {
             s.0.borrow_mut().bond(group, bed, head);
         },
     );
-    engine.register_fn(
+    named(
+        engine,
         "phase",
+        &["s: Scene", "name: string", "stage: map"],
         |s: &mut Scene, name: &str, m: Map| -> RResult<()> {
             s.0.borrow_mut().phase(phase(name, &m)?);
             Ok(())
         },
     );
-    engine.register_fn(
+    named(
+        engine,
         "measure",
+        &[
+            "s: Scene",
+            "name: string",
+            "kind: string",
+            "nodes: selection",
+        ],
         |ctx: NativeCallContext, s: &mut Scene, name: &str, kind: &str, sel: Map| -> RResult<()> {
             let sel = selector(&sel)?;
             note_origin(&ctx, s, format!("selection {sel}"));
@@ -611,58 +682,78 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
             Ok(())
         },
     );
-    engine.register_fn("numerics", |s: &mut Scene, m: Map| -> RResult<()> {
-        check_keys(
-            &m,
-            &[
-                "dt_safety",
-                "dt",
-                "penalty",
-                "contact_penalty",
-                "tangential",
-                "contact_damping",
-                "buffer",
-                "samples",
-                "mass_scaling",
-                "max_triangles",
-            ],
-            "numerics",
-        )?;
-        let mut b = s.0.borrow_mut();
-        let n = &mut b.numerics;
-        n.dt_safety = num_or(&m, "dt_safety", n.dt_safety)?;
-        n.dt = get_num(&m, "dt")?.or(n.dt);
-        n.penalty_factor = num_or(&m, "penalty", n.penalty_factor)?;
-        n.contact_penalty_factor = num_or(&m, "contact_penalty", n.contact_penalty_factor)?;
-        n.tangential_factor = num_or(&m, "tangential", n.tangential_factor)?;
-        n.contact_damping = num_or(&m, "contact_damping", n.contact_damping)?;
-        n.contact_buffer = get_num(&m, "buffer")?.or(n.contact_buffer);
-        if let Some(v) = m.get("samples") {
-            n.samples_per_phase = whole(v, "samples", 1)?;
-        }
-        n.mass_scaling = num_or(&m, "mass_scaling", n.mass_scaling)?;
-        n.max_triangles = num_or(&m, "max_triangles", n.max_triangles)?;
-        Ok(())
-    });
+    named(
+        engine,
+        "numerics",
+        &["s: Scene", "settings: map"],
+        |s: &mut Scene, m: Map| -> RResult<()> {
+            check_keys(
+                &m,
+                &[
+                    "dt_safety",
+                    "dt",
+                    "penalty",
+                    "contact_penalty",
+                    "tangential",
+                    "contact_damping",
+                    "buffer",
+                    "samples",
+                    "mass_scaling",
+                    "max_triangles",
+                ],
+                "numerics",
+            )?;
+            let mut b = s.0.borrow_mut();
+            let n = &mut b.numerics;
+            n.dt_safety = num_or(&m, "dt_safety", n.dt_safety)?;
+            n.dt = get_num(&m, "dt")?.or(n.dt);
+            n.penalty_factor = num_or(&m, "penalty", n.penalty_factor)?;
+            n.contact_penalty_factor = num_or(&m, "contact_penalty", n.contact_penalty_factor)?;
+            n.tangential_factor = num_or(&m, "tangential", n.tangential_factor)?;
+            n.contact_damping = num_or(&m, "contact_damping", n.contact_damping)?;
+            n.contact_buffer = get_num(&m, "buffer")?.or(n.contact_buffer);
+            if let Some(v) = m.get("samples") {
+                n.samples_per_phase = whole(v, "samples", 1)?;
+            }
+            n.mass_scaling = num_or(&m, "mass_scaling", n.mass_scaling)?;
+            n.max_triangles = num_or(&m, "max_triangles", n.max_triangles)?;
+            Ok(())
+        },
+    );
     let c1 = ctx.clone();
-    engine.register_fn("run", move |s: &mut Scene| -> RResult<RunHandle> {
-        run(&c1, s, None)
-    });
-    let c6 = ctx.clone();
-    engine.register_fn("run", move |s: &mut Scene, o: Map| -> RResult<RunHandle> {
-        run_options(&c6, s, &o)
-    });
-    let c2 = ctx;
-    engine.register_fn(
+    named(
+        engine,
         "run",
+        &["s: Scene", "RunResult"],
+        move |s: &mut Scene| -> RResult<RunHandle> { run(&c1, s, None) },
+    );
+    let c6 = ctx.clone();
+    named(
+        engine,
+        "run",
+        &["s: Scene", "options: map", "RunResult"],
+        move |s: &mut Scene, o: Map| -> RResult<RunHandle> { run_options(&c6, s, &o) },
+    );
+    let c2 = ctx;
+    named(
+        engine,
+        "run",
+        &["s: Scene", "name: string", "RunResult"],
         move |s: &mut Scene, name: &str| -> RResult<RunHandle> { run(&c2, s, Some(name)) },
     );
-    engine.register_fn("peak", |r: &mut RunHandle, name: &str| -> RResult<f64> {
-        r.0.peak(name)
-            .map_or_else(|| err(format!("no measure `{name}`")), Ok)
-    });
-    engine.register_fn(
+    named(
+        engine,
+        "peak",
+        &["r: RunResult", "measure: string", "float"],
+        |r: &mut RunHandle, name: &str| -> RResult<f64> {
+            r.0.peak(name)
+                .map_or_else(|| err(format!("no measure `{name}`")), Ok)
+        },
+    );
+    named(
+        engine,
         "column",
+        &["r: RunResult", "measure: string", "array"],
         |r: &mut RunHandle, name: &str| -> RResult<Array> {
             r.0.column(name).map_or_else(
                 || err(format!("no measure `{name}`")),
@@ -670,8 +761,10 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
             )
         },
     );
-    engine.register_fn(
+    named(
+        engine,
         "blocks_near_strength",
+        &["r: RunResult", "threshold: fraction", "array"],
         |r: &mut RunHandle, threshold: f64| -> Array {
             r.0.block_strength
                 .iter()
@@ -680,22 +773,47 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
                 .collect()
         },
     );
-    engine.register_get("state", |r: &mut RunHandle| r.0.end.label().to_string());
-    engine.register_get("steps", |r: &mut RunHandle| r.0.steps as i64);
-    engine.register_get("dt", |r: &mut RunHandle| r.0.limit.dt);
-    engine.register_get("energy_error", |r: &mut RunHandle| r.0.energy_error());
-    engine.register_get("energy", |r: &mut RunHandle| -> Map {
-        let e = r.0.samples.last().map(|s| s.energy).unwrap_or_default();
-        let v = serde_json::to_value(e).unwrap_or_default();
-        let mut m = Map::new();
-        if let serde_json::Value::Object(o) = v {
-            for (k, x) in o {
-                m.insert(
-                    format!("{k}_J").into(),
-                    Dynamic::from(x.as_f64().unwrap_or(0.0)),
-                );
+    named(
+        engine,
+        "get$state",
+        &["r: RunResult", "string"],
+        |r: &mut RunHandle| r.0.end.label().to_string(),
+    );
+    named(
+        engine,
+        "get$steps",
+        &["r: RunResult", "int"],
+        |r: &mut RunHandle| r.0.steps as i64,
+    );
+    named(
+        engine,
+        "get$dt",
+        &["r: RunResult", "s"],
+        |r: &mut RunHandle| r.0.limit.dt,
+    );
+    named(
+        engine,
+        "get$energy_error",
+        &["r: RunResult", "fraction"],
+        |r: &mut RunHandle| r.0.energy_error(),
+    );
+    named(
+        engine,
+        "get$energy",
+        &["r: RunResult", "map"],
+        |r: &mut RunHandle| -> Map {
+            let e = r.0.samples.last().map(|s| s.energy).unwrap_or_default();
+            let v = serde_json::to_value(e).unwrap_or_default();
+            let mut m = Map::new();
+            if let serde_json::Value::Object(o) = v {
+                for (k, x) in o {
+                    m.insert(
+                        format!("{k}_J").into(),
+                        Dynamic::from(x.as_f64().unwrap_or(0.0)),
+                    );
+                }
             }
-        }
-        m
-    });
+            m
+        },
+    );
 }

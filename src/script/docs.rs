@@ -7,6 +7,27 @@ use std::cell::RefCell;
 use std::path::Path;
 use std::rc::Rc;
 
+/// Registers `f` as the script function `name` with its parameters named for the
+/// reference: `"x: m"` per parameter (the receiver included), then the return type when
+/// there is one, so that `fdem api` reads `rect(x: m, y: m, width: m, height: m) -> Shape`.
+pub(super) fn named<A: 'static, const N: usize, const X: bool, R, const F: bool, FUNC>(
+    engine: &mut Engine,
+    name: &str,
+    params: &[&str],
+    f: FUNC,
+) where
+    R: rhai::Variant + Clone,
+    FUNC: rhai::RhaiNativeFunc<A, N, X, R, F> + 'static,
+{
+    debug_assert!(
+        params.len() == N || params.len() == N + 1,
+        "{name}: {N} parameters"
+    );
+    rhai::FuncRegistration::new(name)
+        .with_params_info(params)
+        .register_into_engine(engine, f);
+}
+
 /// What each registered function does, its units, and an example.
 pub const API_DOCS: &[(&str, &str)] = &[
     ("scene", "A new, empty scene. `let s = scene();`"),

@@ -1,6 +1,7 @@
 //! Option maps of scripts and stdlib functions: unknown keys refused with the nearest
 //! valid one, required keys asked for by name.
 use super::convert::{err, RResult};
+use super::docs::named;
 use rhai::{Array, Engine, Map};
 
 /// The valid key nearest to `key`: by edit distance if it is close enough to be a typo
@@ -52,8 +53,15 @@ pub fn check_options(o: &Map, ctx: &str, required: &[&str], optional: &[&str]) -
 
 /// `check_options(o, name, required, optional)` for stdlib modules and user scripts.
 pub fn register(engine: &mut Engine) {
-    engine.register_fn(
+    named(
+        engine,
         "check_options",
+        &[
+            "o: map",
+            "name: string",
+            "required: array",
+            "optional: array",
+        ],
         |o: Map, name: &str, required: Array, optional: Array| -> RResult<()> {
             let names = |a: &Array| -> RResult<Vec<String>> {
                 a.iter()

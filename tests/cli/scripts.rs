@@ -387,7 +387,8 @@ print(`fell for ${r.steps * r.dt} s`);
     );
 }
 
-/// docs/dsl.md is the output of `fdem api`, and every registered function is documented.
+/// docs/dsl.md is the output of `fdem api`, and every registered function is documented,
+/// with its parameters named.
 #[test]
 fn dsl_reference_is_generated_and_complete() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
@@ -406,6 +407,10 @@ fn dsl_reference_is_generated_and_complete() {
         );
     }
     let fresh = fdem::script::api_markdown();
+    // every parameter has a name and a unit or type in the reference
+    for line in fresh.lines().filter(|l| l.starts_with("- `") && !l.contains("::")) {
+        assert!(!line.contains("_:"), "a parameter without a name: {line}");
+    }
     let file = std::fs::read_to_string(root.join("docs/dsl.md")).unwrap();
     assert!(
         file == fresh,
