@@ -1,4 +1,6 @@
-//! The MCAP recorder: JSON messages on three channels, chunked and zstd-compressed.
+//! The MCAP recorder: JSON messages on fdem's three channels and Foxglove's scene topic,
+//! chunked and zstd-compressed.
+use super::foxglove;
 use super::replay::{RecordedFrame, Topology};
 use super::{Frame, Recorder};
 use crate::error::{FdemError, Result};
@@ -18,8 +20,11 @@ pub const SCALARS: &str = "/fdem/scalars";
 pub struct McapRecorder {
     path: PathBuf,
     writer: Option<mcap::Writer<BufWriter<File>>>,
-    channels: [u16; 3],
+    channels: [u16; 4],
     sequence: u32,
+    /// For the scene updates: the topology, and the largest compression so far (Pa).
+    topology: Topology,
+    stress_scale: f64,
 }
 
 fn err(path: &Path, e: impl std::fmt::Display) -> FdemError {
@@ -57,15 +62,22 @@ impl McapRecorder {
         let c2 = w
             .add_channel(s2, SCALARS, "json", &meta)
             .map_err(|e| err(path, e))?;
+        let s3 = schema(&mut w, "foxglove.SceneUpdate", foxglove::SCENE_SCHEMA)
+            .map_err(|e| err(path, e))?;
+        let c3 = w
+            .add_channel(s3, foxglove::SCENE, "json", &meta)
+            .map_err(|e| err(path, e))?;
         Ok(Self {
             path: path.to_path_buf(),
             writer: Some(w),
-            channels: [c0, c1, c2],
+            channels: [c0, c1, c2, c3],
             sequence: 0,
+            topology: Topology::default(),
+            stress_scale: 0.0,
         })
     }
 
-    fn write(&mut self, channel: usize, time: f64, value: &serde_json::Value) -> Result<()> {
+    fn write(&mut self, channel: usize, time: f64, value: &impl serde::Serialize) -> Result<()> {
         let data = serde_json::to_vec(value).map_err(|e| err(&self.path, e))?;
         let ns = (time.max(0.0) * 1e9) as u64;
         self.sequence += 1;
@@ -87,14 +99,20 @@ impl McapRecorder {
 
 impl Recorder for McapRecorder {
     fn topology(&mut self, m: &Model) -> Result<()> {
-        let v = serde_json::to_value(Topology::from_model(m)).map_err(|e| err(&self.path, e))?;
-        self.write(0, 0.0, &v)
+        self.topology = Topology::from_model(m);
+        let t = std::mem::take(&mut self.topology);
+        let res = self.write(0, 0.0, &t);
+        self.topology = t;
+        res
     }
 
     fn frame(&mut self, f: &Frame) -> Result<()> {
-        let v =
-            serde_json::to_value(RecordedFrame::from_frame(f)).map_err(|e| err(&self.path, e))?;
-        self.write(1, f.time, &v)
+        let r = RecordedFrame::from_frame(f);
+        self.write(1, f.time, &r)?;
+        let peak = foxglove::peak_compression(&self.topology, &r);
+        self.stress_scale = self.stress_scale.max(peak);
+        let scene = foxglove::scene_update(&self.topology, &r, self.stress_scale);
+        self.write(3, f.time, &scene)
     }
 
     fn scalars(&mut self, step: u64, time: f64, values: &[(&str, f64)]) -> Result<()> {

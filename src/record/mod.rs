@@ -1,10 +1,12 @@
 //! Recording runs frame by frame to MCAP, and reading recordings back for replay.
+mod foxglove;
 mod mcap_file;
 mod replay;
 #[cfg(feature = "rerun")]
 mod rrd;
 mod vtk;
 
+pub use foxglove::{scene_update, SceneUpdate, SCENE as FOXGLOVE_SCENE};
 pub use mcap_file::McapRecorder;
 pub use replay::{read_recording, render_frame, BodyInfo, RecordedFrame, Recording, Topology};
 #[cfg(feature = "rerun")]

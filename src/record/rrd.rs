@@ -37,16 +37,12 @@ fn err(path: &Path, e: impl std::fmt::Display) -> FdemError {
     }
 }
 
-/// The compressive principal stress of `[σx, σy, τxy]` as a positive number (Pa).
-fn compressive_principal(s: [f64; 3]) -> f64 {
-    (-crate::fem::principal_stresses(s).1).max(0.0)
-}
+use super::foxglove::compressive_principal;
 
-/// White (no compression) to dark blue (`x` = 1, the scale's top).
+/// White (no compression) to dark blue (`x` = 1, the scale's top), as in Foxglove's scene.
 fn stress_colour(x: f64) -> Color {
-    let x = x.clamp(0.0, 1.0);
-    let lerp = |a: f64, b: f64| (a + (b - a) * x) as u8;
-    Color::from_rgb(lerp(235.0, 20.0), lerp(225.0, 40.0), lerp(210.0, 140.0))
+    let [r, g, b] = super::foxglove::stress_rgb(x);
+    Color::from_rgb(r, g, b)
 }
 
 impl RrdRecorder {

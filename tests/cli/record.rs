@@ -301,3 +301,68 @@ s.run();
         "action and reaction: {total:.3e} N"
     );
 }
+
+/// Runs `cmd` quietly; whether it succeeded.
+fn quiet(cmd: &mut std::process::Command) -> bool {
+    cmd.stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
+/// Foxglove's 3D panel draws the recording: every `/foxglove/scene` message, read with the
+/// Python `mcap` package, validates against Foxglove's published JSON schema of
+/// `foxglove.SceneUpdate` (from the npm registry's @foxglove/schemas). The readers are
+/// installed into a virtual environment under the build folder; without python3, pip,
+/// npm or node the test says so and passes without checking.
+#[test]
+fn foxglove_scenes_validate_against_the_published_schema() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let target = PathBuf::from(env!("CARGO_BIN_EXE_fdem"))
+        .parent()
+        .unwrap()
+        .to_path_buf();
+    let venv = target.join("py-foxglove");
+    let python = venv.join("bin/python");
+    let imports =
+        || quiet(std::process::Command::new(&python).args(["-c", "import mcap, jsonschema"]));
+    let ready = imports()
+        || (quiet(
+            std::process::Command::new("python3")
+                .args(["-m", "venv"])
+                .arg(&venv),
+        ) && quiet(std::process::Command::new(venv.join("bin/pip")).args([
+            "install",
+            "--quiet",
+            "mcap>=1.2",
+            "jsonschema>=4",
+        ])) && imports());
+    let schema = target.join("foxglove-SceneUpdate.json");
+    let have_schema = schema.exists()
+        || quiet(
+            std::process::Command::new("bash")
+                .arg(root.join("tests/python/foxglove_schema.sh"))
+                .arg(&schema),
+        );
+    if !(ready && have_schema) {
+        let _ = std::fs::remove_file(&schema);
+        eprintln!("skipped: could not install the Python mcap/jsonschema packages or fetch @foxglove/schemas");
+        return;
+    }
+    let (dir, mcap, o) = record("foxglove", &["--max-steps", "20000"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let check = std::process::Command::new(&python)
+        .arg(root.join("tests/python/check_foxglove.py"))
+        .arg(&mcap)
+        .arg(&schema)
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&check.stdout);
+    assert!(
+        check.status.success(),
+        "{out}{}",
+        String::from_utf8_lossy(&check.stderr)
+    );
+    assert!(out.contains("valid against"), "{out}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

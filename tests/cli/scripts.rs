@@ -408,7 +408,10 @@ fn dsl_reference_is_generated_and_complete() {
     }
     let fresh = fdem::script::api_markdown();
     // every parameter has a name and a unit or type in the reference
-    for line in fresh.lines().filter(|l| l.starts_with("- `") && !l.contains("::")) {
+    for line in fresh
+        .lines()
+        .filter(|l| l.starts_with("- `") && !l.contains("::"))
+    {
         assert!(!line.contains("_:"), "a parameter without a name: {line}");
     }
     let file = std::fs::read_to_string(root.join("docs/dsl.md")).unwrap();

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Writes Foxglove's published JSON schema of foxglove.SceneUpdate into $1, taken from the
+# @foxglove/schemas package of the npm registry (needs npm and node). Exits non-zero when
+# it cannot.
+set -euo pipefail
+dest="$1"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+npm pack --silent @foxglove/schemas@2 > /dev/null
+tar xzf foxglove-schemas-*.tgz
+node -e 'const j = require(process.argv[1]); process.stdout.write(JSON.stringify(j.SceneUpdate));' \
+    "$work/package/dist/jsonschema/index.js" > "$dest"
