@@ -38,22 +38,8 @@ pub struct Outcome {
 
 impl Outcome {
     pub fn load(dir: &Path) -> Result<Self> {
-        let csv = dir.join("curve.csv");
-        let text = std::fs::read_to_string(&csv).map_err(io(&csv))?;
-        let mut lines = text.lines();
-        let header = lines
-            .next()
-            .unwrap_or_default()
-            .split(',')
-            .map(str::to_string)
-            .collect();
-        let rows = lines
-            .map(|l| {
-                l.split(',')
-                    .map(|v| v.parse().unwrap_or(f64::NAN))
-                    .collect()
-            })
-            .collect();
+        let table = fdem::output::table::read_numbers(&dir.join("curve.csv"))?;
+        let (header, rows) = (table.header, table.rows);
         let sp = dir.join("summary.json");
         let summary: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&sp).map_err(io(&sp))?)

@@ -134,19 +134,13 @@ pub fn run(file: &Path, summary: bool, o: Outputs, at: Option<String>) -> Result
         }
     }
     if let Some(path) = csv {
-        let mut text = rec.columns.join(",") + "\n";
+        use fdem::output::table;
+        let mut w = table::writer(&path)?;
+        table::write_row(&mut w, &path, &rec.columns)?;
         for r in &rec.rows {
-            text += &r
-                .iter()
-                .map(|v| format!("{v:.9e}"))
-                .collect::<Vec<_>>()
-                .join(",");
-            text.push('\n');
+            table::write_row(&mut w, &path, r.iter().map(|v| format!("{v:.9e}")))?;
         }
-        std::fs::write(&path, text).map_err(|source| FdemError::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
+        table::finish(w, &path)?;
     }
     if let Some(dir) = png {
         if rec.frames.is_empty() {

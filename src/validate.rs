@@ -138,35 +138,22 @@ const CASES: &[Case] = &[
 ];
 
 /// A reference peak from tests/data/validation_peaks.csv.
+#[derive(serde::Deserialize)]
 struct Reference {
     wall: String,
     source: String,
+    #[serde(rename = "peak_kN")]
     peak: f64,
+    #[serde(rename = "low_kN")]
     low: f64,
+    #[serde(rename = "high_kN")]
     high: f64,
+    #[serde(rename = "reliability")]
     note: String,
 }
 
 fn references(path: &Path) -> Result<Vec<Reference>> {
-    let text = std::fs::read_to_string(path).map_err(io(path))?;
-    let mut out = vec![];
-    for line in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
-        let (head, note) = line.split_once(",\"").unwrap_or((line, ""));
-        let f: Vec<&str> = head.split(',').collect();
-        if f.len() < 5 {
-            continue;
-        }
-        let num = |s: &str| s.parse::<f64>().unwrap_or(f64::NAN);
-        out.push(Reference {
-            wall: f[0].into(),
-            source: f[1].into(),
-            peak: num(f[2]),
-            low: num(f[3]),
-            high: num(f[4]),
-            note: note.trim_end_matches('"').into(),
-        });
-    }
-    Ok(out)
+    fdem::output::table::read_records(path)
 }
 
 fn curve(r: &Outcome, label: &str) -> Curve {

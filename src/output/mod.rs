@@ -4,6 +4,7 @@ mod compare;
 mod laws;
 pub mod peak;
 mod plot;
+pub mod table;
 
 use crate::error::{FdemError, Result};
 use crate::sim::RunResult;
@@ -11,7 +12,6 @@ pub use check::{check_report, write_mesh_png};
 pub use compare::{comparison_png, markers_png, pareto_png, Band, Curve, Marker, Trial};
 pub use laws::{compression_paths, crack_paths, write_law_pngs};
 pub use plot::{register_font, write_curve_png};
-use std::io::Write;
 use std::path::Path;
 
 /// Energy columns of `curve.csv`, after the measures.
@@ -40,11 +40,11 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> FdemError + '_ {
 /// Writes `curve.csv` and `summary.json` into `dir`.
 pub fn write_run(dir: &Path, r: &RunResult) -> Result<()> {
     let path = dir.join("curve.csv");
-    let mut f = std::io::BufWriter::new(std::fs::File::create(&path).map_err(io(&path))?);
+    let mut w = table::writer(&path)?;
     let mut header = vec!["step".to_string(), "time_s".into(), "phase".into()];
     header.extend(r.measures.iter().cloned());
     header.extend(ENERGY_COLUMNS.iter().map(|s| s.to_string()));
-    writeln!(f, "{}", header.join(",")).map_err(io(&path))?;
+    table::write_row(&mut w, &path, &header)?;
     for s in &r.samples {
         let e = &s.energy;
         let mut row = vec![
@@ -69,9 +69,9 @@ pub fn write_run(dir: &Path, r: &RunResult) -> Result<()> {
         ] {
             row.push(format!("{v:.6e}"));
         }
-        writeln!(f, "{}", row.join(",")).map_err(io(&path))?;
+        table::write_row(&mut w, &path, &row)?;
     }
-    f.flush().map_err(io(&path))?;
+    table::finish(w, &path)?;
     let path = dir.join("summary.json");
     std::fs::write(&path, serde_json::to_string_pretty(&summary(r)).unwrap()).map_err(io(&path))
 }

@@ -148,7 +148,6 @@ impl Context {
     /// Appends a row to `<out>/<name>.csv`, writing the header with the first row; the
     /// columns are the row's keys, in the order of the first row.
     pub(super) fn append_row(&mut self, name: &str, row: &[(String, String)]) -> Result<()> {
-        use std::io::Write;
         let safe: String = name
             .chars()
             .filter(|c| c.is_ascii_alphanumeric() || *c == '_' || *c == '-')
@@ -163,25 +162,15 @@ impl Context {
             source,
         })?;
         let path = self.opts.out.join(format!("{safe}.csv"));
-        let io = |source| FdemError::Io {
-            path: path.display().to_string(),
-            source,
-        };
         let first = !self.tables.contains_key(name);
         let header = self
             .tables
             .entry(name.to_string())
             .or_insert_with(|| row.iter().map(|(k, _)| k.clone()).collect())
             .clone();
-        let mut f = std::fs::OpenOptions::new()
-            .create(true)
-            .append(!first)
-            .write(true)
-            .truncate(first)
-            .open(&path)
-            .map_err(io)?;
+        let mut w = crate::output::table::appender(&path, first)?;
         if first {
-            writeln!(f, "{}", header.join(",")).map_err(io)?;
+            crate::output::table::write_row(&mut w, &path, &header)?;
         }
         let cells: Vec<String> = header
             .iter()
@@ -192,7 +181,8 @@ impl Context {
                     .unwrap_or_default()
             })
             .collect();
-        writeln!(f, "{}", cells.join(",")).map_err(io)
+        crate::output::table::write_row(&mut w, &path, &cells)?;
+        crate::output::table::finish(w, &path)
     }
 
     pub(super) fn run_model(
