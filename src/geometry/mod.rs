@@ -1,4 +1,5 @@
 //! Block outlines (exact predicates, lyon paths) and their triangulation into CST meshes.
+pub mod curves;
 mod merge;
 mod mesh;
 mod overlap;

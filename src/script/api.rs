@@ -361,6 +361,7 @@ fn note_origin(ctx: &NativeCallContext, s: &Scene, key: String) {
 /// Registers every scene function on the engine.
 pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
     super::options::register(engine);
+    super::shapes::register(engine);
     engine.register_type_with_name::<Scene>("Scene");
     engine.register_type_with_name::<Shape>("Shape");
     engine.register_type_with_name::<RunHandle>("RunResult");

@@ -5,6 +5,7 @@ mod docs;
 mod options;
 mod run_api;
 mod runner;
+mod shapes;
 mod stdlib;
 
 pub use docs::{api_markdown, registered_names, API_DOCS};

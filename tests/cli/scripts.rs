@@ -227,6 +227,9 @@ fn user_errors_have_messages_and_lines() {
         // a build error about a block made inside a stdlib function: the script's line, then
         // the module lines the call went through
         ("import \"bonds\" as bonds;\nbonds::running_bond(s, #{ x0: 0.0, y0: -0.02, length: 0.4, courses: 1, unit_w: 0.2, unit_h: 0.05, material: \"stone\", size: 0.05, thickness: 0.1 });\ns.fix(#{ body: \"base\" });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "overlap (through bonds.rhai:", 6),
+        // a curved shape with a bad radius
+        ("let c = circle(0, 0, -0.1);\n", "circle: `r` must be positive, got -0.1", 5),
+        ("let v = ring_sector(0, 0, 1.0, 0.9, 0, 10);\n", "r_out 0.9 must exceed r_in 1", 5),
         // an endless loop stops at the operation limit, within seconds
         ("let i = 0;\nloop { i += 1; }\n", "limit of 1e8 operations (an endless loop?)", 6),
         // a block name used twice, at the second one
@@ -611,6 +614,34 @@ fn the_stdlib_travels_with_the_binary() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("the office's own typologies"));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Curved outlines are flattened within their tolerance: a circle's area falls short of
+/// π r² by less than its perimeter times the tolerance, and a round stone on a base meshes
+/// and runs.
+#[test]
+fn curved_shapes_keep_their_area_and_run() {
+    let tail = "let a = circle(0, 0, 0.1).area;\nlet b = circle(0, 0, 0.1, 1e-3).area;\nprint(`areas ${a} ${b}`);\ns.block(\"pebble\", circle(0.2, 0.1001, 0.1), #{ material: \"stone\", size: 0.03, thickness: 0.1 });\ns.block(\"v\", ring_sector(0.2, 0.0, 0.4, 0.5, 60, 80), #{ material: \"stone\", size: 0.03, thickness: 0.1 });\ns.fix(#{ body: \"base\" });\ns.gravity(g_earth);\ns.phase(\"drop\", #{ duration: 2e-3 });\ns.run();\n";
+    let (file, out) = write_script("curves", &format!("{BASE}{tail}"));
+    let o = fdem(&file, &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let line = text.lines().find(|l| l.starts_with("areas")).unwrap();
+    let v: Vec<f64> = line
+        .split(' ')
+        .skip(1)
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let exact = std::f64::consts::PI * 0.01;
+    let perimeter = 2.0 * std::f64::consts::PI * 0.1;
+    for (area, tol) in v.iter().zip([2e-4, 1e-3]) {
+        let short = exact - area;
+        assert!(
+            short > 0.0 && short < perimeter * tol,
+            "area {area}, tolerance {tol}"
+        );
+    }
+    assert!(v[1] < v[0], "a coarser tolerance loses more area");
 }
 
 /// An office keeps its modules in folders of its own: `--import-path` (repeatable) and
