@@ -4,6 +4,7 @@
 // Writes displacement_m (top beam, horizontal) and force_N (its horizontal reaction).
 // Variants: fdem script scripts/j7d.rhai --set law=linear --set push=8*mm --set rate=50*mm_s
 //           --set mesh=40*mm --set vertical=free --set 'numerics=#{ dt_safety: 0.3 }'
+//           --set damping=80.0 --set 'fracturable=[]' (units that cannot crack)
 //           (see docs/validation.md and docs/speed-accuracy.md)
 import "typologies" as walls;
 
@@ -14,7 +15,9 @@ walls::tu_eindhoven_test(s, "J7D", #{
     rate: param("rate", 100*mm_s),
     push: param("push", 8*mm),
     vertical: param("vertical", "hold"),
-    numerics: param("numerics", #{})
+    numerics: param("numerics", #{}),
+    damping: param("damping", 20.0),
+    fracturable: param("fracturable", ())
 });
 let r = s.run();
 print(`J7D: ${r.state}, peak force ${r.peak("force_N") / 1000.0} kN`);

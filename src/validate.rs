@@ -104,6 +104,46 @@ const CASES: &[Case] = &[
         analysis: None,
     },
     Case {
+        id: "j7d_slow",
+        script: "scripts/j7d.rhai",
+        sets: &[("rate", "25*mm_s"), ("push", "4*mm")],
+        label: "a quarter of the loading rate (25 mm/s), to 4 mm",
+        record: false,
+        analysis: None,
+    },
+    Case {
+        id: "j7d_damped",
+        script: "scripts/j7d.rhai",
+        sets: &[("damping", "80.0"), ("push", "4*mm")],
+        label: "four times the mass damping of the push (80 1/s), to 4 mm",
+        record: false,
+        analysis: None,
+    },
+    Case {
+        id: "j7d_p20",
+        script: "scripts/j7d.rhai",
+        sets: &[("numerics", "#{ penalty: 20.0 }")],
+        label: "joint penalty 20 E",
+        record: false,
+        analysis: None,
+    },
+    Case {
+        id: "j7d_p40",
+        script: "scripts/j7d.rhai",
+        sets: &[("numerics", "#{ penalty: 40.0 }")],
+        label: "joint penalty 40 E",
+        record: false,
+        analysis: None,
+    },
+    Case {
+        id: "j7d_uncracked_units",
+        script: "scripts/j7d.rhai",
+        sets: &[("fracturable", "[]")],
+        label: "units that cannot crack (elastic, crushing kept)",
+        record: false,
+        analysis: None,
+    },
+    Case {
         id: "dry_30",
         script: "scripts/dry_stone_wall.rhai",
         sets: &[("vertical", "30*kN"), ("rate", "25*mm_s")],
@@ -423,6 +463,19 @@ fn write_page(
         let _ = writeln!(md, "| K = {k} N/m | {p:.1} | {v:.0} |");
     }
     let _ = writeln!(md, "| none (pre-compression constant) | {pf:.1} | 0 |\n\nJ7D with K = 3e8 N/m: {p7r:.1} kN against {p7:.1} kN rigid ({}): the high pre-compression wall hardly feels the restraint, the low one is governed by it. The J4D experiment (45–55 kN) lies in the range of a rig about as stiff as the wall; the J7D experiment is above every fdem run.\n", err_pct(p7r, p7));
+    let j7 = |id: &str| peak(get(results, id)).0;
+    let _ = writeln!(md, "## What the J7D peak does not depend on\n\nJ7D is below the test and further below the paper's FDEM. These runs change one numerical or modelling choice each:\n\n| change | J7D peak (kN) | against the default run |\n|---|---|---|\n| default: 100 mm/s, mass damping 20 1/s, joint penalty 10 E | {p7:.1} | – |");
+    let numerical = ["j7d_slow", "j7d_damped", "j7d_p20", "j7d_p40"];
+    for id in numerical {
+        let label = CASES.iter().find(|c| c.id == id).map_or("", |c| c.label);
+        let _ = writeln!(md, "| {label} | {:.1} | {:+.1} % |", j7(id), 100.0 * (j7(id) / p7 - 1.0));
+    }
+    let pu = j7("j7d_uncracked_units");
+    let spread = numerical
+        .iter()
+        .map(|id| (j7(id) / p7 - 1.0).abs())
+        .fold(0.0, f64::max);
+    let _ = writeln!(md, "| units that cannot crack (elastic, crushing kept) | {pu:.1} | {} |\n\nRate, damping and joint penalty move the J7D peak by at most {:.1} %: it is converged in them and quasi-static. Even with units that cannot crack the peak is {pu:.1} kN, so the cracks through units take {:.0} % off it, and the joints alone carry {} than the derived paper value of 167 kN.\n", err_pct(pu, p7), 100.0 * spread, 100.0 * (1.0 - p7 / pu), if pu < 167.0 { "less" } else { "more" });
     let dry_rows: Vec<(f64, f64)> = [("dry_30", 30.0), ("dry", 100.0), ("dry_200", 200.0)]
         .iter()
         .map(|(id, n)| (*n, peak(get(results, id)).0))
