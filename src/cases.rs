@@ -168,19 +168,13 @@ pub fn run_case(root: &Path, out: &Path, c: &Case, reuse: bool, tag: &str) -> Re
     std::fs::create_dir_all(&dir).map_err(io(&dir))?;
     eprintln!("{tag}: {} ({})", c.id, c.label);
     let opts = ScriptOptions {
-        out: dir.clone(),
-        quiet: true,
-        stdlib: None,
-        import_path: vec![],
-        max_triangles: None,
-        check: false,
-        max_steps: None,
         record,
         params: c
             .sets
             .iter()
             .map(|(k, v)| (k.to_string(), v.to_string()))
             .collect(),
+        ..ScriptOptions::new(dir.clone())
     };
     let (records, _) = run_script(&root.join(c.script), opts)?;
     if records.is_empty() {

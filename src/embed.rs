@@ -1,5 +1,5 @@
 //! fdem inside a Rust program: run a script file with parameters, or a model built in Rust.
-use crate::script::{run_script, RecordSpec, ScriptOptions};
+use crate::script::{run_script, ScriptOptions};
 use crate::{Model, Result, RunResult, Simulation};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -37,17 +37,7 @@ impl Script {
             .file_stem()
             .map_or_else(|| "run".into(), |s| s.to_string_lossy().to_string());
         Self {
-            opts: ScriptOptions {
-                out: PathBuf::from("out").join(stem),
-                quiet: true,
-                stdlib: None,
-                import_path: vec![],
-                max_triangles: None,
-                check: false,
-                max_steps: None,
-                record: RecordSpec::default(),
-                params: vec![],
-            },
+            opts: ScriptOptions::new(PathBuf::from("out").join(stem)),
             path,
         }
     }

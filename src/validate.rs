@@ -468,7 +468,12 @@ fn write_page(
     let numerical = ["j7d_slow", "j7d_damped", "j7d_p20", "j7d_p40"];
     for id in numerical {
         let label = CASES.iter().find(|c| c.id == id).map_or("", |c| c.label);
-        let _ = writeln!(md, "| {label} | {:.1} | {:+.1} % |", j7(id), 100.0 * (j7(id) / p7 - 1.0));
+        let _ = writeln!(
+            md,
+            "| {label} | {:.1} | {:+.1} % |",
+            j7(id),
+            100.0 * (j7(id) / p7 - 1.0)
+        );
     }
     let pu = j7("j7d_uncracked_units");
     let spread = numerical

@@ -12,6 +12,16 @@ mod cli {
             .unwrap()
     }
 
+    /// Everything a finished child wrote to its piped stderr.
+    pub fn take_stderr(child: &mut std::process::Child) -> String {
+        use std::io::Read;
+        let mut err = String::new();
+        if let Some(mut e) = child.stderr.take() {
+            let _ = e.read_to_string(&mut err);
+        }
+        err
+    }
+
     mod bonds;
     mod fuzz;
     mod record;

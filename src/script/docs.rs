@@ -70,15 +70,8 @@ pub const API_DOCS: &[(&str, &str)] = &[
 
 fn engine() -> Engine {
     let opts = ScriptOptions {
-        out: ".".into(),
-        quiet: true,
-        stdlib: None,
-        import_path: vec![],
-        max_triangles: None,
         check: true,
-        max_steps: None,
-        record: Default::default(),
-        params: vec![],
+        ..ScriptOptions::new(".")
     };
     let ctx = Rc::new(RefCell::new(Context::new(opts, Path::new("."))));
     let mut e = Engine::new();

@@ -34,6 +34,23 @@ pub struct ScriptOptions {
     pub params: Vec<(String, String)>,
 }
 
+impl ScriptOptions {
+    /// Quiet runs into `out`, nothing recorded, no parameters, the embedded stdlib.
+    pub fn new(out: impl Into<PathBuf>) -> Self {
+        Self {
+            out: out.into(),
+            quiet: true,
+            stdlib: None,
+            import_path: vec![],
+            max_triangles: None,
+            check: false,
+            max_steps: None,
+            record: RecordSpec::default(),
+            params: vec![],
+        }
+    }
+}
+
 /// Recording files and frame rate of a run.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RecordSpec {

@@ -9,15 +9,8 @@ fn scenes(body: &str) -> Vec<fdem::ModelBuilder> {
     let file = dir.join("bond.rhai");
     std::fs::write(&file, body).unwrap();
     let opts = ScriptOptions {
-        out: dir.join("out"),
-        quiet: true,
-        stdlib: None,
-        import_path: vec![],
-        max_triangles: None,
         check: true,
-        max_steps: None,
-        record: Default::default(),
-        params: vec![],
+        ..ScriptOptions::new(dir.join("out"))
     };
     run_script(&file, opts)
         .map_err(|e| e.to_string())

@@ -143,14 +143,7 @@ fn run_limited(args: &[&str]) -> Result<(Option<i32>, String), String> {
     let start = Instant::now();
     loop {
         if let Some(status) = child.try_wait().unwrap() {
-            let mut err = String::new();
-            use std::io::Read;
-            child
-                .stderr
-                .take()
-                .unwrap()
-                .read_to_string(&mut err)
-                .unwrap();
+            let err = super::take_stderr(&mut child);
             return Ok((status.code(), err));
         }
         if start.elapsed() > LIMIT {

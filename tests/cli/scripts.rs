@@ -545,14 +545,7 @@ fn ctrl_c_stops_a_run_and_keeps_its_rows() {
     // the run's rows are written when it ends; 1.5 s is well into the 100 s of it
     std::thread::sleep(std::time::Duration::from_millis(1500));
     if let Some(status) = child.try_wait().unwrap() {
-        let mut err = String::new();
-        use std::io::Read;
-        child
-            .stderr
-            .take()
-            .unwrap()
-            .read_to_string(&mut err)
-            .unwrap();
+        let err = super::take_stderr(&mut child);
         panic!("the run ended ({status}) before it was interrupted: {err}");
     }
     assert_eq!(rows(), 0, "no rows before the run ends");
