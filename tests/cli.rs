@@ -24,6 +24,7 @@ mod cli {
 
     mod bonds;
     mod fuzz;
+    mod install;
     mod record;
     mod scripts;
     mod validation;

@@ -6,6 +6,7 @@ mod options;
 mod run_api;
 mod runner;
 mod shapes;
+mod specs;
 mod stdlib;
 
 pub use docs::{api_markdown, registered_names, API_DOCS};
