@@ -210,3 +210,20 @@ pub struct Model {
     /// Velocity histories `(t, v)` (s, m/s), piecewise linear, for `Dof::History`.
     pub histories: Vec<Vec<[f64; 2]>>,
 }
+
+impl Model {
+    /// Whether crack element `j` joins two different blocks (a mortar joint) rather than
+    /// two triangles of one unit.
+    pub fn joint_between_blocks(&self, j: usize) -> bool {
+        let t = self.joints[j].tris;
+        self.tri_body[t[0] as usize] != self.tri_body[t[1] as usize]
+    }
+
+    /// `(crack elements inside units, mortar joints between blocks)`.
+    pub fn joint_counts(&self) -> (usize, usize) {
+        let between = (0..self.joints.len())
+            .filter(|&j| self.joint_between_blocks(j))
+            .count();
+        (self.joints.len() - between, between)
+    }
+}

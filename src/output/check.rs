@@ -11,21 +11,10 @@ use std::path::Path;
 /// estimated 19 s on 2 threads, measured 17 s.
 const TRIANGLE_STEPS_PER_S: f64 = 1.1e7;
 
-/// Counts crack elements inside units and joints between different blocks.
-fn joint_kinds(sim: &Simulation) -> (usize, usize) {
-    let m = &sim.model;
-    let between = m
-        .joints
-        .iter()
-        .filter(|j| m.tri_body[j.tris[0] as usize] != m.tri_body[j.tris[1] as usize])
-        .count();
-    (m.joints.len() - between, between)
-}
-
 /// A few lines describing the model, its time step and the expected cost.
 pub fn check_report(name: &str, sim: &Simulation) -> String {
     let m = &sim.model;
-    let (inside, between) = joint_kinds(sim);
+    let (inside, between) = m.joint_counts();
     let duration: f64 = m.phases.iter().map(|p| p.duration).sum();
     let steps = (duration / sim.dt).ceil();
     let threads = rayon::current_num_threads() as f64;

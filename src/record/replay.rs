@@ -65,10 +65,8 @@ impl Topology {
                 })
                 .collect(),
             joints: m.joints.iter().map(|j| j.nodes).collect(),
-            joint_between_blocks: m
-                .joints
-                .iter()
-                .map(|j| m.tri_body[j.tris[0] as usize] != m.tri_body[j.tris[1] as usize])
+            joint_between_blocks: (0..m.joints.len())
+                .map(|j| m.joint_between_blocks(j))
                 .collect(),
         }
     }

@@ -48,7 +48,10 @@ pub struct RunResult {
     pub steps: u64,
     pub wall_time: f64,
     pub limit: StepLimit,
+    /// `(nodes, triangles, crack elements)`; the crack elements split into those inside
+    /// units and the mortar joints between blocks in `joint_counts`.
     pub counts: (usize, usize, usize),
+    pub joint_counts: (usize, usize),
     /// Crack elements broken by the end of the run.
     pub broken: usize,
     /// Contact pairs in the last broad-phase list, and how many detections ran.
@@ -380,6 +383,7 @@ impl Simulation {
             wall_time: clock.elapsed().as_secs_f64(),
             limit: self.limit.clone(),
             counts: self.counts(),
+            joint_counts: self.model.joint_counts(),
             broken: self.joint_broken.iter().filter(|&&b| b).count(),
             contact_pairs: self.contact_pairs(),
             detections: self.detections(),
@@ -428,6 +432,7 @@ impl Simulation {
             wall_time: 0.0,
             limit: self.limit.clone(),
             counts: self.counts(),
+            joint_counts: self.model.joint_counts(),
             broken: 0,
             contact_pairs: 0,
             detections: 0,

@@ -582,3 +582,36 @@ fn curved_shapes_keep_their_area_and_run() {
     }
     assert!(v[1] < v[0], "a coarser tolerance loses more area");
 }
+
+/// summary.json splits the crack elements into those inside units and the mortar joints
+/// between bonded blocks, with the same numbers `fdem check` prints.
+#[test]
+fn summary_counts_mortar_joints_and_unit_crack_elements() {
+    let tail = "s.block(\"a\", rect(0, 0, 0.2, 0.1), #{ material: \"stone\", grid: [2, 1], thickness: 0.1, group: \"g\" });\ns.block(\"b\", rect(0.2, 0, 0.2, 0.1), #{ material: \"stone\", grid: [2, 1], thickness: 0.1, group: \"g\" });\ns.bond(\"g\", \"stone\");\ns.fix(#{ body: \"base\" });\ns.phase(\"p\", #{ duration: 1e-5 });\ns.run();\n";
+    let (file, out) = write_script("joint_counts", &format!("{BASE}{tail}"));
+    let o = fdem(&file, &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let n = |k: &str| s[k].as_u64().unwrap();
+    // two 2 x 1 grids: 3 internal edges each inside the units; the shared edge of the two
+    // blocks is split by the grid into 1 joint
+    assert_eq!(n("crack_elements_in_units"), 6, "{s}");
+    assert_eq!(n("mortar_joints"), 1, "{s}");
+    assert_eq!(n("interface_elements"), n("mortar_joints"));
+    assert_eq!(
+        n("crack_elements"),
+        n("crack_elements_in_units") + n("mortar_joints")
+    );
+    let c = super::run_fdem([
+        "check",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let text = String::from_utf8_lossy(&c.stdout);
+    assert!(
+        text.contains("6 crack elements in units, 1 bonded joints"),
+        "{text}"
+    );
+}
