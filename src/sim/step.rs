@@ -97,10 +97,10 @@ impl Simulation {
             tri_f,
             joint_f,
             contacts,
-            tri_slot_start: ts,
-            tri_slots: tl,
-            joint_slot_start: js,
-            joint_slots: jl,
+            tri_slot_start,
+            tri_slots,
+            joint_slot_start,
+            joint_slots,
             mass,
             inv_mass,
             f_ext: fext,
@@ -110,7 +110,8 @@ impl Simulation {
             chunk_h_inv2: chunk_hi2,
             ..
         } = self;
-        let (pair_f, cs, cl) = (&contacts.forces, &contacts.slot_start, &contacts.slots);
+        let (pair_f, pair_slot_start, pair_slots) =
+            (&contacts.forces, &contacts.slot_start, &contacts.slots);
         x.par_chunks_mut(CHUNK)
             .zip(v.par_chunks_mut(CHUNK))
             .zip(reaction.par_chunks_mut(CHUNK))
@@ -120,9 +121,9 @@ impl Simulation {
                 let mut p = Partial::default();
                 for k in 0..xc.len() {
                     let i = c * CHUNK + k;
-                    let ft = gather(ts, tl, tri_f, i);
-                    let fj = gather(js, jl, joint_f, i);
-                    let fc = gather(cs, cl, pair_f, i);
+                    let ft = gather(tri_slot_start, tri_slots, tri_f, i);
+                    let fj = gather(joint_slot_start, joint_slots, joint_f, i);
+                    let fc = gather(pair_slot_start, pair_slots, pair_f, i);
                     let m = mass[i];
                     let fe = [fext[i][0] + m * g[0], fext[i][1] + m * g[1]];
                     let f = [ft[0] + fj[0] + fc[0] + fe[0], ft[1] + fj[1] + fc[1] + fe[1]];
