@@ -331,12 +331,22 @@ fn foxglove_scenes_validate_against_the_published_schema() {
             std::process::Command::new("python3")
                 .args(["-m", "venv"])
                 .arg(&venv),
-        ) && quiet(std::process::Command::new(venv.join("bin/pip")).args([
-            "install",
-            "--quiet",
-            "mcap>=1.2",
-            "jsonschema>=4",
-        ])) && imports());
+        ) && quiet(
+            // bounded, so that a machine without PyPI skips within minutes
+            std::process::Command::new("timeout")
+                .arg("180")
+                .arg(venv.join("bin/pip"))
+                .args([
+                    "install",
+                    "--quiet",
+                    "--timeout",
+                    "20",
+                    "--retries",
+                    "1",
+                    "mcap>=1.2",
+                    "jsonschema>=4",
+                ]),
+        ) && imports());
     let schema = target.join("foxglove-SceneUpdate.json");
     let have_schema = schema.exists()
         || quiet(

@@ -7,7 +7,9 @@ dest="$1"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cd "$work"
-npm pack --silent @foxglove/schemas@2 > /dev/null
+# bounded, so that a machine without the npm registry gives up within two minutes
+timeout 120 npm pack --silent --fetch-retries 1 --fetch-timeout 30000 @foxglove/schemas@2 > /dev/null
 tar xzf foxglove-schemas-*.tgz
 node -e 'const j = require(process.argv[1]); process.stdout.write(JSON.stringify(j.SceneUpdate));' \
-    "$work/package/dist/jsonschema/index.js" > "$dest"
+    "$work/package/dist/jsonschema/index.js" > "$work/SceneUpdate.json"
+mv "$work/SceneUpdate.json" "$dest"
