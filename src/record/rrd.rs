@@ -173,6 +173,7 @@ impl RrdRecorder {
         if self.columns.is_empty() {
             self.columns = values.iter().map(|(k, _)| k.to_string()).collect();
             self.values = vec![vec![]; self.columns.len()];
+            self.send_blueprint()?;
         }
         self.steps.push(step as i64);
         self.times.push(time);
@@ -183,6 +184,37 @@ impl RrdRecorder {
             self.send_scalars()?;
         }
         Ok(())
+    }
+
+    /// The viewer's layout: the wall on the left; on the right the measures (their names
+    /// carry their units) above the energies in J.
+    fn send_blueprint(&self) -> Result<()> {
+        use rerun::blueprint::{
+            Blueprint, BlueprintActivation, Horizontal, Spatial3DView, TimeSeriesView, Vertical,
+        };
+        let curves = |energy: bool| -> Vec<String> {
+            self.columns
+                .iter()
+                .filter(|c| c.ends_with("_J") == energy && c.as_str() != "dt_s")
+                .map(|c| format!("/curves/{c}"))
+                .collect()
+        };
+        let wall = Spatial3DView::new("wall").with_origin("/").with_contents([
+            "/wall",
+            "/cracks/**",
+            "/contacts",
+        ]);
+        let right = Vertical::new([
+            TimeSeriesView::new("measures")
+                .with_contents(curves(false))
+                .into(),
+            TimeSeriesView::new("energy (J)")
+                .with_contents(curves(true))
+                .into(),
+        ]);
+        Blueprint::new(Horizontal::new([wall.into(), right.into()]).with_column_shares([0.6, 0.4]))
+            .send(self.stream()?, BlueprintActivation::default())
+            .map_err(|e| err(&self.path, e))
     }
 
     fn send_scalars(&mut self) -> Result<()> {

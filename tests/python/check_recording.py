@@ -36,7 +36,7 @@ def main(mcap_path, rrd_path, curve_path):
                 topology = data
             elif channel.topic == "/fdem/frame":
                 frames.append(data)
-            else:
+            elif channel.topic == "/fdem/scalars":
                 rows.append(data)
     if topology is None:
         fail("no topology")
@@ -86,6 +86,26 @@ def main(mcap_path, rrd_path, curve_path):
         fail(f"{rrd_path}: {meshes} meshes for {len(frames)} frames")
     print(f"rrd: {len(entities)} entities, {len(values)} rows of {k} equal the MCAP, "
           f"{meshes} meshes")
+
+    # the blueprint: the wall's 3D view beside the measures and the energies
+    reader = RrdReader(rrd_path)
+    blueprints = reader.blueprints()
+    if len(blueprints) != 1:
+        fail(f"{rrd_path}: {len(blueprints)} blueprints")
+    views = {}
+    for ch in reader.store(store=blueprints[0]).stream().to_chunks():
+        rb = ch.to_record_batch()
+        if "ViewBlueprint:display_name" in rb.schema.names:
+            views[str(ch.entity_path)] = rb.column("ViewBlueprint:display_name").to_pylist()[0][0]
+        if "ViewContents:query" in rb.schema.names:
+            views[str(ch.entity_path)] = rb.column("ViewContents:query").to_pylist()[0]
+    names = sorted(v for v in views.values() if isinstance(v, str))
+    if names != ["energy (J)", "measures", "wall"]:
+        fail(f"{rrd_path}: blueprint views {names}")
+    queries = [q for q in views.values() if isinstance(q, list)]
+    if not any(f"/curves/{k}" in q for q in queries):
+        fail(f"{rrd_path}: no view shows /curves/{k}")
+    print(f"rrd blueprint: views {', '.join(names)}")
     print("ok")
 
 
