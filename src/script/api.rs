@@ -422,22 +422,7 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
         "numerics",
         &["s: Scene", "settings: map"],
         |s: &mut Scene, m: Map| -> RResult<()> {
-            check_keys(
-                &m,
-                &[
-                    "dt_safety",
-                    "dt",
-                    "penalty",
-                    "contact_penalty",
-                    "tangential",
-                    "contact_damping",
-                    "buffer",
-                    "samples",
-                    "mass_scaling",
-                    "max_triangles",
-                ],
-                "numerics",
-            )?;
+            check_keys(&m, &super::keys::names(super::keys::NUMERICS), "numerics")?;
             let mut b = s.0.borrow_mut();
             let n = &mut b.numerics;
             n.dt_safety = num_or(&m, "dt_safety", n.dt_safety)?;

@@ -73,11 +73,7 @@ pub fn check_keys(m: &Map, allowed: &[&str], ctx: &str) -> RResult<()> {
 
 /// A selection map: `#{ body: "top", tag: "unit", side: "bottom", region: [x0, y0, x1, y1] }`.
 pub fn selector(m: &Map) -> RResult<Selector> {
-    check_keys(
-        m,
-        &["body", "tag", "side", "region", "name_prefix"],
-        "selection",
-    )?;
+    check_keys(m, &super::keys::names(super::keys::SELECTION), "selection")?;
     let side = match get_str(m, "side")? {
         Some(s) => Some(s.parse().or_else(|e: String| err(e))?),
         None => None,

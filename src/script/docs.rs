@@ -146,6 +146,7 @@ pub fn api_markdown() -> String {
             .unwrap_or((doc, String::new()));
         out += &format!("\n{text}\n\nExample: {example}\n\n");
     }
+    out += &super::keys::markdown();
     out += "## Stdlib modules\n\nImport by name: `import \"bonds\" as bonds;`.\n\n";
     let e = engine();
     for (stem, src) in super::stdlib::MODULES {

@@ -2,6 +2,7 @@
 mod api;
 mod convert;
 mod docs;
+mod keys;
 mod options;
 mod run_api;
 mod runner;

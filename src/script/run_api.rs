@@ -15,7 +15,7 @@ pub(super) fn run(ctx: &Rc<RefCell<Context>>, s: &Scene, name: Option<&str>) -> 
 /// (file names inside the output folder), a frame every `every` curve rows or `fps` frames
 /// per simulated second.
 pub(super) fn run_options(ctx: &Rc<RefCell<Context>>, s: &Scene, o: &Map) -> RResult<RunHandle> {
-    check_keys(o, &["name", "mcap", "rrd", "every", "fps"], "run")?;
+    check_keys(o, &super::keys::names(super::keys::RUN), "run")?;
     let name = get_str(o, "name")?;
     let inside = |key: &str| -> RResult<Option<std::path::PathBuf>> {
         let Some(file) = get_str(o, key)? else {

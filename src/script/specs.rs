@@ -2,6 +2,7 @@
 //! each key checked and converted to SI.
 use super::api::Shape;
 use super::convert::*;
+use super::keys::{self, names};
 use crate::fem::{CompressionSpec, HillSpec, Orthotropic};
 use crate::geometry::Mesher;
 use crate::joint::CrackLaw;
@@ -10,36 +11,7 @@ use crate::model::{Dof, EndCondition, Fidelity, LoadRamp, Solid};
 use rhai::{Array, Dynamic, Map};
 
 pub(super) fn material(name: &str, m: &Map) -> RResult<Solid> {
-    let keys = [
-        "E",
-        "Ex",
-        "Ey",
-        "nu",
-        "G",
-        "density",
-        "ft",
-        "fs",
-        "GfI",
-        "GfII",
-        "mu",
-        "friction",
-        "damping",
-        "law",
-        "fc",
-        "fcx",
-        "fcy",
-        "Gfc",
-        "Gfcx",
-        "Gfcy",
-        "eps_c",
-        "eps_cx",
-        "eps_cy",
-        "hill_beta",
-        "hill_gamma",
-        "mu_r",
-        "kt_kc_crack",
-        "GfII_per_MPa",
-    ];
+    let keys = names(keys::MATERIAL);
     if m.contains_key("kt_kc") {
         return err(format!(
             "material `{name}`: `kt_kc` is gone: the Hill-type compression law unloads along the elastic moduli (docs/materials.md)"
@@ -122,20 +94,7 @@ pub(super) fn compression(name: &str, m: &Map, ex: f64, ey: f64) -> RResult<Opti
 }
 
 pub(super) fn block(name: &str, shape: &Shape, m: &Map) -> RResult<BlockSpec> {
-    check_keys(
-        m,
-        &[
-            "material",
-            "fidelity",
-            "size",
-            "grid",
-            "thickness",
-            "tag",
-            "group",
-            "axes",
-        ],
-        &format!("block `{name}`"),
-    )?;
+    check_keys(m, &names(keys::BLOCK), &format!("block `{name}`"))?;
     let fidelity = match get_str(m, "fidelity")?.as_deref().unwrap_or("fracturable") {
         "fracturable" => Fidelity::Fracturable,
         "elastic" => Fidelity::Elastic,
@@ -181,7 +140,7 @@ pub(super) fn block(name: &str, shape: &Shape, m: &Map) -> RResult<BlockSpec> {
 
 pub(super) fn dof(v: Option<&Dynamic>) -> RResult<Option<Dof>> {
     if let Some(m) = v.and_then(|v| v.clone().try_cast::<Map>()) {
-        check_keys(&m, &["history"], "motion")?;
+        check_keys(&m, &names(keys::HISTORY), "motion")?;
         return Ok(Some(Dof::History(need_whole(&m, "history", "motion", 0)?)));
     }
     let Some(v) = v else { return Ok(None) };
@@ -198,7 +157,7 @@ pub(super) fn dof(v: Option<&Dynamic>) -> RResult<Option<Dof>> {
 }
 
 pub(super) fn motion(m: &Map) -> RResult<MotionSpec> {
-    check_keys(m, &["nodes", "x", "y"], "motion")?;
+    check_keys(m, &names(keys::MOTION), "motion")?;
     let sel = m
         .get("nodes")
         .and_then(|v| v.clone().try_cast::<Map>())
@@ -210,18 +169,7 @@ pub(super) fn motion(m: &Map) -> RResult<MotionSpec> {
 }
 
 pub(super) fn phase(name: &str, m: &Map) -> RResult<PhaseSpec> {
-    check_keys(
-        m,
-        &[
-            "duration",
-            "ramp",
-            "move",
-            "mass_damping",
-            "velocity_ramp",
-            "stop_when",
-        ],
-        &format!("phase `{name}`"),
-    )?;
+    check_keys(m, &names(keys::PHASE), &format!("phase `{name}`"))?;
     let mut p = PhaseSpec::new(name, need_num(m, "duration", &format!("phase `{name}`"))?);
     p.mass_damping = num_or(m, "mass_damping", 0.0)?;
     p.velocity_ramp = num_or(m, "velocity_ramp", 0.0)?;
@@ -236,7 +184,7 @@ pub(super) fn phase(name: &str, m: &Map) -> RResult<PhaseSpec> {
         let r = r
             .try_cast::<Map>()
             .map_or_else(|| err("ramp entries are #{ load, to, over }"), Ok)?;
-        check_keys(&r, &["load", "to", "over"], "ramp")?;
+        check_keys(&r, &names(keys::RAMP), "ramp")?;
         p.ramps.push(LoadRamp {
             load: need_whole(&r, "load", "ramp", 0)?,
             to: need_num(&r, "to", "ramp")?,
@@ -254,11 +202,7 @@ pub(super) fn phase(name: &str, m: &Map) -> RResult<PhaseSpec> {
             || err("stop_when entries are #{ measure, reaches | drops_below }"),
             Ok,
         )?;
-        check_keys(
-            &u,
-            &["measure", "reaches", "drops_below", "collapse"],
-            "stop_when",
-        )?;
+        check_keys(&u, &names(keys::STOP_WHEN), "stop_when")?;
         if let Some(speed) = get_num(&u, "collapse")? {
             p.until.push(EndCondition::Collapse(speed));
             continue;
