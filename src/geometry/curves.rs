@@ -1,7 +1,8 @@
-//! Curved outlines (circles, rounded rectangles, ring sectors for voussoirs), flattened by
-//! lyon into polygons whose chords stay within a stated tolerance of the true curve.
+//! Curved outlines (circles, rounded rectangles, ring sectors for voussoirs, stones rounded
+//! by Bézier corners), flattened by lyon into polygons whose chords stay within a stated
+//! tolerance of the true curve.
 use super::Polygon;
-use lyon::geom::{point, vector, Angle, Arc};
+use lyon::geom::{point, vector, Angle, Arc, QuadraticBezierSegment};
 
 /// Default flattening tolerance (m): the largest gap between a chord and its arc.
 pub const TOLERANCE: f64 = 2e-4;
@@ -58,6 +59,29 @@ pub fn rounded_rect(x: f64, y: f64, w: f64, h: f64, r: f64, tol: f64) -> Polygon
     Polygon::new(pts)
 }
 
+/// A smooth closed outline through the midpoints of a polygon's edges: each corner is
+/// replaced by the quadratic Bézier segment from the midpoint before it to the midpoint
+/// after it, with the corner as its control point (a rounded, irregular stone); flattened
+/// within `tol` (m).
+pub fn rounded_polygon(points: &[[f64; 2]], tol: f64) -> Polygon {
+    let n = points.len();
+    let mid = |a: [f64; 2], b: [f64; 2]| point(0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]));
+    let mut out = vec![];
+    for i in 0..n {
+        let (prev, p, next) = (points[(i + n - 1) % n], points[i], points[(i + 1) % n]);
+        let seg = QuadraticBezierSegment {
+            from: mid(prev, p),
+            ctrl: point(p[0], p[1]),
+            to: mid(p, next),
+        };
+        out.push([seg.from.x, seg.from.y]);
+        // every flattened point after the start; the end is the next segment's start
+        let pts: Vec<[f64; 2]> = seg.flattened(tol).map(|q| [q.x, q.y]).collect();
+        out.extend_from_slice(&pts[..pts.len().saturating_sub(1)]);
+    }
+    Polygon::new(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -110,5 +134,23 @@ mod tests {
         assert!((rr.area() - exact).abs() < 1e-6, "{} vs {exact}", rr.area());
         assert!(rr.is_simple());
         assert_eq!(rounded_rect(0.0, 0.0, 0.2, 0.1, 0.0, 1e-4).points.len(), 4);
+    }
+
+    /// A unit square with Bézier corners: each corner loses a third of the triangle between
+    /// its two edge midpoints, so the area is 1 − 4 · (1/3 · 1/8) = 5/6.
+    #[test]
+    fn a_square_with_bezier_corners() {
+        let sq = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        for tol in [1e-3, 1e-5] {
+            let p = rounded_polygon(&sq, tol);
+            // the inscribed flattening falls short of the curve's area by O(tol · perimeter)
+            let short = 5.0 / 6.0 - p.area();
+            assert!(
+                short >= -1e-12 && short < 4.0 * tol,
+                "tol {tol}: area {}",
+                p.area()
+            );
+            assert!(p.is_simple());
+        }
     }
 }

@@ -36,6 +36,7 @@ pub const API_DOCS: &[(&str, &str)] = &[
     ("circle", "A circle about `cx, cy` of radius `r` (m), flattened by lyon into chords that stay within `tolerance` (m, default 0.2 mm) of the arc. A chord of a circle of radius r at tolerance t is about 2√(2 r t) long; chords much shorter than the mesh size refine the mesh along the curve (and so shorten Δt), so give a coarse mesh a coarser tolerance. `circle(0.5, 0.3, 0.1)`"),
     ("rounded_rect", "A rectangle from its lower-left corner and size with corners rounded to radius `r` (m, at most half the shorter side), arcs within `tolerance` (m, default 0.2 mm). `rounded_rect(0, 0, 0.3, 0.2, 0.03)`"),
     ("ring_sector", "A ring sector, a voussoir with curved intrados and extrados: radii `r_in` < `r_out` about `cx, cy` (m), from angle `a0` to `a1` (degrees, counter-clockwise from +x), arcs within `tolerance` (m, default 0.2 mm). `ring_sector(0, 0, 1.0, 1.2, 80, 92)`"),
+    ("rounded_polygon", "A rounded, irregular stone: a smooth closed outline through the midpoints of the polygon's edges, each corner replaced by a quadratic Bézier segment with the corner as control point, flattened by lyon within `tolerance` (m, default 0.2 mm). `rounded_polygon([[0, 0], [0.3, 0.02], [0.28, 0.2], [0.02, 0.17]])`"),
     ("translate", "A copy moved by `dx, dy` (m). `rect(0, 0, 1, 1).translate(0.5, 0)`"),
     ("rotate", "A copy rotated by `degrees` about `cx, cy` (m). `shape.rotate(30, 0, 0)`"),
     ("area", "Area of a shape (m²). `rect(0, 0, 2, 1).area`"),

@@ -3,7 +3,7 @@
 use super::api::Shape;
 use super::convert::{err, num, RResult};
 use super::docs::named;
-use crate::geometry::curves::{circle, ring_sector, rounded_rect, TOLERANCE};
+use crate::geometry::curves::{circle, ring_sector, rounded_polygon, rounded_rect, TOLERANCE};
 use rhai::{Dynamic, Engine};
 
 fn positive(v: f64, what: &str, f: &str) -> RResult<f64> {
@@ -91,7 +91,40 @@ fn make_sector(
     )))
 }
 
+fn make_rounded_polygon(a: rhai::Array, tol: f64) -> RResult<Shape> {
+    let pts = super::convert::points(&a)?;
+    if pts.len() < 3 {
+        return err(format!(
+            "rounded_polygon: {} points, at least 3 are needed",
+            pts.len()
+        ));
+    }
+    let size = crate::geometry::Polygon::new(pts.clone()).bounds();
+    let tol = tolerance(
+        tol,
+        (size[2] - size[0]).max(size[3] - size[1]),
+        "rounded_polygon",
+    )?;
+    let p = rounded_polygon(&pts, tol);
+    if !p.is_simple() {
+        return err("rounded_polygon: the outline crosses itself");
+    }
+    Ok(Shape(p))
+}
+
 pub(super) fn register(engine: &mut Engine) {
+    named(
+        engine,
+        "rounded_polygon",
+        &["points: [[m,m]]", "Shape"],
+        |a: rhai::Array| make_rounded_polygon(a, TOLERANCE),
+    );
+    named(
+        engine,
+        "rounded_polygon",
+        &["points: [[m,m]]", "tolerance: m", "Shape"],
+        |a: rhai::Array, tol: Dynamic| make_rounded_polygon(a, num(&tol, "tolerance")?),
+    );
     named(
         engine,
         "circle",

@@ -560,7 +560,7 @@ fn ctrl_c_stops_a_run_and_keeps_its_rows() {
 /// and runs.
 #[test]
 fn curved_shapes_keep_their_area_and_run() {
-    let tail = "let a = circle(0, 0, 0.1).area;\nlet b = circle(0, 0, 0.1, 1e-3).area;\nprint(`areas ${a} ${b}`);\ns.block(\"pebble\", circle(0.2, 0.1001, 0.1), #{ material: \"stone\", size: 0.03, thickness: 0.1 });\ns.block(\"v\", ring_sector(0.2, 0.0, 0.4, 0.5, 60, 80), #{ material: \"stone\", size: 0.03, thickness: 0.1 });\ns.fix(#{ body: \"base\" });\ns.gravity(g_earth);\ns.phase(\"drop\", #{ duration: 2e-3 });\ns.run();\n";
+    let tail = "let a = circle(0, 0, 0.1).area;\nlet b = circle(0, 0, 0.1, 1e-3).area;\nlet q = rounded_polygon([[0, 0], [1, 0], [1, 1], [0, 1]]).area;\nprint(`areas ${a} ${b}`);\nprint(`rounded square ${q}`);\ns.block(\"pebble\", circle(0.2, 0.1001, 0.1), #{ material: \"stone\", size: 0.03, thickness: 0.1 });\ns.block(\"v\", ring_sector(0.2, 0.0, 0.4, 0.5, 60, 80), #{ material: \"stone\", size: 0.03, thickness: 0.1 });\ns.fix(#{ body: \"base\" });\ns.gravity(g_earth);\ns.phase(\"drop\", #{ duration: 2e-3 });\ns.run();\n";
     let (file, out) = write_script("curves", &format!("{BASE}{tail}"));
     let o = fdem(&file, &out);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -581,6 +581,10 @@ fn curved_shapes_keep_their_area_and_run() {
         );
     }
     assert!(v[1] < v[0], "a coarser tolerance loses more area");
+    // a unit square with Bézier corners: 5/6, less what the 0.2 mm flattening cuts off
+    let line = text.lines().find(|l| l.starts_with("rounded square")).unwrap();
+    let q: f64 = line.rsplit(' ').next().unwrap().parse().unwrap();
+    assert!(q <= 5.0 / 6.0 && q > 5.0 / 6.0 - 8e-4, "{q}");
 }
 
 /// summary.json splits the crack elements into those inside units and the mortar joints
