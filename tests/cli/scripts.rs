@@ -582,7 +582,10 @@ fn curved_shapes_keep_their_area_and_run() {
     }
     assert!(v[1] < v[0], "a coarser tolerance loses more area");
     // a unit square with Bézier corners: 5/6, less what the 0.2 mm flattening cuts off
-    let line = text.lines().find(|l| l.starts_with("rounded square")).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("rounded square"))
+        .unwrap();
     let q: f64 = line.rsplit(' ').next().unwrap().parse().unwrap();
     assert!(q <= 5.0 / 6.0 && q > 5.0 / 6.0 - 8e-4, "{q}");
 }
