@@ -2,6 +2,7 @@
 //! the deformed wall (a triangle list coloured by compressive stress) and its broken
 //! crack elements (red line segments), so that Foxglove's 3D panel draws the run.
 use super::replay::{RecordedFrame, Topology};
+use super::stress_rgb;
 use serde::Serialize;
 
 /// Topic of the scene updates.
@@ -10,18 +11,6 @@ pub const SCENE: &str = "/foxglove/scene";
 /// The schema record of [`SCENE`]: Foxglove recognises `foxglove.SceneUpdate` by name;
 /// this text describes the part of it that fdem writes (entities of triangles and lines).
 pub const SCENE_SCHEMA: &str = r#"{"title":"foxglove.SceneUpdate","description":"fdem frame: entity `wall` (one triangle list, a colour per vertex) and entity `cracks` (a line list of the broken crack elements)","type":"object","properties":{"deletions":{"type":"array"},"entities":{"type":"array","items":{"type":"object","properties":{"timestamp":{"type":"object"},"frame_id":{"type":"string"},"id":{"type":"string"},"lines":{"type":"array"},"triangles":{"type":"array"}}}}}}"#;
-
-/// The compressive principal stress of `[σx, σy, τxy]` as a positive number (Pa).
-pub fn compressive_principal(s: [f64; 3]) -> f64 {
-    (-crate::fem::principal_stresses(s).1).max(0.0)
-}
-
-/// White (no compression) to dark blue at `x` = 1, the scale's top: RGB in 0…255.
-pub fn stress_rgb(x: f64) -> [u8; 3] {
-    let x = x.clamp(0.0, 1.0);
-    let lerp = |a: f64, b: f64| (a + (b - a) * x) as u8;
-    [lerp(235.0, 20.0), lerp(225.0, 40.0), lerp(210.0, 140.0)]
-}
 
 #[derive(Serialize)]
 struct Time {
@@ -149,8 +138,14 @@ fn entity(id: &'static str, time: f64) -> Entity {
     }
 }
 
-/// The frame as a scene update, the colours scaled so that `scale` (Pa) is dark blue.
-pub fn scene_update(t: &Topology, f: &RecordedFrame, scale: f64) -> SceneUpdate {
+/// The frame as a scene update; `compression` is each triangle's compressive principal
+/// stress ([`RecordedFrame::triangle_compression`]), coloured so that `scale` (Pa) is dark blue.
+pub fn scene_update(
+    t: &Topology,
+    f: &RecordedFrame,
+    compression: &[f64],
+    scale: f64,
+) -> SceneUpdate {
     let pos = |n: u32| {
         let k = 2 * n as usize;
         let (x, y) = (f.x_m.get(k), f.x_m.get(k + 1));
@@ -159,10 +154,6 @@ pub fn scene_update(t: &Topology, f: &RecordedFrame, scale: f64) -> SceneUpdate 
             y: y.copied().unwrap_or(0.0),
             z: 0.0,
         }
-    };
-    let stress = |k: usize| match f.stress_pa.get(3 * k..3 * k + 3) {
-        Some(s) => [s[0] as f64, s[1] as f64, s[2] as f64],
-        None => [0.0; 3],
     };
     let scale = scale.max(f64::MIN_POSITIVE);
     let colour = |rgb: [u8; 3]| Color {
@@ -176,8 +167,9 @@ pub fn scene_update(t: &Topology, f: &RecordedFrame, scale: f64) -> SceneUpdate 
         pose: identity(),
         points: t.triangles.iter().flat_map(|tri| tri.map(pos)).collect(),
         color: colour(stress_rgb(0.0)),
-        colors: (0..t.triangles.len())
-            .flat_map(|k| [colour(stress_rgb(compressive_principal(stress(k)) / scale)); 3])
+        colors: compression
+            .iter()
+            .flat_map(|c| [colour(stress_rgb(c / scale)); 3])
             .collect(),
         indices: vec![],
     });
@@ -201,14 +193,6 @@ pub fn scene_update(t: &Topology, f: &RecordedFrame, scale: f64) -> SceneUpdate 
         deletions: vec![],
         entities: vec![wall, cracks],
     }
-}
-
-/// Largest compressive principal stress of a frame (Pa).
-pub fn peak_compression(t: &Topology, f: &RecordedFrame) -> f64 {
-    (0..t.triangles.len())
-        .filter_map(|k| f.stress_pa.get(3 * k..3 * k + 3))
-        .map(|s| compressive_principal([s[0] as f64, s[1] as f64, s[2] as f64]))
-        .fold(0.0, f64::max)
 }
 
 #[cfg(test)]
@@ -247,9 +231,9 @@ mod tests {
             stress_pa: vec![0.0, -2e6, 0.0, 0.0, 0.0, 0.0],
             ..Default::default()
         };
-        let scale = peak_compression(&t, &f);
-        assert_eq!(scale, 2e6);
-        let v = serde_json::to_value(scene_update(&t, &f, scale)).unwrap();
+        let compression = f.triangle_compression(t.triangles.len());
+        assert_eq!(compression, [2e6, 0.0]);
+        let v = serde_json::to_value(scene_update(&t, &f, &compression, 2e6)).unwrap();
         let wall = &v["entities"][0];
         assert_eq!(wall["timestamp"]["sec"], 1);
         assert_eq!(wall["timestamp"]["nsec"], 250_000_000);

@@ -99,19 +99,18 @@ impl McapRecorder {
 
 impl Recorder for McapRecorder {
     fn topology(&mut self, m: &Model) -> Result<()> {
-        self.topology = Topology::from_model(m);
-        let t = std::mem::take(&mut self.topology);
-        let res = self.write(0, 0.0, &t);
+        let t = Topology::from_model(m);
+        self.write(0, 0.0, &t)?;
         self.topology = t;
-        res
+        Ok(())
     }
 
     fn frame(&mut self, f: &Frame) -> Result<()> {
         let r = RecordedFrame::from_frame(f);
         self.write(1, f.time, &r)?;
-        let peak = foxglove::peak_compression(&self.topology, &r);
-        self.stress_scale = self.stress_scale.max(peak);
-        let scene = foxglove::scene_update(&self.topology, &r, self.stress_scale);
+        let compression = r.triangle_compression(self.topology.triangles.len());
+        self.stress_scale = compression.iter().fold(self.stress_scale, |a, &c| a.max(c));
+        let scene = foxglove::scene_update(&self.topology, &r, &compression, self.stress_scale);
         self.write(3, f.time, &scene)
     }
 

@@ -40,6 +40,19 @@ pub trait Recorder: Send {
     fn finish(&mut self) -> Result<()>;
 }
 
+/// The compressive principal stress of `[σx, σy, τxy]` as a positive number (Pa).
+pub fn compressive_principal(s: [f64; 3]) -> f64 {
+    (-crate::fem::principal_stresses(s).1).max(0.0)
+}
+
+/// The colour map of every recorder: white (no compression) to dark blue at `x` = 1, the
+/// scale's top; RGB in 0…255.
+pub fn stress_rgb(x: f64) -> [u8; 3] {
+    let x = x.clamp(0.0, 1.0);
+    let lerp = |a: f64, b: f64| (a + (b - a) * x) as u8;
+    [lerp(235.0, 20.0), lerp(225.0, 40.0), lerp(210.0, 140.0)]
+}
+
 /// Set by Ctrl-C: runs stop at their next curve row, and recordings are closed cleanly.
 pub static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 

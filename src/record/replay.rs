@@ -74,6 +74,18 @@ impl Topology {
 
 impl RecordedFrame {
     /// The recorded form of a live frame (single precision).
+    /// The compressive principal stress of each of `n` triangles (Pa; 0 where the frame
+    /// holds no stress).
+    pub fn triangle_compression(&self, n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|k| {
+                self.stress_pa.get(3 * k..3 * k + 3).map_or(0.0, |s| {
+                    super::compressive_principal([s[0] as f64, s[1] as f64, s[2] as f64])
+                })
+            })
+            .collect()
+    }
+
     pub fn from_frame(f: &super::Frame) -> Self {
         Self {
             step: f.step,

@@ -37,11 +37,9 @@ fn err(path: &Path, e: impl std::fmt::Display) -> FdemError {
     }
 }
 
-use super::foxglove::compressive_principal;
-
-/// White (no compression) to dark blue (`x` = 1, the scale's top), as in Foxglove's scene.
+/// The recorders' colour map ([`super::stress_rgb`]) as a Rerun colour.
 fn stress_colour(x: f64) -> Color {
-    let [r, g, b] = super::foxglove::stress_rgb(x);
+    let [r, g, b] = super::stress_rgb(x);
     Color::from_rgb(r, g, b)
 }
 
@@ -92,20 +90,13 @@ impl RrdRecorder {
             let k = 2 * n as usize;
             [f.x_m[k], f.x_m[k + 1], 0.0f32]
         };
-        let stress = |k: usize| -> [f64; 3] {
-            match f.stress_pa.get(3 * k..3 * k + 3) {
-                Some(s) => [s[0] as f64, s[1] as f64, s[2] as f64],
-                None => [0.0; 3],
-            }
-        };
-        let peak = (0..t.triangles.len())
-            .map(|k| compressive_principal(stress(k)))
-            .fold(0.0, f64::max);
-        self.stress_scale = self.stress_scale.max(peak);
+        let compression = f.triangle_compression(t.triangles.len());
+        self.stress_scale = compression.iter().fold(self.stress_scale, |a, &c| a.max(c));
         let scale = self.stress_scale.max(f64::MIN_POSITIVE);
         let vertices: Vec<[f32; 3]> = t.triangles.iter().flat_map(|tri| tri.map(pos)).collect();
-        let colours: Vec<Color> = (0..t.triangles.len())
-            .flat_map(|k| [stress_colour(compressive_principal(stress(k)) / scale); 3])
+        let colours: Vec<Color> = compression
+            .iter()
+            .flat_map(|c| [stress_colour(c / scale); 3])
             .collect();
         let mut broken = vec![false; t.joints.len()];
         for &j in &f.broken {

@@ -48,14 +48,8 @@ pub const UNITS: &[(&str, f64)] = &[
 /// module lines it went through (from Rhai's call stack).
 fn note_origin(ctx: &NativeCallContext, s: &Scene, key: String) {
     let line_col = |p: rhai::Position| Some([p.line()? as u32, p.position()? as u32]);
-    let at = |src: &str, p: rhai::Position| {
-        let file = if src.ends_with(".rhai") {
-            src.to_string()
-        } else {
-            format!("{src}.rhai")
-        };
-        line_col(p).map_or(file.clone(), |[l, c]| format!("{file}:{l}:{c}"))
-    };
+    // the frames after the script's own call lie in modules, never in the script
+    let at = |src: &str, p: rhai::Position| source_place(src, p, "?");
     let origin = match ctx.call_source() {
         None => line_col(ctx.call_position()).map(|[line, col]| Origin {
             line,

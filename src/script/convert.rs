@@ -66,6 +66,20 @@ pub fn get_str(m: &Map, key: &str) -> RResult<Option<String>> {
     }
 }
 
+/// `file:line:col` of a position in the source `src`: a module name gets `.rhai`, the
+/// empty source is the script `script_file`; without a line, the file alone.
+pub fn source_place(src: &str, p: Position, script_file: &str) -> String {
+    let f = match src {
+        "" => script_file.to_string(),
+        s if s.ends_with(".rhai") => s.to_string(),
+        s => format!("{s}.rhai"),
+    };
+    match (p.line(), p.position()) {
+        (Some(l), Some(c)) => format!("{f}:{l}:{c}"),
+        _ => f,
+    }
+}
+
 /// Rejects keys not in `allowed`, so typos are reported instead of ignored.
 pub fn check_keys(m: &Map, allowed: &[&str], ctx: &str) -> RResult<()> {
     super::options::check_options(m, ctx, &[], allowed)

@@ -318,17 +318,7 @@ impl Context {
 /// it went through (`typologies.rhai:34:7 in beam_wall`), the script's own line first.
 fn one_line(e: &rhai::EvalAltResult, file: &str) -> String {
     use rhai::EvalAltResult::ErrorInFunctionCall;
-    let place = |src: &str, p: rhai::Position| {
-        let f = match src {
-            "" => file.to_string(),
-            s if s.ends_with(".rhai") => s.to_string(),
-            s => format!("{s}.rhai"),
-        };
-        match (p.line(), p.position()) {
-            (Some(l), Some(c)) => format!("{f}:{l}:{c}"),
-            _ => f,
-        }
-    };
+    let place = |src: &str, p: rhai::Position| super::convert::source_place(src, p, file);
     let (mut e, mut via, mut inside) = (e, Vec::new(), None::<(String, String)>);
     while let ErrorInFunctionCall(name, src, inner, pos) = e {
         if let Some((caller_src, caller)) = &inside {
