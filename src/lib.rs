@@ -79,6 +79,7 @@ pub mod output;
 pub mod record;
 pub mod script;
 pub mod sim;
+pub mod study;
 #[cfg(test)]
 mod testing;
 

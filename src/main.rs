@@ -6,10 +6,7 @@ use fdem::sim::EndState;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-mod cases;
 mod replay;
-mod sweep;
-mod validate;
 
 #[derive(Parser)]
 #[command(
@@ -249,12 +246,14 @@ fn main() -> ExitCode {
             }
             bench(size, steps, stages)
         }
-        Command::Sweep { out, reuse, docs } => {
-            exit(sweep::run(&project_root(), &out, reuse, docs), 1)
-        }
-        Command::Validate { out, reuse, docs } => {
-            exit(validate::run(&project_root(), &out, reuse, docs), 1)
-        }
+        Command::Sweep { out, reuse, docs } => exit(
+            fdem::study::sweep::run(&project_root(), &out, reuse, docs),
+            1,
+        ),
+        Command::Validate { out, reuse, docs } => exit(
+            fdem::study::validate::run(&project_root(), &out, reuse, docs),
+            1,
+        ),
         Command::Api => {
             print!("{}", fdem::script::api_markdown());
             ExitCode::SUCCESS
@@ -307,7 +306,7 @@ fn script(
         return ExitCode::from(2);
     }
     let _ = ctrlc::set_handler(|| {
-        fdem::record::INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed)
+        fdem::script::INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed)
     });
     let opts = ScriptOptions {
         out,
@@ -321,7 +320,7 @@ fn script(
         params,
     };
     match run_script(&file, opts) {
-        Err(_) if fdem::record::INTERRUPTED.load(std::sync::atomic::Ordering::Relaxed) => {
+        Err(_) if fdem::script::INTERRUPTED.load(std::sync::atomic::Ordering::Relaxed) => {
             eprintln!("error: interrupted (Ctrl-C) while the script ran; runs it finished kept their outputs");
             ExitCode::from(130)
         }

@@ -2,7 +2,7 @@
 //! chunked and zstd-compressed.
 use super::foxglove;
 use super::replay::{RecordedFrame, Topology};
-use super::{Frame, Recorder};
+use super::{Frame, Row, Sink};
 use crate::error::{FdemError, Result};
 use crate::model::Model;
 use mcap::records::MessageHeader;
@@ -97,12 +97,16 @@ impl McapRecorder {
     }
 }
 
-impl Recorder for McapRecorder {
+impl Sink for McapRecorder {
     fn topology(&mut self, m: &Model) -> Result<()> {
         let t = Topology::from_model(m);
         self.write(0, 0.0, &t)?;
         self.topology = t;
         Ok(())
+    }
+
+    fn wants_frames(&self) -> bool {
+        true
     }
 
     fn frame(&mut self, f: &Frame) -> Result<()> {
@@ -114,11 +118,12 @@ impl Recorder for McapRecorder {
         self.write(3, f.time, &scene)
     }
 
-    fn scalars(&mut self, step: u64, time: f64, values: &[(&str, f64)]) -> Result<()> {
+    fn row(&mut self, row: &Row) -> Result<()> {
+        let (step, time, values) = (row.sample.step, row.sample.time, row.scalars());
         let mut m = serde_json::Map::new();
         m.insert("step".into(), step.into());
         m.insert("time_s".into(), time.into());
-        for (k, v) in values {
+        for (k, v) in &values {
             m.insert((*k).into(), serde_json::json!(v));
         }
         self.write(2, time, &serde_json::Value::Object(m))

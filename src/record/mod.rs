@@ -1,4 +1,5 @@
-//! Recording runs frame by frame to MCAP, and reading recordings back for replay.
+//! Recording runs frame by frame to MCAP and Rerun (each recorder a [`Sink`]), and reading
+//! recordings back for replay.
 mod foxglove;
 mod mcap_file;
 mod replay;
@@ -15,30 +16,7 @@ pub use vtk::write_vtk;
 
 use crate::error::Result;
 use crate::model::Model;
-
-/// One recorded instant: slices of the simulation's arrays, no copies.
-pub struct Frame<'a> {
-    pub step: u64,
-    pub time: f64,
-    pub positions: &'a [[f64; 2]],
-    pub joint_state: &'a [[crate::joint::PointState; 3]],
-    pub broken: &'a [bool],
-    /// Biot stress `[σx, σy, τxy]` of each triangle in its material frame (Pa).
-    pub stress: &'a [[f64; 3]],
-    /// Plastic state of each triangle (its `kappa` is the equivalent plastic strain).
-    pub compression: &'a [crate::fem::PlasticState],
-    /// Contact force on each node (N), summed over its contact pairs.
-    pub contact: &'a [[f64; 2]],
-}
-
-/// Receives the topology once, then frames and scalar rows.
-pub trait Recorder: Send {
-    fn topology(&mut self, model: &Model) -> Result<()>;
-    fn frame(&mut self, frame: &Frame) -> Result<()>;
-    /// One curve row: `(name with unit, value)`.
-    fn scalars(&mut self, step: u64, time: f64, values: &[(&str, f64)]) -> Result<()>;
-    fn finish(&mut self) -> Result<()>;
-}
+pub use crate::sim::{Frame, FrameRate, Row, Sink};
 
 /// The compressive principal stress of `[σx, σy, τxy]` as a positive number (Pa).
 pub fn compressive_principal(s: [f64; 3]) -> f64 {
@@ -53,16 +31,13 @@ pub fn stress_rgb(x: f64) -> [u8; 3] {
     [lerp(235.0, 20.0), lerp(225.0, 40.0), lerp(210.0, 140.0)]
 }
 
-/// Set by Ctrl-C: runs stop at their next curve row, and recordings are closed cleanly.
-pub static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
-
 /// Sends everything to several recorders (MCAP and Rerun side by side).
 #[derive(Default)]
-pub struct Recorders(pub Vec<Box<dyn Recorder>>);
+pub struct Recorders(pub Vec<Box<dyn Sink>>);
 
 impl Recorders {
     /// Returns the first error but still feeds every recorder.
-    fn each(&mut self, mut f: impl FnMut(&mut dyn Recorder) -> Result<()>) -> Result<()> {
+    fn each(&mut self, mut f: impl FnMut(&mut dyn Sink) -> Result<()>) -> Result<()> {
         let mut first = Ok(());
         for r in &mut self.0 {
             let res = f(r.as_mut());
@@ -74,30 +49,20 @@ impl Recorders {
     }
 }
 
-impl Recorder for Recorders {
+impl Sink for Recorders {
     fn topology(&mut self, model: &Model) -> Result<()> {
         self.each(|r| r.topology(model))
+    }
+    fn wants_frames(&self) -> bool {
+        self.0.iter().any(|r| r.wants_frames())
     }
     fn frame(&mut self, frame: &Frame) -> Result<()> {
         self.each(|r| r.frame(frame))
     }
-    fn scalars(&mut self, step: u64, time: f64, values: &[(&str, f64)]) -> Result<()> {
-        self.each(|r| r.scalars(step, time, values))
+    fn row(&mut self, row: &Row) -> Result<()> {
+        self.each(|r| r.row(row))
     }
     fn finish(&mut self) -> Result<()> {
         self.each(|r| r.finish())
-    }
-}
-
-/// When frames are recorded: every `n`-th curve row, or at most `f` per simulated second.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum FrameRate {
-    Rows(usize),
-    PerSecond(f64),
-}
-
-impl Default for FrameRate {
-    fn default() -> Self {
-        FrameRate::Rows(5)
     }
 }

@@ -5,7 +5,7 @@
 //! `contacts` (Arrows3D: the contact force on each node),
 //! `curves/<channel>` (Scalars, sent in columns). Timelines `step` and `time`.
 use super::replay::{RecordedFrame, Topology};
-use super::{Frame, Recorder};
+use super::{Frame, Row, Sink};
 use crate::error::{FdemError, Result};
 use crate::model::Model;
 use rerun::{Color, LineStrips3D, Mesh3D, RecordingStream, Scalars, TimeColumn};
@@ -248,17 +248,21 @@ impl RrdRecorder {
     }
 }
 
-impl Recorder for RrdRecorder {
+impl Sink for RrdRecorder {
     fn topology(&mut self, model: &Model) -> Result<()> {
         self.write_topology(&Topology::from_model(model))
+    }
+
+    fn wants_frames(&self) -> bool {
+        true
     }
 
     fn frame(&mut self, f: &Frame) -> Result<()> {
         self.write_frame(&RecordedFrame::from_frame(f))
     }
 
-    fn scalars(&mut self, step: u64, time: f64, values: &[(&str, f64)]) -> Result<()> {
-        self.write_scalars(step, time, values)
+    fn row(&mut self, row: &Row) -> Result<()> {
+        self.write_scalars(row.sample.step, row.sample.time, &row.scalars())
     }
 
     fn finish(&mut self) -> Result<()> {

@@ -11,5 +11,5 @@ mod specs;
 mod stdlib;
 
 pub use docs::{api_markdown, registered_names, API_DOCS};
-pub use runner::{run_script, RecordSpec, RunRecord, ScriptOptions, MAX_OPERATIONS};
+pub use runner::{run_script, RecordSpec, RunRecord, ScriptOptions, INTERRUPTED, MAX_OPERATIONS};
 pub use stdlib::{write_stdlib, EmbeddedStdlib, MODULES as STDLIB_MODULES};

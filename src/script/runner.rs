@@ -2,7 +2,7 @@
 use super::api::{register, UNITS};
 use crate::error::{FdemError, Result};
 use crate::model::Model;
-use crate::sim::{Progress, RunResult, Simulation};
+use crate::sim::{RunOptions, RunResult, Simulation, Sink};
 use rhai::module_resolvers::{FileModuleResolver, ModuleResolversCollection};
 use rhai::{Engine, Scope};
 use std::cell::RefCell;
@@ -127,17 +127,40 @@ pub(super) struct Context {
     script_dir: PathBuf,
 }
 
-struct Bar(indicatif::ProgressBar);
+/// Set by Ctrl-C: the running analysis stops within 64 steps (its sinks are finished and
+/// its files written), and the script stops at its next operation.
+pub static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
-impl Progress for Bar {
-    fn update(&mut self, fraction: f64, sim: &Simulation) {
-        self.0.set_position((fraction * 1000.0) as u64);
-        self.0.set_message(format!(
+/// What a script's run reports to: the progress bar and the recorders, if any.
+struct RunSinks {
+    bar: indicatif::ProgressBar,
+    recorders: Option<crate::record::Recorders>,
+}
+
+impl Sink for RunSinks {
+    fn topology(&mut self, model: &Model) -> Result<()> {
+        self.recorders
+            .as_mut()
+            .map_or(Ok(()), |r| r.topology(model))
+    }
+    fn wants_frames(&self) -> bool {
+        self.recorders.as_ref().is_some_and(|r| r.wants_frames())
+    }
+    fn frame(&mut self, frame: &crate::sim::Frame) -> Result<()> {
+        self.recorders.as_mut().map_or(Ok(()), |r| r.frame(frame))
+    }
+    fn row(&mut self, row: &crate::sim::Row) -> Result<()> {
+        self.recorders.as_mut().map_or(Ok(()), |r| r.row(row))
+    }
+    fn progress(&mut self, s: &crate::sim::Status) {
+        self.bar.set_position((s.fraction * 1000.0) as u64);
+        self.bar.set_message(format!(
             "step {} t={:.4}s contacts={}",
-            sim.step,
-            sim.time,
-            sim.contact_pairs()
+            s.step, s.time, s.contact_pairs
         ));
+    }
+    fn finish(&mut self) -> Result<()> {
+        self.recorders.as_mut().map_or(Ok(()), |r| r.finish())
     }
 }
 
@@ -231,9 +254,8 @@ impl Context {
                 source,
             })?;
         }
-        let mut recorder = if self.opts.check { None } else { spec.open()? };
+        let recorders = if self.opts.check { None } else { spec.open()? };
         let mut sim = Simulation::new(Arc::new(model))?;
-        sim.max_steps = self.opts.max_steps;
         let (n, t, j) = sim.counts();
         if self.opts.check {
             let report = crate::output::check_report(&name, &sim);
@@ -280,15 +302,16 @@ impl Context {
                 sim.planned_steps()
             );
         }
-        let mut progress = Bar(bar);
-        let result = sim.run_recorded(
-            &mut progress,
-            recorder
-                .as_mut()
-                .map(|r| r as &mut dyn crate::record::Recorder),
-            spec.rate,
+        let mut sinks = RunSinks { bar, recorders };
+        let result = sim.run_with(
+            &mut sinks,
+            &RunOptions {
+                frames: spec.rate,
+                max_steps: self.opts.max_steps,
+                interrupt: Some(&INTERRUPTED),
+            },
         );
-        progress.0.finish_and_clear();
+        sinks.bar.finish_and_clear();
         crate::output::write_run(&out, &result)?;
         for w in &result.warnings {
             eprintln!("warning: run `{name}`: {w}");
@@ -371,7 +394,7 @@ pub fn run_script(
     engine.set_max_operations(MAX_OPERATIONS.load(std::sync::atomic::Ordering::Relaxed));
     // Ctrl-C ends the evaluation at the next operation, not only a run at its next row
     engine.on_progress(|_| {
-        crate::record::INTERRUPTED
+        INTERRUPTED
             .load(std::sync::atomic::Ordering::Relaxed)
             .then(|| rhai::Dynamic::from("interrupted (Ctrl-C)"))
     });

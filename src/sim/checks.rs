@@ -156,77 +156,25 @@ pub fn strength_ratio(stress: [f64; 3], ft: f64, fc: Option<f64>) -> f64 {
 }
 
 impl Simulation {
-    /// Raises each triangle's largest stress-over-strength ratio to its current one, from
-    /// a pass of [`Simulation::triangle_stress`].
-    pub(crate) fn track_strength(&mut self, tri: &[([f64; 3], f64)]) {
-        for (i, (s, _)) in tri.iter().enumerate() {
-            let solid = &self.model.solids[self.tri_solid[i] as usize];
-            let fc = solid.compression.as_ref().map(|c| c.x.fc.min(c.y.fc));
-            let r = strength_ratio(*s, solid.crack.ft, fc);
-            if r > self.tri_strength[i] {
-                self.tri_strength[i] = r;
-            }
-        }
-    }
-
-    /// Raises `max_overlap` to the current largest contact overlap over element size,
-    /// estimated per pair from the potential: a face pressed by `d` into a triangle of
-    /// height `h` over a length ≈ `h` carries `f_n ≈ 3 p_c t d`, so `d/h ≈ f_n/(3 p_c t h)`.
-    pub(crate) fn track_overlap(&mut self) {
-        let c = &self.contacts;
-        let ns = self.laws.len();
-        let h = |t: u32| {
-            self.model.tris[t as usize]
-                .iter()
-                .map(|&n| self.h_node[n as usize])
-                .fold(f64::INFINITY, f64::min)
-        };
-        for (k, &[a, b]) in c.pairs.iter().enumerate() {
-            let fnorm = c.normal.get(k).copied().unwrap_or(0.0);
-            if fnorm <= 0.0 {
-                continue;
-            }
-            let (sa, sb) = (
-                self.tri_solid[a as usize] as usize,
-                self.tri_solid[b as usize] as usize,
-            );
-            let p = c.laws[sa * ns + sb].penalty;
-            let t = self.tri_thick[a as usize].min(self.tri_thick[b as usize]);
-            let ratio = fnorm / (3.0 * p * t * h(a).min(h(b)));
-            if ratio > self.max_overlap {
-                self.max_overlap = ratio;
-            }
-        }
-    }
-
     /// Elastic energy held by the undamaged points of the unbroken crack elements (J).
     pub(crate) fn joint_elastic_energy(&self) -> f64 {
         self.model
             .joints
             .iter()
             .enumerate()
-            .filter(|(i, _)| !self.joint_broken[*i])
+            .filter(|(i, _)| !self.state.joint_broken[*i])
             .map(|(i, j)| {
-                let n = j.nodes.map(|k| self.x[k as usize]);
+                let n = j.nodes.map(|k| self.state.x[k as usize]);
                 crate::joint::crack_stored_energy(
                     n,
-                    self.joint_state[i],
+                    self.state.joint_state[i],
                     j.length,
-                    &self.joint_points[i],
-                    self.joint_thick[i],
-                    &self.crack_laws[j.solid as usize],
+                    &self.arrays.joint_points[i],
+                    self.arrays.joint_thick[i],
+                    &self.arrays.crack_laws[j.solid as usize],
                 )
             })
             .sum()
-    }
-
-    /// The largest stress-over-strength ratio reached in each body.
-    pub fn body_strength(&self) -> Vec<f64> {
-        let mut out = vec![0.0_f64; self.model.bodies.len()];
-        for (t, &b) in self.model.tri_body.iter().enumerate() {
-            out[b as usize] = out[b as usize].max(self.tri_strength[t]);
-        }
-        out
     }
 
     /// Crack elements and contacts are passive: the work they absorb is their stored energy
@@ -236,7 +184,7 @@ impl Simulation {
     /// the term is at least the model's elastic energy at a strain of 1e-6, so that
     /// rounding noise in a model at rest is not compared with rounding noise.
     pub(crate) fn passive_work_violation(&self, e: &Energy) -> Option<String> {
-        let floor = -0.01 * e.scale().max(self.noise_energy);
+        let floor = -0.01 * e.scale().max(self.ledger.noise_energy);
         let (what, work) = if e.joint < floor {
             ("crack elements", e.joint)
         } else if e.contact < floor {
@@ -246,8 +194,8 @@ impl Simulation {
         };
         Some(format!(
             "at step {} (t = {:.6} s) the {what} have returned {:.3e} J more than they absorbed, which passive elements cannot do: the time step {:.3e} s ({:.2} of the estimated critical step {:.3e} s) is too large for this state; lower dt or dt_safety",
-            self.step,
-            self.time,
+            self.state.step,
+            self.state.time,
             -work,
             self.dt,
             self.dt / self.limit.dt_crit,

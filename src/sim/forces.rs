@@ -3,7 +3,7 @@
 //! Each stage is its own parallel loop over fixed-size tasks: running the three as one
 //! region was tried and was slower on two threads (a node's forces then come from the
 //! other core's cache more often).
-use super::state::Simulation;
+use super::Simulation;
 use crate::contact::{pair_forces, ContactLaw};
 use crate::fem::{cst_forces, CstReference, HillCompression, Orthotropic, PlasticState};
 use crate::joint::{
@@ -79,39 +79,39 @@ type PairChunk<'a> = (
 impl Simulation {
     /// Splits the simulation into what the force stages read and what they write.
     fn force_stage_parts(&mut self, damping: bool) -> (Inputs<'_>, Outputs<'_>) {
-        let c = &mut self.contacts;
+        let (a, st, c) = (&self.arrays, &mut self.state, &mut self.contacts);
         let inputs = Inputs {
-            x: &self.x,
-            v: &self.v,
+            x: &st.x,
+            v: &st.v,
             tris: &self.model.tris,
-            tri_ref: &self.tri_ref,
-            tri_solid: &self.tri_solid,
-            tri_thick: &self.tri_thick,
-            tri_visc: &self.tri_visc,
-            tri_mass: &self.tri_mass,
-            tri_rigid: &self.tri_rigid,
-            tri_curve: &self.tri_curve,
-            curves: &self.curves,
-            laws: &self.laws,
+            tri_ref: &a.tri_ref,
+            tri_solid: &a.tri_solid,
+            tri_thick: &a.tri_thick,
+            tri_visc: &a.tri_visc,
+            tri_mass: &a.tri_mass,
+            tri_rigid: &a.tri_rigid,
+            tri_curve: &a.tri_curve,
+            curves: &a.curves,
+            laws: &a.laws,
             damping,
             joints: &self.model.joints,
-            crack_laws: &self.crack_laws,
-            joint_thick: &self.joint_thick,
-            joint_points: &self.joint_points,
+            crack_laws: &a.crack_laws,
+            joint_thick: &a.joint_thick,
+            joint_points: &a.joint_points,
             pairs: &c.pairs,
             pair_laws: &c.laws,
             free_edges: &c.free_edges,
             dt: self.dt,
         };
         let outputs = Outputs {
-            tri_f: &mut self.tri_f,
-            tri_power: &mut self.tri_power,
-            tri_plastic: &mut self.tri_plastic,
-            joint_f: &mut self.joint_f,
-            joint_state: &mut self.joint_state,
-            joint_intact: &mut self.joint_intact,
-            joint_broken: &mut self.joint_broken,
-            joint_new_break: &mut self.joint_new_break,
+            tri_f: &mut st.tri_f,
+            tri_power: &mut st.tri_power,
+            tri_plastic: &mut st.tri_plastic,
+            joint_f: &mut st.joint_f,
+            joint_state: &mut st.joint_state,
+            joint_intact: &mut st.joint_intact,
+            joint_broken: &mut st.joint_broken,
+            joint_new_break: &mut st.joint_new_break,
             pair_f: &mut c.forces,
             slip: &mut c.slip,
             friction: &mut c.friction,
@@ -134,7 +134,8 @@ impl Simulation {
     /// Stage 2, then the faces of elements that broke become contact candidates.
     pub(crate) fn joint_forces(&mut self) {
         self.crack_stage();
-        self.open_faces_of_new_breaks();
+        self.contacts
+            .open_faces_of_new_breaks(&self.model, &self.state.joint_new_break);
     }
 
     /// Crack elements, with irreversible damage and breakage.

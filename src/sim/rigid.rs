@@ -1,13 +1,8 @@
 //! Rigid bodies: after the node update, each free rigid body moves as a whole.
-use super::state::Simulation;
+use super::arrays::gather;
+use super::Simulation;
 
 /// Node range and rigid state of one rigid body.
-#[derive(Clone, Debug)]
-pub(crate) struct RigidBody {
-    pub nodes: std::ops::Range<usize>,
-    pub mass: f64,
-}
-
 impl Simulation {
     /// Replaces the independent update of each free rigid body's nodes by the motion of
     /// the body. Each node's force is recovered from its own update,
@@ -25,36 +20,34 @@ impl Simulation {
     /// have had alone (a contact force on a corner node once made a resting block look
     /// as if its contacts returned energy).
     pub(crate) fn move_rigid_bodies(&mut self) {
-        self.rigid_power = super::state::Partial::default();
+        self.ledger.rigid_power = Default::default();
         let dt = self.dt;
         let s = self.model.numerics.mass_scaling;
-        let g = [self.gravity[0] / s, self.gravity[1] / s];
-        let alpha = self.mass_damping;
-        let (a, b) = (
-            1.0 + 0.5 * self.mass_damping * dt,
-            1.0 - 0.5 * self.mass_damping * dt,
-        );
-        for body in 0..self.rigid.len() {
-            let r = self.rigid[body].nodes.clone();
-            if r.clone()
-                .any(|i| self.prescribed[i][0] || self.prescribed[i][1])
-            {
+        let load = &self.loading;
+        let g = [load.gravity[0] / s, load.gravity[1] / s];
+        let alpha = load.mass_damping;
+        let (a, b) = (1.0 + 0.5 * alpha * dt, 1.0 - 0.5 * alpha * dt);
+        for body in 0..self.arrays.rigid.len() {
+            let r = self.arrays.rigid[body].nodes.clone();
+            let pres = &self.loading.prescribed;
+            if r.clone().any(|i| pres[i][0] || pres[i][1]) {
                 continue;
             }
-            let m_tot = self.rigid[body].mass;
+            let m_tot = self.arrays.rigid[body].mass;
+            let (mass, st) = (&self.arrays.mass, &self.state);
             let (mut c, mut v0) = ([0.0; 2], [0.0; 2]);
             for i in r.clone() {
-                let (m, x) = (self.mass[i], self.x_prev[i]);
+                let (m, x) = (mass[i], st.x_prev[i]);
                 c = [c[0] + m * x[0] / m_tot, c[1] + m * x[1] / m_tot];
                 v0 = [
-                    v0[0] + m * self.v_prev[i][0] / m_tot,
-                    v0[1] + m * self.v_prev[i][1] / m_tot,
+                    v0[0] + m * st.v_prev[i][0] / m_tot,
+                    v0[1] + m * st.v_prev[i][1] / m_tot,
                 ];
             }
             let centre_velocity = v0;
             let (mut f, mut torque, mut inertia, mut spin) = ([0.0; 2], 0.0, 0.0, 0.0);
             for i in r.clone() {
-                let (m, x, v1, v0) = (self.mass[i], self.x_prev[i], self.v[i], self.v_prev[i]);
+                let (m, x, v1, v0) = (mass[i], st.x_prev[i], st.v[i], st.v_prev[i]);
                 let c_v = centre_velocity;
                 let fi = [
                     m * (a * v1[0] - b * v0[0]) / dt,
@@ -79,39 +72,38 @@ impl Simulation {
             let (s, co) = (omega * dt).sin_cos();
             let mut kinetic = 0.0;
             for i in r {
-                let x = self.x_prev[i];
+                let x = self.state.x_prev[i];
                 let d = [x[0] - c[0], x[1] - c[1]];
                 let nx = [
                     c[0] + dt * v[0] + co * d[0] - s * d[1],
                     c[1] + dt * v[1] + s * d[0] + co * d[1],
                 ];
                 let nv = [(nx[0] - x[0]) / dt, (nx[1] - x[1]) / dt];
-                let old = self.v[i];
+                let old = self.state.v[i];
                 self.rebook_rigid_node(i, [old, nv], g, alpha);
                 kinetic += 0.5
-                    * self.mass[i]
+                    * self.arrays.mass[i]
                     * (nv[0] * nv[0] + nv[1] * nv[1] - old[0] * old[0] - old[1] * old[1]);
-                self.x[i] = nx;
-                self.v[i] = nv;
+                self.state.x[i] = nx;
+                self.state.v[i] = nv;
             }
-            self.energy.kinetic += kinetic;
+            self.ledger.energy.kinetic += kinetic;
         }
     }
 
     /// Moves node `i`'s works of the step from its own velocity `v[0]` to the body's
     /// `v[1]` (both after the step; the velocity before it is `v_prev`).
     fn rebook_rigid_node(&mut self, i: usize, v: [[f64; 2]; 2], g: [f64; 2], alpha: f64) {
-        use super::state::gather;
-        let v0 = self.v_prev[i];
+        let v0 = self.state.v_prev[i];
         let avg = |w: [f64; 2]| [0.5 * (v0[0] + w[0]), 0.5 * (v0[1] + w[1])];
         let (own, body) = (avg(v[0]), avg(v[1]));
         let change = |f: [f64; 2]| f[0] * (body[0] - own[0]) + f[1] * (body[1] - own[1]);
-        let c = &self.contacts;
-        let fj = gather(&self.joint_slot_start, &self.joint_slots, &self.joint_f, i);
+        let (a, c, fext) = (&self.arrays, &self.contacts, &self.loading.f_ext);
+        let fj = gather(&a.joint_slot_start, &a.joint_slots, &self.state.joint_f, i);
         let fc = gather(&c.slot_start, &c.slots, &c.forces, i);
-        let m = self.mass[i];
-        let fe = [self.f_ext[i][0] + m * g[0], self.f_ext[i][1] + m * g[1]];
-        let p = &mut self.rigid_power;
+        let m = a.mass[i];
+        let fe = [fext[i][0] + m * g[0], fext[i][1] + m * g[1]];
+        let p = &mut self.ledger.rigid_power;
         p.w_joint += change(fj);
         p.w_contact += change(fc);
         p.w_ext += change(fe);

@@ -1,5 +1,7 @@
 //! One explicit step: every stage is one call.
-use super::state::{gather, Partial, Simulation, CHUNK};
+use super::arrays::{gather, CHUNK};
+use super::ledger::Partial;
+use super::Simulation;
 use rayon::prelude::*;
 
 /// Largest fraction of its element size a node may move in one step before the run
@@ -10,7 +12,8 @@ impl Simulation {
     /// Advances one time step (central difference). Returns the node that moved too
     /// far, if the step went unstable.
     pub fn step(&mut self) -> Result<(), String> {
-        self.update_contacts();
+        self.contacts
+            .update(&self.model, &self.state.x, &self.state.joint_broken);
         self.lap(0);
         self.triangle_forces(true);
         self.lap(1);
@@ -18,9 +21,10 @@ impl Simulation {
         self.lap(2);
         self.contact_forces();
         self.lap(3);
-        if !self.rigid.is_empty() {
-            self.x_prev.copy_from_slice(&self.x);
-            self.v_prev.copy_from_slice(&self.v);
+        if !self.arrays.rigid.is_empty() {
+            let st = &mut self.state;
+            st.x_prev.copy_from_slice(&st.x);
+            st.v_prev.copy_from_slice(&st.v);
         }
         self.integrate();
         self.move_rigid_bodies();
@@ -33,85 +37,48 @@ impl Simulation {
     /// Adds the time since the last lap to stage `k` when stage timing is on.
     #[inline(always)]
     fn lap(&mut self, k: usize) {
-        if let Some(c) = &mut self.stage_clock {
+        if let Some(c) = &mut self.clock {
             let now = std::time::Instant::now();
             c.seconds[k] += (now - c.last).as_secs_f64();
             c.last = now;
         }
     }
 
-    /// Triangles on both sides of newly broken crack elements become contact candidates.
-    pub(crate) fn open_faces_of_new_breaks(&mut self) {
-        if !self.joint_new_break.iter().any(|&b| b) {
-            return;
-        }
-        for (i, &fresh) in self.joint_new_break.iter().enumerate() {
-            if fresh {
-                let j = &self.model.joints[i];
-                let c = &mut self.contacts;
-                for (t, first) in [(j.tris[0], j.nodes[0]), (j.tris[1], j.nodes[2])] {
-                    let local = self.model.tris[t as usize]
-                        .iter()
-                        .position(|&n| n == first)
-                        .unwrap();
-                    c.free_edges[t as usize] |= 1 << local;
-                }
-                for n in [j.nodes[0], j.nodes[1]] {
-                    let s = self.model.node_site[n as usize] as usize;
-                    for &t in
-                        &c.site_tris[c.site_tri_start[s] as usize..c.site_tri_start[s + 1] as usize]
-                    {
-                        c.candidate[t as usize] = true;
-                        c.opened[t as usize] = true;
-                    }
-                }
-            }
-        }
-        let c = &self.contacts.candidate;
-        self.contacts.list.clear();
-        self.contacts
-            .list
-            .extend((0..c.len() as u32).filter(|&i| c[i as usize]));
-        self.contacts.dirty = true;
-    }
-
     /// Stage 4: gathers forces per node, applies supports and mass damping, updates
     /// velocities and positions, and sums the works of the step per fixed-size chunk.
     pub(crate) fn integrate(&mut self) {
         let dt = self.dt;
-        let (alpha, vf) = (self.mass_damping, self.velocity_factor);
+        let load = &self.loading;
+        let (alpha, vf) = (load.mass_damping, load.velocity_factor);
         // the nodal masses are inertial (scaled); gravity acts on the real mass
         let s = self.model.numerics.mass_scaling;
-        let g = [self.gravity[0] / s, self.gravity[1] / s];
+        let g = [load.gravity[0] / s, load.gravity[1] / s];
         // v' = c_v v + c_f f/m, the central difference with mass damping α solved for v'
         let (c_v, c_f) = (
             (1.0 - 0.5 * alpha * dt) / (1.0 + 0.5 * alpha * dt),
             dt / (1.0 + 0.5 * alpha * dt),
         );
         let inv_dt = 1.0 / dt;
-        let Simulation {
+        let (a, c) = (&self.arrays, &self.contacts);
+        let super::State {
             x,
             v,
             reaction,
-            partials,
             tri_f,
             joint_f,
-            contacts,
-            tri_slot_start,
-            tri_slots,
-            joint_slot_start,
-            joint_slots,
-            mass,
-            inv_mass,
-            f_ext: fext,
-            prescribed: pres,
-            target_v: tv,
-            h_inv2: hi2,
-            chunk_h_inv2: chunk_hi2,
             ..
-        } = self;
-        let (pair_f, pair_slot_start, pair_slots) =
-            (&contacts.forces, &contacts.slot_start, &contacts.slots);
+        } = &mut self.state;
+        let (tri_f, joint_f) = (&*tri_f, &*joint_f);
+        let partials = &mut self.ledger.partials;
+        let (tri_slot_start, tri_slots, joint_slot_start, joint_slots) = (
+            &a.tri_slot_start,
+            &a.tri_slots,
+            &a.joint_slot_start,
+            &a.joint_slots,
+        );
+        let (mass, inv_mass, hi2, chunk_hi2) = (&a.mass, &a.inv_mass, &a.h_inv2, &a.chunk_h_inv2);
+        let (fext, pres, tv) = (&load.f_ext, &load.prescribed, &load.target_v);
+        let (pair_f, pair_slot_start, pair_slots) = (&c.forces, &c.slot_start, &c.slots);
         x.par_chunks_mut(CHUNK)
             .zip(v.par_chunks_mut(CHUNK))
             .zip(reaction.par_chunks_mut(CHUNK))
@@ -188,34 +155,18 @@ impl Simulation {
     /// Plastic work dissipated by crushing (J): `Σ w_p A0 t` over the triangles in order.
     pub(crate) fn crushing_work(&self) -> f64 {
         (self
+            .state
             .tri_plastic
             .iter()
-            .zip(&self.tri_ref)
-            .zip(&self.tri_thick))
+            .zip(&self.arrays.tri_ref)
+            .zip(&self.arrays.tri_thick))
         .map(|((p, r), t)| p.work * r.area * t)
         .sum()
     }
 
     /// Adds the step's works to the energy ledger and checks stability.
     fn account_step(&mut self) -> Result<(), String> {
-        let mut s = Partial::default();
-        for p in self
-            .partials
-            .iter()
-            .chain(std::iter::once(&self.rigid_power))
-        {
-            s.kinetic += p.kinetic;
-            s.w_joint += p.w_joint;
-            s.w_contact += p.w_contact;
-            s.w_ext += p.w_ext;
-            s.w_sup += p.w_sup;
-            s.w_mass += p.w_mass;
-            s.vmax = s.vmax.max(p.vmax);
-            if p.worst > s.worst {
-                s.worst = p.worst;
-                s.worst_node = p.worst_node;
-            }
-        }
+        let mut s = self.ledger.sum_partials();
         let dt = self.dt;
         // the chunks summed powers, squared speeds and squared motion ratios per step
         for w in [
@@ -229,7 +180,7 @@ impl Simulation {
         }
         s.vmax = s.vmax.sqrt();
         s.worst = s.worst.sqrt() * dt;
-        let e = &mut self.energy;
+        let e = &mut self.ledger.energy;
         e.kinetic = s.kinetic;
         e.external += s.w_ext;
         e.support += s.w_sup;
@@ -238,14 +189,15 @@ impl Simulation {
         e.contact -= s.w_contact;
         // viscous dissipation: the triangles' powers summed in order (sequential: a
         // parallel region here cost a thread wake-up every step, for a microsecond's sum)
-        let visc: f64 = self.tri_power.iter().sum();
-        let e = &mut self.energy;
+        let visc: f64 = self.state.tri_power.iter().sum();
+        let e = &mut self.ledger.energy;
         e.viscous += visc * dt;
         e.friction += self.contacts.friction.iter().sum::<f64>();
         self.contacts.drift += 2.0 * s.vmax * dt;
-        self.vmax = s.vmax;
-        self.time += dt;
-        self.step += 1;
+        let st = &mut self.state;
+        st.vmax = s.vmax;
+        st.time += dt;
+        st.step += 1;
         if !(s.worst <= MAX_STEP_MOTION) {
             let n = s.worst_node as usize;
             let body = &self.model.bodies[self.model.node_body[n] as usize].name;
@@ -253,7 +205,7 @@ impl Simulation {
                 "node {n} of block `{body}` moved {:.3} of its element size in one step (velocity {:.3e} m/s); \
                  reduce dt_safety (Δt = {:.3e} s, Δt_crit = {:.3e} s, limited by {})",
                 s.worst,
-                self.v[n][0].hypot(self.v[n][1]),
+                st.v[n][0].hypot(st.v[n][1]),
                 self.dt,
                 self.limit.dt_crit,
                 self.limit.limited_by

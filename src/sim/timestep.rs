@@ -1,5 +1,6 @@
 //! The critical time step: power iteration on the linearised system plus a contact bound.
-use super::state::{gather, Simulation};
+use super::arrays::gather;
+use super::Simulation;
 
 /// What limits the time step, as reported to the user.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
@@ -24,7 +25,7 @@ impl Simulation {
     /// forces at the reference state (supported directions held).
     pub(crate) fn critical_step(&self) -> StepLimit {
         let dt_triangles = 2.0 / self.omega_max(false).sqrt();
-        let dt_elements = if self.joint_f.is_empty() {
+        let dt_elements = if self.state.joint_f.is_empty() {
             dt_triangles
         } else {
             2.0 / self.omega_max(true).sqrt()
@@ -32,14 +33,11 @@ impl Simulation {
         let mut dt_contact = f64::INFINITY;
         for (t, &c) in self.contacts.candidate.iter().enumerate() {
             if c {
-                let s = self.tri_solid[t] as usize;
-                let p = self.contacts.laws[s * self.laws.len() + s].penalty;
+                let a = &self.arrays;
+                let s = a.tri_solid[t] as usize;
+                let p = self.contacts.laws[s * a.laws.len() + s].penalty;
                 let rho = self.model.solids[s].density * self.model.numerics.mass_scaling;
-                let n = self.model.tris[t];
-                let h = n
-                    .iter()
-                    .map(|&k| self.h_node[k as usize])
-                    .fold(f64::INFINITY, f64::min);
+                let h = a.tri_size(&self.model.tris, t as u32);
                 dt_contact = dt_contact.min(0.35 * h * (rho / p).sqrt());
             }
         }
@@ -63,17 +61,22 @@ impl Simulation {
 
     fn omega_max(&self, with_joints: bool) -> f64 {
         let mut s = self.clone();
-        let nn = s.x.len();
-        let x0 = s.x.clone();
-        for v in s.v.iter_mut() {
+        let nn = s.state.x.len();
+        let x0 = s.state.x.clone();
+        for v in s.state.v.iter_mut() {
             *v = [0.0; 2];
         }
-        let h_min = s.h_node.iter().copied().fold(f64::INFINITY, f64::min);
+        let h_min = s
+            .arrays
+            .h_node
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
         let op_min = s
             .model
             .joints
             .iter()
-            .map(|j| s.crack_laws[j.solid as usize].point(j.length).op)
+            .map(|j| s.arrays.crack_laws[j.solid as usize].point(j.length).op)
             .fold(h_min, f64::min);
         let eps = 1e-4 * op_min.min(1e-3 * h_min);
         let force = |s: &mut Simulation, out: &mut Vec<[f64; 2]>| {
@@ -86,7 +89,7 @@ impl Simulation {
         let mut f0 = vec![[0.0; 2]; nn];
         let mut f = vec![[0.0; 2]; nn];
         force(&mut s, &mut f0);
-        let free = |i: usize, d: usize| !self.prescribed[i][d];
+        let free = |i: usize, d: usize| !self.loading.prescribed[i][d];
         let mut seed = 0x9E37_79B9_7F4A_7C15u64;
         let mut u: Vec<[f64; 2]> = (0..nn)
             .map(|i| {
@@ -114,7 +117,7 @@ impl Simulation {
                 break;
             }
             for i in 0..nn {
-                s.x[i] = [
+                s.state.x[i] = [
                     x0[i][0] + eps * u[i][0] / umax,
                     x0[i][1] + eps * u[i][1] / umax,
                 ];
@@ -126,8 +129,8 @@ impl Simulation {
                     if free(i, d) {
                         let ku = -(f[i][d] - f0[i][d]) * umax / eps;
                         uku += u[i][d] * ku;
-                        umu += u[i][d] * u[i][d] * s.mass[i];
-                        u[i][d] = ku / s.mass[i];
+                        umu += u[i][d] * u[i][d] * s.arrays.mass[i];
+                        u[i][d] = ku / s.arrays.mass[i];
                     } else {
                         u[i][d] = 0.0;
                     }
@@ -157,9 +160,10 @@ impl Simulation {
     /// Sums the triangle (and optionally crack-element) forces per node.
     pub(crate) fn gather_internal(&self, with_joints: bool, out: &mut [[f64; 2]]) {
         for (i, o) in out.iter_mut().enumerate() {
-            let mut f = gather(&self.tri_slot_start, &self.tri_slots, &self.tri_f, i);
+            let (a, st) = (&self.arrays, &self.state);
+            let mut f = gather(&a.tri_slot_start, &a.tri_slots, &st.tri_f, i);
             if with_joints {
-                let j = gather(&self.joint_slot_start, &self.joint_slots, &self.joint_f, i);
+                let j = gather(&a.joint_slot_start, &a.joint_slots, &st.joint_f, i);
                 f = [f[0] + j[0], f[1] + j[1]];
             }
             *o = f;

@@ -85,5 +85,5 @@ pub fn nodes_of(s: &Simulation, body: &str) -> std::ops::Range<usize> {
 
 pub fn mean(s: &Simulation, r: std::ops::Range<usize>, d: usize) -> f64 {
     let n = r.len() as f64;
-    r.map(|i| s.x[i][d]).sum::<f64>() / n
+    r.map(|i| s.state.x[i][d]).sum::<f64>() / n
 }

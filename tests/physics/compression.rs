@@ -123,15 +123,15 @@ fn prism_crushes_through_peak_and_dissipates_gfc() {
     );
     // the ledger's crushing is the law's plastic work: Gfc/h past the peak plus the hardening
     assert!(
-        s.energy.crushing > GFC / h * a * a * t,
+        s.ledger.energy.crushing > GFC / h * a * a * t,
         "ledger: {:?}",
-        s.energy
+        s.ledger.energy
     );
     assert!(
-        s.energy.balance_error() < 0.02,
+        s.ledger.energy.balance_error() < 0.02,
         "{:?} error {}",
-        s.energy,
-        s.energy.balance_error()
+        s.ledger.energy,
+        s.ledger.energy.balance_error()
     );
 }
 
@@ -278,10 +278,10 @@ fn crushing_energy_does_not_depend_on_the_mesh() {
         let peak_plastic_strong = 1.3 * FC / E;
         assert!(
             top.clone()
-                .all(|t| s.tri_plastic[t as usize].kappa < peak_plastic_strong),
+                .all(|t| s.state.tri_plastic[t as usize].kappa < peak_plastic_strong),
             "the strong block crushed"
         );
-        s.energy.crushing
+        s.ledger.energy.crushing
     };
     let (coarse, fine) = (energy(2), energy(4));
     eprintln!("crushing energy: {coarse:.3} J (25 mm rows), {fine:.3} J (12.5 mm rows)");
@@ -345,9 +345,9 @@ fn a_sheared_block_crushes_along_its_diagonal() {
         limit * 1e-6
     );
     assert!(
-        s.energy.crushing > 0.0 && s.energy.balance_error() < 0.02,
+        s.ledger.energy.crushing > 0.0 && s.ledger.energy.balance_error() < 0.02,
         "{:?}",
-        s.energy
+        s.ledger.energy
     );
 }
 

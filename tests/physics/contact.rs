@@ -55,7 +55,7 @@ fn slide(fidelity: Fidelity) -> (f64, fdem::Simulation) {
     s.set_mass_damping(0.0);
     let nodes = nodes_of(&s, "blk");
     for i in nodes.clone() {
-        s.v[i] = [V0, 0.0];
+        s.state.v[i] = [V0, 0.0];
     }
     let x0 = mean(&s, nodes.clone(), 0);
     let stop = V0 / (MU * G);
@@ -75,7 +75,7 @@ fn sliding_block_stops_after_coulomb_distance() {
         "slid {d:.5} m, expected {expect:.5} m"
     );
     let vmax = nodes_of(&s, "blk")
-        .map(|i| s.v[i][0].abs())
+        .map(|i| s.state.v[i][0].abs())
         .fold(0.0, f64::max);
     assert!(vmax < 0.01 * V0, "still moving at {vmax} m/s");
 }
@@ -106,11 +106,11 @@ fn stacked_blocks_rest_without_drift() {
     let n = (0.02 / s.dt) as usize;
     for _ in 0..n {
         s.step().unwrap();
-        reaction += base.clone().map(|i| s.reaction[i][1]).sum::<f64>() / n as f64;
+        reaction += base.clone().map(|i| s.state.reaction[i][1]).sum::<f64>() / n as f64;
     }
     let drift = (mean(&s, hi.clone(), 1) - y1).hypot(mean(&s, hi.clone(), 0) - x1);
-    let vmax = (0..s.x.len())
-        .map(|i| s.v[i][0].hypot(s.v[i][1]))
+    let vmax = (0..s.state.x.len())
+        .map(|i| s.state.v[i][0].hypot(s.state.v[i][1]))
         .fold(0.0, f64::max);
     assert!(drift < 1e-7, "drift {drift:e} m");
     assert!(vmax < 1e-4, "jitter {vmax:e} m/s");
@@ -144,7 +144,7 @@ fn mass_scaling_doubles_the_step_and_keeps_the_weight() {
         let mut reaction = 0.0;
         for _ in 0..n {
             s.step().unwrap();
-            reaction += base.clone().map(|i| s.reaction[i][1]).sum::<f64>() / n as f64;
+            reaction += base.clone().map(|i| s.state.reaction[i][1]).sum::<f64>() / n as f64;
         }
         (s.dt, reaction)
     };
@@ -193,8 +193,8 @@ fn energy_balances_in_an_impact() {
     for _ in 0..((0.06 / s.dt) as usize) {
         s.step().unwrap();
     }
-    s.energy.strain = s.strain_energy();
-    let e = s.energy;
+    s.ledger.energy.strain = s.strain_energy();
+    let e = s.ledger.energy;
     // the block has landed (it fell most of its 10 mm) and bounced
     let mgh = 2000.0 * 0.1 * 0.005 * 9.81 * 0.01;
     assert!(e.external > 0.5 * mgh && e.contact > 0.1 * mgh, "{e:?}");
@@ -205,7 +205,7 @@ fn energy_balances_in_an_impact() {
     );
     // linear units book no crushing, so the balance above checked the triangles too
     s.refresh_energy();
-    assert_eq!(s.energy.crushing, 0.0);
+    assert_eq!(s.ledger.energy.crushing, 0.0);
 }
 
 /// A rigid block slides to rest after v0²/(2μg), and keeps its shape exactly.
@@ -219,7 +219,7 @@ fn rigid_block_slides_to_rest_and_stays_rigid() {
     );
     let nodes = nodes_of(&s, "blk");
     let (a, b) = (nodes.start, nodes.end - 1);
-    let diagonal = (s.x[b][0] - s.x[a][0]).hypot(s.x[b][1] - s.x[a][1]);
+    let diagonal = (s.state.x[b][0] - s.state.x[a][0]).hypot(s.state.x[b][1] - s.state.x[a][1]);
     assert!(
         (diagonal - (0.1f64).hypot(0.05)).abs() < 1e-12,
         "shape changed: {diagonal}"
@@ -240,32 +240,38 @@ fn spinning_rigid_block_keeps_momentum_and_shape() {
     ));
     let mut s = sim(&b);
     let omega = 20.0;
-    let n = s.x.len();
-    let m: f64 = s.mass.iter().sum();
+    let n = s.state.x.len();
+    let m: f64 = s.arrays.mass.iter().sum();
     let c = (0..n).fold([0.0, 0.0], |a, i| {
         [
-            a[0] + s.mass[i] * s.x[i][0] / m,
-            a[1] + s.mass[i] * s.x[i][1] / m,
+            a[0] + s.arrays.mass[i] * s.state.x[i][0] / m,
+            a[1] + s.arrays.mass[i] * s.state.x[i][1] / m,
         ]
     });
     for i in 0..n {
-        let d = [s.x[i][0] - c[0], s.x[i][1] - c[1]];
-        s.v[i] = [-omega * d[1], omega * d[0]];
+        let d = [s.state.x[i][0] - c[0], s.state.x[i][1] - c[1]];
+        s.state.v[i] = [-omega * d[1], omega * d[0]];
     }
     // the rigid state starts from the node velocities: set ω through one step of zero force
     let momentum = |s: &fdem::Simulation| {
-        let m: f64 = s.mass.iter().sum();
+        let m: f64 = s.arrays.mass.iter().sum();
         let c = (0..n).fold([0.0, 0.0], |a, i| {
             [
-                a[0] + s.mass[i] * s.x[i][0] / m,
-                a[1] + s.mass[i] * s.x[i][1] / m,
+                a[0] + s.arrays.mass[i] * s.state.x[i][0] / m,
+                a[1] + s.arrays.mass[i] * s.state.x[i][1] / m,
             ]
         });
         (0..n)
-            .map(|i| s.mass[i] * ((s.x[i][0] - c[0]) * s.v[i][1] - (s.x[i][1] - c[1]) * s.v[i][0]))
+            .map(|i| {
+                s.arrays.mass[i]
+                    * ((s.state.x[i][0] - c[0]) * s.state.v[i][1]
+                        - (s.state.x[i][1] - c[1]) * s.state.v[i][0])
+            })
             .sum::<f64>()
     };
-    let edge = |s: &fdem::Simulation| (s.x[1][0] - s.x[0][0]).hypot(s.x[1][1] - s.x[0][1]);
+    let edge = |s: &fdem::Simulation| {
+        (s.state.x[1][0] - s.state.x[0][0]).hypot(s.state.x[1][1] - s.state.x[0][1])
+    };
     let e0 = edge(&s);
     s.step().unwrap();
     let l0 = momentum(&s);

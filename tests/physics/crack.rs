@@ -40,13 +40,16 @@ fn mode_one_crack_peaks_at_ft_and_absorbs_gf1() {
     assert_eq!(r.end, fdem::sim::EndState::Completed);
     let peak = r.peak("force_N").unwrap();
     let area = w * t;
-    assert!(s.joint_broken.iter().any(|&b| b), "the crack must break");
+    assert!(
+        s.state.joint_broken.iter().any(|&b| b),
+        "the crack must break"
+    );
     assert!(
         (peak / (ft * area) - 1.0).abs() < 0.02,
         "peak traction {:.4e} Pa vs ft {ft:e}",
         peak / area
     );
-    let absorbed = s.energy.joint / area;
+    let absorbed = s.ledger.energy.joint / area;
     assert!(
         (absorbed / gf1 - 1.0).abs() < 0.02,
         "absorbed {absorbed:.3} N/m vs GfI {gf1}"
@@ -181,7 +184,7 @@ fn bed_joint_slides_at_mohr_coulomb_then_friction() {
     eprintln!("bed joint: rise over the slide {:.3} µm", rise * 1e6);
     assert!(rise.abs() < 2e-6, "the unit rose by {:.2} µm", rise * 1e6);
     assert!(
-        s.joint_broken.iter().all(|&b| b),
+        s.state.joint_broken.iter().all(|&b| b),
         "the bed joint has failed along its length"
     );
 }
@@ -268,14 +271,14 @@ fn bonded_interface_in_tension_absorbs_gf1() {
     let mut s = sim(&b);
     let r = s.run(&mut ());
     assert_eq!(r.end, fdem::sim::EndState::Completed);
-    assert!(s.joint_broken.iter().all(|&b| b));
+    assert!(s.state.joint_broken.iter().all(|&b| b));
     let peak = r.peak("force_N").unwrap();
     assert!(
         (peak / (ft * w * t) - 1.0).abs() < 0.02,
         "peak {:.4e} Pa",
         peak / (w * t)
     );
-    let absorbed = s.energy.joint / (w * t);
+    let absorbed = s.ledger.energy.joint / (w * t);
     assert!(
         (absorbed / gf1 - 1.0).abs() < 0.02,
         "absorbed {absorbed:.3} N/m vs GfI {gf1}"
@@ -327,9 +330,9 @@ fn a_unit_split_in_tension_absorbs_about_gf1_when_pulled_slowly() {
     let r = s.run(&mut ());
     assert_eq!(r.end, fdem::sim::EndState::Completed);
     let area = h * t;
-    let broken = s.joint_broken.iter().filter(|&&b| b).count();
+    let broken = s.state.joint_broken.iter().filter(|&&b| b).count();
     assert_eq!(broken, 5, "one column of five crack elements breaks");
-    let ratio = s.energy.joint / (gf1 * area);
+    let ratio = s.ledger.energy.joint / (gf1 * area);
     eprintln!("unit split at 5 mm/s: absorbed {ratio:.3} GfI");
     assert!(ratio > 0.97 && ratio < 1.2, "absorbed {ratio:.3} × GfI");
     let peak = r.peak("force_N").unwrap().abs() / area;

@@ -30,7 +30,7 @@ fn square(fidelity: Fidelity) -> ModelBuilder {
 fn patch_test_reproduces_uniform_strain() {
     let mut s = sim(&square(Fidelity::Elastic));
     let (ex, ey, gxy) = (1e-4, -3e-5, 4e-5);
-    for (x, x0) in s.x.iter_mut().zip(&s.model.nodes) {
+    for (x, x0) in s.state.x.iter_mut().zip(&s.model.nodes) {
         *x = [
             x0[0] * (1.0 + ex) + 0.5 * gxy * x0[1],
             x0[1] * (1.0 + ey) + 0.5 * gxy * x0[0],
@@ -80,7 +80,7 @@ fn patch_test_reproduces_uniform_strain() {
 fn rigid_rotation_is_stress_free() {
     let mut s = sim(&square(Fidelity::Fracturable));
     let th: f64 = 1.1;
-    for (x, x0) in s.x.iter_mut().zip(&s.model.nodes) {
+    for (x, x0) in s.state.x.iter_mut().zip(&s.model.nodes) {
         *x = [
             th.cos() * x0[0] - th.sin() * x0[1] + 2.0,
             th.sin() * x0[0] + th.cos() * x0[1] - 1.0,
@@ -119,22 +119,23 @@ fn bar_period(fidelity: Fidelity, penalty: f64) -> (f64, f64) {
     s.begin_phase(0);
     // first mode shape u = A sin(π X / 2L)
     let a = 1e-5;
-    for (x, x0) in s.x.iter_mut().zip(&s.model.nodes) {
+    for (x, x0) in s.state.x.iter_mut().zip(&s.model.nodes) {
         x[0] = x0[0] + a * (std::f64::consts::PI * x0[0] / (2.0 * l)).sin();
     }
-    let tip: Vec<usize> = (0..s.x.len())
+    let tip: Vec<usize> = (0..s.state.x.len())
         .filter(|&i| (s.model.nodes[i][0] - l).abs() < 1e-9)
         .collect();
-    let u =
-        |s: &fdem::Simulation| tip.iter().map(|&i| s.x[i][0] - l).sum::<f64>() / tip.len() as f64;
+    let u = |s: &fdem::Simulation| {
+        tip.iter().map(|&i| s.state.x[i][0] - l).sum::<f64>() / tip.len() as f64
+    };
     let mut crossings = vec![];
     let mut prev = u(&s);
     let expected = 4.0 * l / (e / rho).sqrt();
-    while crossings.len() < 7 && s.time < 5.0 * expected {
+    while crossings.len() < 7 && s.state.time < 5.0 * expected {
         s.step().unwrap();
         let now = u(&s);
         if prev > 0.0 && now <= 0.0 || prev < 0.0 && now >= 0.0 {
-            crossings.push(s.time - s.dt * now / (now - prev));
+            crossings.push(s.state.time - s.dt * now / (now - prev));
         }
         prev = now;
     }

@@ -27,7 +27,7 @@ fn clamped_block(dt_factor: Option<f64>) -> (fdem::Simulation, f64) {
     // coincident nodes of a fracturable block move identically under gravity, to the bit:
     // a tiny seeded disturbance lets the joints' own modes start, as loading would
     let mut seed = 0x2545_F491_4F6C_DD1Du64;
-    for x in s.x.iter_mut() {
+    for x in s.state.x.iter_mut() {
         for c in x.iter_mut() {
             seed ^= seed << 13;
             seed ^= seed >> 7;
@@ -77,7 +77,7 @@ fn below_critical_step_is_stable() {
         "0.9 × Δt_crit = {:.3e} s went unstable",
         0.9 * crit
     );
-    assert!(s.v.iter().all(|v| v[0].hypot(v[1]) < 1.0));
+    assert!(s.state.v.iter().all(|v| v[0].hypot(v[1]) < 1.0));
 }
 
 #[test]
@@ -144,7 +144,7 @@ fn run_with_threads(threads: usize) -> Vec<[f64; 2]> {
         for _ in 0..3000 {
             s.step().unwrap();
         }
-        s.x.clone()
+        s.state.x.clone()
     })
 }
 
@@ -235,12 +235,12 @@ fn too_low_contact_penalty_is_reported() {
             .any(|w| w.contains("contact penalty is too low"));
         eprintln!(
             "contact penalty {penalty} E: overlap {:.3e} of h",
-            s.max_overlap
+            s.ledger.max_overlap
         );
         assert_eq!(
             warned, expect,
             "penalty {penalty} E: overlap {:.3e} of h, warnings {:?}",
-            s.max_overlap, r.warnings
+            s.ledger.max_overlap, r.warnings
         );
     }
 }

@@ -1,7 +1,7 @@
 //! Named analyses run from the CLI (`fdem validate`, `fdem sweep`): a script with
 //! `--set` values, run into its own folder and read back from the files it left.
-use fdem::script::{run_script, RecordSpec, ScriptOptions};
-use fdem::{FdemError, Result};
+use crate::script::{run_script, RecordSpec, ScriptOptions};
+use crate::{FdemError, Result};
 use std::path::Path;
 
 /// One analysis: a script and its `--set` values.
@@ -38,7 +38,7 @@ pub struct Outcome {
 
 impl Outcome {
     pub fn load(dir: &Path) -> Result<Self> {
-        let table = fdem::output::table::read_numbers(&dir.join("curve.csv"))?;
+        let table = crate::output::table::read_numbers(&dir.join("curve.csv"))?;
         let (header, rows) = (table.header, table.rows);
         let sp = dir.join("summary.json");
         let summary: serde_json::Value =
@@ -94,7 +94,7 @@ pub const SMOOTH_MM: f64 = 0.125;
 /// The force magnitude (N) averaged over ±SMOOTH_MM of displacement at every row.
 fn smoothed_force(f: &[f64], d: &[f64]) -> Vec<f64> {
     let d_mm: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
-    fdem::output::peak::moving_magnitude(f, &d_mm, SMOOTH_MM)
+    crate::output::peak::moving_magnitude(f, &d_mm, SMOOTH_MM)
 }
 
 fn force_and_displacement(r: &Outcome) -> (Vec<f64>, Vec<f64>) {
@@ -108,7 +108,7 @@ fn force_and_displacement(r: &Outcome) -> (Vec<f64>, Vec<f64>) {
 pub fn peak(r: &Outcome) -> (f64, f64) {
     let (f, d) = force_and_displacement(r);
     let d_mm: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
-    fdem::output::peak::smoothed_peak(&f, &d_mm, SMOOTH_MM)
+    crate::output::peak::smoothed_peak(&f, &d_mm, SMOOTH_MM)
         .map_or((0.0, 0.0), |(k, m)| (m / 1e3, d_mm[k]))
 }
 
@@ -136,7 +136,7 @@ pub fn ringing(r: &Outcome, phase: f64) -> f64 {
 /// Largest single value of the force (kN) and where it is (mm), spikes included.
 pub fn raw_peak(r: &Outcome) -> (f64, f64) {
     let (f, d) = force_and_displacement(r);
-    fdem::output::peak::largest(&f).map_or((0.0, 0.0), |k| {
+    crate::output::peak::largest(&f).map_or((0.0, 0.0), |k| {
         (f[k].abs() / 1e3, d.get(k).map_or(0.0, |v| v * 1e3))
     })
 }

@@ -1,8 +1,8 @@
 //! `fdem validate`: runs the validation walls and writes docs/validation.md with figures.
-use crate::cases::{io, peak, raw_peak, run_case, Case, Outcome, SMOOTH_MM};
-use fdem::output::{comparison_png, Band, Curve};
-use fdem::record::{read_recording, render_frame, Recording};
-use fdem::Result;
+use super::cases::{io, peak, raw_peak, run_case, Case, Outcome, SMOOTH_MM};
+use crate::output::{comparison_png, Band, Curve};
+use crate::record::{read_recording, render_frame, Recording};
+use crate::Result;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -193,7 +193,7 @@ struct Reference {
 }
 
 fn references(path: &Path) -> Result<Vec<Reference>> {
-    fdem::output::table::read_records(path)
+    crate::output::table::read_records(path)
 }
 
 fn curve(r: &Outcome, label: &str) -> Curve {

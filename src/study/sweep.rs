@@ -1,8 +1,8 @@
 //! `fdem sweep`: the speed–accuracy charts of J4D and of the dry-stone wall, written to
 //! docs/speed-accuracy.md.
-use crate::cases::{io, peak, ringing, run_case, Case, Outcome};
-use fdem::output::{markers_png, pareto_png, Marker, Trial};
-use fdem::Result;
+use super::cases::{io, peak, ringing, run_case, Case, Outcome};
+use crate::output::{markers_png, pareto_png, Marker, Trial};
+use crate::Result;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -175,7 +175,7 @@ pub fn run(root: &Path, out: &Path, reuse: bool, to_docs: bool) -> Result<()> {
         "J4D: kinetic over stored energy (median of the push) against the loading rate",
         ("loading rate (mm/s)", "kinetic / stored energy (%)"),
         &ke_markers,
-        Some(("warning threshold (5 %)", 100.0 * fdem::sim::INERTIA_RATIO)),
+        Some(("warning threshold (5 %)", 100.0 * crate::sim::INERTIA_RATIO)),
     )?;
     // damping: the peak error and the ringing of the force; mass scaling: error and inertia
     let damping = [
@@ -222,7 +222,7 @@ pub fn run(root: &Path, out: &Path, reuse: bool, to_docs: bool) -> Result<()> {
         &m,
         Some((
             "inertia warning threshold (5 %)",
-            100.0 * fdem::sim::INERTIA_RATIO,
+            100.0 * crate::sim::INERTIA_RATIO,
         )),
     )?;
     let mut md = String::new();

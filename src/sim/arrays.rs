@@ -1,0 +1,280 @@
+//! The per-run arrays derived from the model: element data, laws, masses, gather maps.
+use crate::fem::{cst_reference, CstReference, HillCompression, Orthotropic};
+use crate::joint::{CrackLaw, CrackPoint};
+use crate::model::{Fidelity, Model};
+
+/// Node count per chunk of the parallel node loop; fixed so sums do not depend on threads.
+pub(crate) const CHUNK: usize = 256;
+
+/// A rigid body: its nodes (a contiguous range) and their total mass.
+#[derive(Clone, Debug)]
+pub(crate) struct RigidBody {
+    pub nodes: std::ops::Range<usize>,
+    pub mass: f64,
+}
+
+/// Everything the step reads but never writes, allocated once from the model.
+#[derive(Clone, Debug)]
+pub struct Arrays {
+    /// Inertial (scaled) mass of every node (kg).
+    pub mass: Vec<f64>,
+    /// `1/m` of every node, for the integration (1/kg).
+    pub(crate) inv_mass: Vec<f64>,
+    /// Smallest element size around every node (m).
+    pub(crate) h_node: Vec<f64>,
+    /// `1/h²` of every node, for the motion check of the step loop (1/m²).
+    pub(crate) h_inv2: Vec<f64>,
+    /// Largest `1/h²` of every chunk of [`CHUNK`] nodes (1/m²).
+    pub(crate) chunk_h_inv2: Vec<f64>,
+    pub(crate) tri_ref: Vec<CstReference>,
+    pub(crate) tri_solid: Vec<u32>,
+    pub(crate) tri_thick: Vec<f64>,
+    pub(crate) tri_visc: Vec<f64>,
+    pub(crate) tri_mass: Vec<f64>,
+    /// Triangles of rigid bodies: they carry no forces of their own.
+    pub(crate) tri_rigid: Vec<bool>,
+    /// Index into `curves` of each triangle's compression law, `u32::MAX` for linear units.
+    pub(crate) tri_curve: Vec<u32>,
+    pub(crate) curves: Vec<HillCompression>,
+    /// Elastic law of every solid.
+    pub(crate) laws: Vec<Orthotropic>,
+    /// Crack law of every solid, its penalty in Pa.
+    pub(crate) crack_laws: Vec<CrackLaw>,
+    pub(crate) joint_thick: Vec<f64>,
+    /// Limits of each crack element's integration points, from its initial length.
+    pub(crate) joint_points: Vec<CrackPoint>,
+    // gather maps node → slots
+    pub(crate) tri_slot_start: Vec<u32>,
+    pub(crate) tri_slots: Vec<u32>,
+    pub(crate) joint_slot_start: Vec<u32>,
+    pub(crate) joint_slots: Vec<u32>,
+    pub(crate) rigid: Vec<RigidBody>,
+}
+
+/// Sum over one node's slots of a per-element force buffer: slot `s` is local node
+/// `s % (W/2)` of element `s / (W/2)`.
+#[inline(always)]
+pub(crate) fn gather<const W: usize>(
+    start: &[u32],
+    slots: &[u32],
+    buf: &[[f64; W]],
+    node: usize,
+) -> [f64; 2] {
+    let mut f = [0.0; 2];
+    if start.is_empty() {
+        return f;
+    }
+    // slot s is element s / (W/2), node s % (W/2): pair s of the flattened buffer
+    let flat = buf.as_flattened();
+    for &s in &slots[start[node] as usize..start[node + 1] as usize] {
+        let l = 2 * s as usize;
+        f[0] += flat[l];
+        f[1] += flat[l + 1];
+    }
+    f
+}
+
+/// Compressed rows of `(row, item)` pairs: `start` has `n + 1` offsets into `items`.
+pub(crate) fn csr(
+    n: usize,
+    items: impl Iterator<Item = (u32, u32)> + Clone,
+) -> (Vec<u32>, Vec<u32>) {
+    let mut start = vec![0u32; n + 1];
+    for (node, _) in items.clone() {
+        start[node as usize + 1] += 1;
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut fill = start.clone();
+    let mut slots = vec![0u32; start[n] as usize];
+    for (node, slot) in items {
+        slots[fill[node as usize] as usize] = slot;
+        fill[node as usize] += 1;
+    }
+    (start, slots)
+}
+
+impl Arrays {
+    /// Derives the arrays from the model; refuses degenerate triangles, compression laws
+    /// that do not fit their element, and crack elements that would snap back.
+    pub fn new(m: &Model) -> crate::Result<Self> {
+        let nn = m.nodes.len();
+        let laws: Vec<Orthotropic> = m.solids.iter().map(|s| s.elastic).collect();
+        let alpha = m.numerics.penalty_factor;
+        let crack_laws: Vec<CrackLaw> = m
+            .solids
+            .iter()
+            .map(|s| CrackLaw {
+                penalty: alpha * s.elastic.max_modulus(),
+                ..s.crack
+            })
+            .collect();
+        let mut tri_ref = Vec::with_capacity(m.tris.len());
+        let mut mass = vec![0.0; nn];
+        let mut h_node = vec![f64::INFINITY; nn];
+        let (mut tri_solid, mut tri_thick, mut tri_visc, mut tri_mass) =
+            (vec![], vec![], vec![], vec![]);
+        let (mut tri_curve, mut curves) = (vec![], vec![]);
+        for (i, t) in m.tris.iter().enumerate() {
+            let body = &m.bodies[m.tri_body[i] as usize];
+            let solid = &m.solids[body.solid as usize];
+            let p = [
+                m.nodes[t[0] as usize],
+                m.nodes[t[1] as usize],
+                m.nodes[t[2] as usize],
+            ];
+            // reference coordinates in the material frame: the co-rotational strain and the
+            // law then act along the block's material axes, the forces stay global
+            let (c, s) = (body.axes.cos(), body.axes.sin());
+            let frame = p.map(|q| [c * q[0] + s * q[1], -s * q[0] + c * q[1]]);
+            let r = cst_reference(frame).ok_or_else(|| {
+                crate::FdemError::Invalid(format!(
+                    "triangle {i} of block `{}` is degenerate",
+                    body.name
+                ))
+            })?;
+            let longest = (0..3)
+                .map(|k| {
+                    let (a, b) = (p[k], p[(k + 1) % 3]);
+                    (b[0] - a[0]).hypot(b[1] - a[1])
+                })
+                .fold(0.0, f64::max);
+            let h = 2.0 * r.area / longest;
+            // inertial mass: the real mass times the mass scaling
+            let tm = solid.density * m.numerics.mass_scaling * body.thickness * r.area;
+            for &n in t {
+                mass[n as usize] += tm / 3.0;
+                h_node[n as usize] = h_node[n as usize].min(h);
+            }
+            // η = 2 ξ h sqrt(E ρ)
+            tri_visc.push(
+                2.0 * solid.damping_ratio
+                    * h
+                    * (solid.elastic.max_modulus() * solid.density * m.numerics.mass_scaling)
+                        .sqrt(),
+            );
+            match &solid.compression {
+                Some(spec) => {
+                    let (ex, ey) = solid.elastic.moduli();
+                    let size = (2.0 * r.area).sqrt();
+                    let law = HillCompression::new(spec, ex, ey, size).map_err(|msg| {
+                        crate::FdemError::Invalid(format!(
+                            "material `{}`, compression {msg}",
+                            solid.name
+                        ))
+                    })?;
+                    tri_curve.push(curves.len() as u32);
+                    curves.push(law);
+                }
+                None => tri_curve.push(u32::MAX),
+            }
+            tri_solid.push(body.solid);
+            tri_thick.push(body.thickness);
+            tri_mass.push(tm);
+            tri_ref.push(r);
+        }
+        if !m.numerics.allow_snap_back {
+            refuse_snap_back(m, &crack_laws)?;
+        }
+        let (tri_slot_start, tri_slots) = csr(
+            nn,
+            m.tris
+                .iter()
+                .enumerate()
+                .flat_map(|(i, t)| (0..3).map(move |k| (t[k], (3 * i + k) as u32))),
+        );
+        let (joint_slot_start, joint_slots) = csr(
+            nn,
+            m.joints
+                .iter()
+                .enumerate()
+                .flat_map(|(i, j)| (0..4).map(move |k| (j.nodes[k], (4 * i + k) as u32))),
+        );
+        let joint_points = m
+            .joints
+            .iter()
+            .map(|j| crack_laws[j.solid as usize].point(j.length))
+            .collect();
+        let rigid = m
+            .bodies
+            .iter()
+            .filter(|b| b.fidelity == Fidelity::Rigid)
+            .map(|b| {
+                let nodes = b.nodes.start as usize..b.nodes.end as usize;
+                let mass = nodes.clone().map(|i| mass[i]).sum();
+                RigidBody { nodes, mass }
+            })
+            .collect();
+        Ok(Arrays {
+            inv_mass: mass.iter().map(|m| 1.0 / m).collect(),
+            mass,
+            h_inv2: h_node.iter().map(|h| 1.0 / (h * h)).collect(),
+            chunk_h_inv2: h_node
+                .chunks(CHUNK)
+                .map(|c| c.iter().map(|h| 1.0 / (h * h)).fold(0.0, f64::max))
+                .collect(),
+            h_node,
+            tri_ref,
+            tri_solid,
+            tri_thick,
+            tri_visc,
+            tri_mass,
+            tri_rigid: m
+                .tri_body
+                .iter()
+                .map(|&b| m.bodies[b as usize].fidelity == Fidelity::Rigid)
+                .collect(),
+            tri_curve,
+            curves,
+            laws,
+            joint_points,
+            joint_thick: m
+                .joints
+                .iter()
+                .map(|j| m.bodies[m.tri_body[j.tris[0] as usize] as usize].thickness)
+                .collect(),
+            crack_laws,
+            tri_slot_start,
+            tri_slots,
+            joint_slot_start,
+            joint_slots,
+            rigid,
+        })
+    }
+
+    /// The elastic energy of the whole model at a strain of 1e-6 (J): the scale below
+    /// which energies are rounding noise.
+    pub(crate) fn noise_energy(&self) -> f64 {
+        (0..self.tri_ref.len())
+            .map(|i| {
+                let e = self.laws[self.tri_solid[i] as usize].max_modulus();
+                0.5 * e * 1e-12 * self.tri_ref[i].area * self.tri_thick[i]
+            })
+            .sum()
+    }
+
+    /// Smallest element size of triangle `t`'s nodes (m).
+    pub(crate) fn tri_size(&self, tris: &[[u32; 3]], t: u32) -> f64 {
+        tris[t as usize]
+            .iter()
+            .map(|&n| self.h_node[n as usize])
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// A crack element snaps back when its softening branch holds less energy than GfI leaves.
+fn refuse_snap_back(m: &Model, crack_laws: &[CrackLaw]) -> crate::Result<()> {
+    for (i, j) in m.joints.iter().enumerate() {
+        let law = &crack_laws[j.solid as usize];
+        let pt = law.point(j.length);
+        if law.gf1 - 2.0 / 3.0 * law.ft * pt.op <= crate::joint::SOFTENING_INTEGRAL * law.ft * pt.op
+        {
+            return Err(crate::FdemError::Invalid(format!(
+                "material `{}`: `GfI` = {} N/m is too small for crack element {i} of length {:.3e} m (snap-back); raise GfI or lower the penalty",
+                m.solids[j.solid as usize].name, law.gf1, j.length
+            )));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,117 @@
+//! Boundary conditions and loads: prescribed directions, histories, load factors, damping.
+use crate::model::{Dof, Load, Model};
+
+/// What drives the model now: set by the phases, read by the integration.
+#[derive(Clone, Debug)]
+pub(crate) struct Loading {
+    pub prescribed: Vec<[bool; 2]>,
+    /// Velocity of every prescribed direction before the velocity ramp (m/s).
+    pub target_v: Vec<[f64; 2]>,
+    /// Nodal external forces at the current load factors (N).
+    pub f_ext: Vec<[f64; 2]>,
+    pub load_factor: Vec<f64>,
+    /// Gravity at the current load factors (m/s²).
+    pub gravity: [f64; 2],
+    /// Mass-proportional damping α (1/s).
+    pub mass_damping: f64,
+    /// The phase's velocity ramp, 0…1, applied to every prescribed velocity.
+    pub velocity_factor: f64,
+    /// History followed by each prescribed direction (`u32::MAX`: a constant velocity),
+    /// and the list of `(node, direction, history)` that follow one.
+    pub node_history: Vec<[u32; 2]>,
+    pub history_dofs: Vec<(u32, usize, usize)>,
+}
+
+impl Loading {
+    /// Nothing prescribed, the model's initial load factors.
+    pub fn new(m: &Model) -> Self {
+        let nn = m.nodes.len();
+        let mut l = Loading {
+            prescribed: vec![[false; 2]; nn],
+            target_v: vec![[0.0; 2]; nn],
+            f_ext: vec![[0.0; 2]; nn],
+            load_factor: m.initial_factors.clone(),
+            gravity: [0.0; 2],
+            mass_damping: 0.0,
+            velocity_factor: 1.0,
+            node_history: vec![[u32::MAX; 2]; nn],
+            history_dofs: vec![],
+        };
+        l.apply_load_factors(m);
+        l
+    }
+
+    /// Recomputes the gravity vector and nodal external forces from the load factors.
+    pub fn apply_load_factors(&mut self, m: &Model) {
+        self.gravity = [0.0; 2];
+        for f in self.f_ext.iter_mut() {
+            *f = [0.0; 2];
+        }
+        for (l, &k) in m.loads.iter().zip(&self.load_factor) {
+            match l {
+                Load::Gravity(g) => {
+                    self.gravity[0] += k * g[0];
+                    self.gravity[1] += k * g[1];
+                }
+                Load::Nodal(list) => {
+                    for (n, f) in list {
+                        self.f_ext[*n as usize][0] += k * f[0];
+                        self.f_ext[*n as usize][1] += k * f[1];
+                    }
+                }
+            }
+        }
+    }
+
+    /// Sets a prescribed velocity on one direction, or frees it (and its reaction).
+    pub fn set_dof(&mut self, reaction: &mut [[f64; 2]], node: u32, dir: usize, dof: Dof) {
+        self.node_history[node as usize][dir] = u32::MAX;
+        match dof {
+            Dof::Free => {
+                // the step writes reactions of prescribed directions only
+                self.prescribed[node as usize][dir] = false;
+                reaction[node as usize][dir] = 0.0;
+            }
+            Dof::Velocity(v) => {
+                self.prescribed[node as usize][dir] = true;
+                self.target_v[node as usize][dir] = v;
+            }
+            Dof::History(k) => {
+                self.prescribed[node as usize][dir] = true;
+                self.node_history[node as usize][dir] = k as u32;
+            }
+        }
+    }
+
+    /// Lists the directions that follow a history, after the phase's changes.
+    pub fn list_histories(&mut self) {
+        self.history_dofs.clear();
+        for (n, h) in self.node_history.iter().enumerate() {
+            for (d, &k) in h.iter().enumerate() {
+                if k != u32::MAX {
+                    self.history_dofs.push((n as u32, d, k as usize));
+                }
+            }
+        }
+    }
+
+    /// Sets the velocity of directions that follow a history to its value at time `t`.
+    pub fn follow_histories(&mut self, m: &Model, t: f64) {
+        for &(n, d, k) in &self.history_dofs {
+            self.target_v[n as usize][d] = interpolate(&m.histories[k], t);
+        }
+    }
+}
+
+/// Piecewise-linear value of `(t, v)` samples at `t`, held constant outside them.
+pub(crate) fn interpolate(h: &[[f64; 2]], t: f64) -> f64 {
+    let k = h.partition_point(|p| p[0] <= t);
+    if k == 0 {
+        return h[0][1];
+    }
+    if k == h.len() {
+        return h[k - 1][1];
+    }
+    let (a, b) = (h[k - 1], h[k]);
+    a[1] + (b[1] - a[1]) * (t - a[0]) / (b[0] - a[0])
+}

@@ -1,0 +1,192 @@
+//! A running simulation: the model, the arrays derived from it, and the parts the step changes.
+use super::{Arrays, Contacts, Ledger, Loading, State, StepLimit};
+use crate::model::Model;
+use std::sync::Arc;
+
+/// The most steps an analysis may plan (a day of the reference scene at 1e7 element-steps/s
+/// for 1,000 triangles is about 1e9): more is refused before the run starts.
+pub const MAX_STEPS: f64 = 1e10;
+
+/// Wall time spent in each stage of the step, when [`Simulation::time_stages`] is on.
+#[derive(Clone, Debug)]
+pub struct StageClock {
+    pub(crate) last: std::time::Instant,
+    /// Seconds per stage, in the order of [`StageClock::NAMES`].
+    pub seconds: [f64; 6],
+}
+
+impl StageClock {
+    /// The stages of one step, in order.
+    pub const NAMES: [&str; 6] = [
+        "contact detection",
+        "triangles",
+        "crack elements",
+        "contact forces",
+        "integration",
+        "energy ledger and checks",
+    ];
+
+    /// One line per stage: seconds and share of the total.
+    pub fn report(&self) -> String {
+        let total: f64 = self.seconds.iter().sum();
+        Self::NAMES
+            .iter()
+            .zip(self.seconds)
+            .map(|(name, t)| format!("  {name:<26} {t:>8.3} s {:>5.1} %\n", 100.0 * t / total))
+            .collect()
+    }
+}
+
+/// A running simulation. Built from a [`Model`]; the model itself never changes.
+#[derive(Clone)]
+pub struct Simulation {
+    pub model: Arc<Model>,
+    /// What the step reads but never writes.
+    pub arrays: Arrays,
+    /// What the step changes.
+    pub state: State,
+    /// Supports, histories and load factors, set by the phases.
+    pub(crate) loading: Loading,
+    pub(crate) contacts: Contacts,
+    pub ledger: Ledger,
+    pub dt: f64,
+    pub limit: StepLimit,
+    /// Per-stage wall time, off unless [`Simulation::time_stages`] turned it on.
+    pub(crate) clock: Option<StageClock>,
+}
+
+impl Simulation {
+    /// Allocates every array from the model and picks the time step.
+    pub fn new(model: Arc<Model>) -> crate::Result<Self> {
+        let m = &*model;
+        let arrays = Arrays::new(m)?;
+        let h_min = arrays.h_node.iter().copied().fold(f64::INFINITY, f64::min);
+        let mut sim = Simulation {
+            state: State::at_rest(m, !arrays.rigid.is_empty()),
+            loading: Loading::new(m),
+            contacts: Contacts::new(m, h_min),
+            ledger: Ledger::new(m.nodes.len(), m.tris.len(), arrays.noise_energy()),
+            arrays,
+            dt: 0.0,
+            limit: Default::default(),
+            clock: None,
+            model: model.clone(),
+        };
+        sim.limit = sim.critical_step();
+        sim.dt = m
+            .numerics
+            .dt
+            .unwrap_or(m.numerics.dt_safety * sim.limit.dt_crit);
+        sim.limit.dt = sim.dt;
+        let steps = sim.planned_steps();
+        if !(steps <= MAX_STEPS) {
+            return Err(crate::FdemError::Invalid(format!(
+                "the phases would take {steps:.3e} steps of Δt = {:.3e} s (at most {MAX_STEPS:.0e}): shorten the phases or raise Δt",
+                sim.dt
+            )));
+        }
+        Ok(sim)
+    }
+
+    /// Steps the whole analysis will take at the current Δt (a float, so that an absurd
+    /// duration is counted, not saturated).
+    pub fn planned_steps(&self) -> f64 {
+        self.model
+            .phases
+            .iter()
+            .map(|p| (p.duration / self.dt).ceil())
+            .sum()
+    }
+
+    /// Internal forces per node (N): triangles and crack elements, without damping.
+    pub fn internal_forces(&mut self) -> Vec<[f64; 2]> {
+        self.triangle_forces(false);
+        self.joint_forces();
+        let mut out = vec![[0.0; 2]; self.state.x.len()];
+        self.gather_internal(true, &mut out);
+        out
+    }
+
+    /// Sets mass-proportional damping α (1/s) for the following steps.
+    pub fn set_mass_damping(&mut self, alpha: f64) {
+        self.loading.mass_damping = alpha;
+    }
+
+    /// Starts phase `p` of the model: applies its boundary-condition changes.
+    pub fn begin_phase(&mut self, p: usize) {
+        self.start_phase(p);
+    }
+
+    /// Number of nodes, triangles and crack elements.
+    pub fn counts(&self) -> (usize, usize, usize) {
+        (
+            self.state.x.len(),
+            self.arrays.tri_ref.len(),
+            self.state.joint_f.len(),
+        )
+    }
+
+    /// Turns per-stage timing on (from the next step) and resets it.
+    pub fn time_stages(&mut self) {
+        self.clock = Some(StageClock {
+            last: std::time::Instant::now(),
+            seconds: [0.0; 6],
+        });
+    }
+
+    /// The per-stage wall times, if timing is on.
+    pub fn stage_times(&self) -> Option<&StageClock> {
+        self.clock.as_ref()
+    }
+
+    /// Number of contact pairs from the last detection.
+    pub fn contact_pairs(&self) -> usize {
+        self.contacts.pairs.len()
+    }
+
+    /// Number of broad-phase detections so far.
+    pub fn detections(&self) -> u64 {
+        self.contacts.detections
+    }
+
+    /// Sets a prescribed velocity on one degree of freedom, or frees it.
+    pub fn set_dof(&mut self, node: u32, dir: usize, dof: crate::model::Dof) {
+        self.loading
+            .set_dof(&mut self.state.reaction, node, dir, dof);
+    }
+
+    /// The largest stress-over-strength ratio reached in each body.
+    pub fn body_strength(&self) -> Vec<f64> {
+        self.ledger.body_strength(&self.model)
+    }
+
+    /// Evaluates triangle `i` at positions `x`, at rest, without changing its history.
+    pub(crate) fn triangle_at(&self, i: usize, x: [[f64; 2]; 3]) -> crate::fem::CstOutput {
+        let a = &self.arrays;
+        crate::fem::cst_forces(
+            x,
+            [[0.0; 2]; 3],
+            &a.tri_ref[i],
+            &a.laws[a.tri_solid[i] as usize],
+            a.tri_thick[i],
+            0.0,
+            a.curves.get(a.tri_curve[i] as usize),
+            self.state.tri_plastic[i],
+        )
+    }
+
+    /// Current Biot stress `[σx, σy, τxy]` of every triangle (Pa) and its elastic energy (J).
+    pub fn triangle_stress(&self) -> Vec<([f64; 3], f64)> {
+        use rayon::prelude::*;
+        let m = &self.model;
+        (0..self.arrays.tri_ref.len())
+            .into_par_iter()
+            .map(|i| {
+                let t = m.tris[i];
+                let x = t.map(|n| self.state.x[n as usize]);
+                let o = self.triangle_at(i, x);
+                (o.stress, o.strain_energy)
+            })
+            .collect()
+    }
+}

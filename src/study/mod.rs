@@ -1,0 +1,7 @@
+//! Studies over many runs: `fdem validate` (the paper's walls against the tests) and
+//! `fdem sweep` (the speed–accuracy sweeps), each a list of named script cases.
+pub mod cases;
+pub mod sweep;
+pub mod validate;
+
+pub use cases::{peak, raw_peak, ringing, run_case, Case, Outcome, SMOOTH_MM};
