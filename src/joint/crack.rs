@@ -90,6 +90,29 @@ pub struct PointState {
     pub o_max: f64,
 }
 
+/// The elastic law of an intact point (`D = 0`, `o ≤ op`, no slip yet), the one definition
+/// that [`crack_point_traction`], [`intact_crack_forces`] and the lanes share:
+///
+/// ```text
+/// σ = k o  (o < 0),   σ = (2 r − r²) ft,  r = o/op  (0 ≤ o ≤ op);   k = p/h
+/// ```
+/// `k`, `inv_op = 1/op` and `ft` are scalars so that the lanes can call it per lane.
+#[inline(always)]
+pub(crate) fn intact_normal(o: f64, k: f64, inv_op: f64, ft: f64) -> f64 {
+    if o < 0.0 {
+        k * o
+    } else {
+        let r = o * inv_op;
+        (2.0 * r - r * r) * ft
+    }
+}
+
+/// Whether an intact point stays elastic: `o ≤ op` and `|τ| ≤ fs + μ (−σ)⁺`.
+#[inline(always)]
+pub(crate) fn within_elastic_limits(o: f64, sig: f64, tau: f64, op: f64, fs: f64, mu: f64) -> bool {
+    o <= op && tau.abs() <= fs + mu * (-sig).max(0.0)
+}
+
 /// Normal traction at opening `o`, given the largest opening `o_max` and softening `z`.
 ///
 /// ```text
@@ -142,9 +165,9 @@ pub fn crack_point_traction(
 ) -> (f64, f64, PointState) {
     if st.damage == 0.0 && st.kappa == 0.0 && o <= pt.op && st.o_max <= pt.op {
         // intact and inside the elastic limits: the general path below with D = 0, z = 1
-        let sigma = normal_traction(o, st.o_max, 1.0, h, law, pt);
+        let sigma = intact_normal(o, pt.k, pt.inv_op, law.ft);
         let trial = pt.k * (s - st.slip);
-        if trial.abs() <= law.fs + law.mu * (-sigma).max(0.0) {
+        if within_elastic_limits(o, sigma, trial, pt.op, law.fs, law.mu) {
             let next = PointState {
                 o_max: st.o_max.max(o),
                 ..st
@@ -257,14 +280,9 @@ pub fn intact_crack_forces(
     let mut inside = true;
     for (k, t) in traction.iter_mut().enumerate() {
         let (o, s) = f.opening_sliding(k);
-        let r = o * pt.inv_op;
-        let sig = if o < 0.0 {
-            pt.k * o
-        } else {
-            (2.0 * r - r * r) * law.ft
-        };
+        let sig = intact_normal(o, pt.k, pt.inv_op, law.ft);
         let tau = pt.k * s;
-        inside &= o <= pt.op && tau.abs() <= law.fs + law.mu * (-sig).max(0.0);
+        inside &= within_elastic_limits(o, sig, tau, pt.op, law.fs, law.mu);
         *t = [sig, tau];
     }
     inside.then(|| f.nodal_forces(traction, thickness))

@@ -3,8 +3,10 @@
 //! Each quantity is an array over the lanes and every formula a loop over them, so the
 //! compiler keeps the lanes in vector registers and the latencies of their square roots
 //! and divisions overlap.
-//! The operations per lane are those of [`intact_crack_forces`] in the same order, so the
-//! forces are the same bit for bit.
+//! The law itself is not repeated here: every lane calls the scalar `intact_normal` and
+//! `within_elastic_limits` of `crack.rs`, which [`intact_crack_forces`] calls too, so the
+//! forces are the same bit for bit (a test checks it).
+use super::crack::{intact_normal, within_elastic_limits};
 #[cfg(doc)]
 use super::intact_crack_forces;
 use super::{CrackLaw, CrackPoint};
@@ -61,18 +63,10 @@ pub fn intact_crack_forces_lanes(
     for (p, d) in [d0, dm, d1].iter().enumerate() {
         let o = each(|l| d[0][l] * nx[l] + d[1][l] * ny[l]);
         let s = each(|l| d[0][l] * ux[l] + d[1][l] * uy[l]);
-        let r = each(|l| o[l] * inv_op[l]);
-        let sig = each(|l| {
-            let (closing, opening) = (k[l] * o[l], (2.0 * r[l] - r[l] * r[l]) * ft[l]);
-            if o[l] < 0.0 {
-                closing
-            } else {
-                opening
-            }
-        });
+        let sig = each(|l| intact_normal(o[l], k[l], inv_op[l], ft[l]));
         let tau = each(|l| k[l] * s[l]);
         for l in 0..LANES {
-            inside[l] &= o[l] <= op[l] && tau[l].abs() <= fs[l] + mu[l] * (-sig[l]).max(0.0);
+            inside[l] &= within_elastic_limits(o[l], sig[l], tau[l], op[l], fs[l], mu[l]);
         }
         let cw = each(|l| -(h[l] * weights[p]) * thickness[l]);
         fb[p][0] = each(|l| cw[l] * (sig[l] * nx[l] + tau[l] * ux[l]));

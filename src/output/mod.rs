@@ -2,7 +2,7 @@
 mod check;
 mod compare;
 mod laws;
-pub mod peak;
+pub use crate::sim::peak;
 mod plot;
 pub mod table;
 

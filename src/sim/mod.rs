@@ -6,6 +6,7 @@ mod energy;
 mod forces;
 mod ledger;
 mod loading;
+pub mod peak;
 mod rigid;
 mod run;
 mod runner;

@@ -71,7 +71,7 @@ impl RunResult {
     /// Value of largest magnitude of a measure (0 for a run without rows).
     pub fn peak(&self, name: &str) -> Option<f64> {
         self.column(name)
-            .map(|c| crate::output::peak::largest(&c).map_or(0.0, |k| c[k]))
+            .map(|c| super::peak::largest(&c).map_or(0.0, |k| c[k]))
     }
 
     /// Largest energy residual over the rows relative to the largest energy term reached
