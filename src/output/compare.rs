@@ -100,6 +100,23 @@ pub fn comparison_png(
 /// A point of the speed–accuracy chart: `(label, wall time s, error %)`.
 pub type Trial = (String, f64, f64);
 
+/// The trials that no other is both at least as fast and at least as close to (errors
+/// below `floor` count as `floor`, and at least one of the two strictly better), by time.
+pub fn pareto_front<'a>(trials: &[&'a Trial], floor: f64) -> Vec<&'a Trial> {
+    let y = |e: f64| e.abs().max(floor);
+    let mut front: Vec<&Trial> = trials
+        .iter()
+        .copied()
+        .filter(|a| {
+            !trials
+                .iter()
+                .any(|b| b.1 <= a.1 && y(b.2) <= y(a.2) && (b.1 < a.1 || y(b.2) < y(a.2)))
+        })
+        .collect();
+    front.sort_by(|a, b| a.1.total_cmp(&b.1));
+    front
+}
+
 /// Error against wall time on log axes; the Pareto front (no other run is both faster
 /// and more accurate) joined by a line and its points labelled.
 pub fn pareto_png(path: &Path, title: &str, trials: &[Trial]) -> Result<()> {
@@ -109,15 +126,7 @@ pub fn pareto_png(path: &Path, title: &str, trials: &[Trial]) -> Result<()> {
         .collect();
     let floor = 0.1;
     let y = |e: f64| e.abs().max(floor);
-    let mut front: Vec<&Trial> = pts
-        .iter()
-        .copied()
-        .filter(|a| {
-            !pts.iter()
-                .any(|b| b.1 <= a.1 && y(b.2) <= y(a.2) && (b.1 < a.1 || y(b.2) < y(a.2)))
-        })
-        .collect();
-    front.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let front = pareto_front(&pts, floor);
     png(path, (1000, 650), |root| {
         let (t0, t1) = pts.iter().fold((f64::INFINITY, 0.0_f64), |a, t| {
             (a.0.min(t.1), a.1.max(t.1))
@@ -237,4 +246,29 @@ fn one_two_five(v: &f64) -> String {
 /// The power of ten at or below `0.9 v` (> 0): a margin left of the first point.
 fn decade_below(v: f64) -> f64 {
     10f64.powf((0.9 * v).log10().floor())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pareto_front_keeps_the_undominated_by_time() {
+        let t = |l: &str, s: f64, e: f64| (l.to_string(), s, e);
+        let trials = [
+            t("a", 1.0, 10.0),
+            t("b", 2.0, -5.0),
+            t("c", 3.0, 6.0), // slower and less accurate than b
+            t("d", 0.5, 50.0),
+            t("e", 4.0, 1.0),
+            t("f", 5.0, 0.01), // below the floor: no closer than e… but slower
+            t("g", 4.0, 0.05), // as close as f once floored, and faster
+        ];
+        let refs: Vec<&Trial> = trials.iter().collect();
+        let front: Vec<&str> = pareto_front(&refs, 0.1)
+            .iter()
+            .map(|t| t.0.as_str())
+            .collect();
+        assert_eq!(front, ["d", "a", "b", "g"]);
+    }
 }

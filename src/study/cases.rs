@@ -191,3 +191,90 @@ pub fn run_case(root: &Path, out: &Path, c: &Case, reuse: bool, tag: &str) -> Re
     );
     Ok(o)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An outcome of rows `(phase, displacement m, force N)`.
+    fn outcome(rows: impl Iterator<Item = [f64; 3]>) -> Outcome {
+        Outcome {
+            header: ["phase", "displacement_m", "force_N"]
+                .map(String::from)
+                .to_vec(),
+            rows: rows.map(|r| r.to_vec()).collect(),
+            steps: 0,
+            wall_time: 0.0,
+            end: "completed".into(),
+            dt_ratio: 0.5,
+            warnings: vec![],
+        }
+    }
+
+    /// A triangle up to 100 kN at 2 mm and down to 0 at 4 mm, rows every 0.01 mm, with a
+    /// 100 kN spike on one row at 3 mm.
+    fn spiked_triangle() -> Outcome {
+        triangle(100e3)
+    }
+
+    fn triangle(spike: f64) -> Outcome {
+        outcome((0..=400).map(|k| {
+            let d_mm = k as f64 * 0.01;
+            let f = 100e3 * (1.0 - (d_mm - 2.0).abs() / 2.0) + if k == 300 { spike } else { 0.0 };
+            [1.0, d_mm * 1e-3, f]
+        }))
+    }
+
+    /// The smoothed peak averages ±0.125 mm (25 rows here): at the apex the mean of the
+    /// triangle is 100 kN less 50 kN/mm × the rows' mean distance, 2 × 0.78 / 25 mm; the
+    /// spike adds only 100/25 kN to its rows' mean of 50 kN.
+    #[test]
+    fn smoothed_peak_passes_over_a_spike() {
+        let o = spiked_triangle();
+        let (p, at) = peak(&o);
+        let expected = 100.0 - 50.0 * (2.0 * 0.78 / 25.0);
+        assert!((p - expected).abs() < 1e-9, "{p} kN, expected {expected}");
+        assert!((at - 2.0).abs() < 1e-9, "at {at} mm");
+        let (raw, raw_at) = raw_peak(&o);
+        assert!((raw - 150.0).abs() < 1e-9 && (raw_at - 3.0).abs() < 1e-9);
+    }
+
+    /// A plateau of 100 kN alternating ±5 kN from row to row departs from its moving
+    /// average by about 5 kN everywhere: ringing ≈ 5 % (the odd windows keep ±0.2 kN).
+    #[test]
+    fn ringing_of_an_alternating_plateau() {
+        let o = outcome((0..=400).map(|k| {
+            let f = 100e3 + if k % 2 == 0 { 5e3 } else { -5e3 };
+            [1.0, k as f64 * 1e-5, f]
+        }));
+        let r = ringing(&o, 1.0);
+        assert!((r - 5.0).abs() < 0.25, "ringing {r} %");
+        // a smooth triangle rings only where the window rounds its apex and ends (0.588 %);
+        // one spike of 100 kN over 401 rows adds about 96 kN / √401 = 4.8 kN (5.085 % in
+        // all). Both values from an independent direct evaluation of the definition.
+        let smooth = ringing(&triangle(0.0), 1.0);
+        assert!((smooth - 0.5885).abs() < 0.001, "{smooth} %");
+        let spiked = ringing(&spiked_triangle(), 1.0);
+        assert!((spiked - 5.0846).abs() < 0.001, "{spiked} %");
+        assert!(ringing(&o, 2.0).is_nan());
+    }
+
+    /// The inertia ratio is the median over the phase's rows of kinetic / (strain + joint⁺).
+    #[test]
+    fn kinetic_ratio_is_the_phase_median() {
+        let o = Outcome {
+            header: ["phase", "kinetic_J", "strain_J", "joint_work_J"]
+                .map(String::from)
+                .to_vec(),
+            rows: vec![
+                vec![0.0, 9.0, 1.0, 0.0],
+                vec![1.0, 1.0, 9.0, 1.0],
+                vec![1.0, 3.0, 10.0, -5.0],
+                vec![1.0, 2.0, 10.0, 0.0],
+            ],
+            ..spiked_triangle()
+        };
+        assert!((o.kinetic_ratio(1.0) - 0.2).abs() < 1e-12);
+        assert!(o.kinetic_ratio(3.0).is_nan());
+    }
+}

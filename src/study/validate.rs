@@ -1,5 +1,6 @@
 //! `fdem validate`: runs the validation walls and writes docs/validation.md with figures.
 use super::cases::{io, peak, raw_peak, run_case, Case, Outcome, SMOOTH_MM};
+use super::reference::{references, Reference};
 use crate::output::{comparison_png, Band, Curve};
 use crate::record::{read_recording, render_frame, Recording};
 use crate::Result;
@@ -176,25 +177,6 @@ const CASES: &[Case] = &[
         analysis: None,
     },
 ];
-
-/// A reference peak from tests/data/validation_peaks.csv.
-#[derive(serde::Deserialize)]
-struct Reference {
-    wall: String,
-    source: String,
-    #[serde(rename = "peak_kN")]
-    peak: f64,
-    #[serde(rename = "low_kN")]
-    low: f64,
-    #[serde(rename = "high_kN")]
-    high: f64,
-    #[serde(rename = "reliability")]
-    note: String,
-}
-
-fn references(path: &Path) -> Result<Vec<Reference>> {
-    crate::output::table::read_records(path)
-}
 
 fn curve(r: &Outcome, label: &str) -> Curve {
     let (f, d) = (
