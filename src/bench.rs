@@ -76,6 +76,82 @@ pub fn reference_scene(n: usize, steps: u64) -> ModelBuilder {
     b
 }
 
+/// What a run of the reference scene measured.
+#[derive(Clone, Debug)]
+pub struct BenchReport {
+    pub size: usize,
+    pub counts: (usize, usize, usize),
+    pub threads: usize,
+    pub steps: u64,
+    pub wall_time: f64,
+    pub detections: u64,
+    pub contact_pairs: usize,
+    /// Per-stage times, when asked for.
+    pub stages: Option<crate::sim::StageClock>,
+}
+
+impl BenchReport {
+    /// Triangle-steps per second, the figure of the benchmark.
+    pub fn triangle_steps_per_s(&self) -> f64 {
+        self.counts.1 as f64 * self.steps as f64 / self.wall_time
+    }
+}
+
+impl std::fmt::Display for BenchReport {
+    /// The report of `fdem bench`, its triangle-steps per second alone on the last line.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (n, t, j) = self.counts;
+        writeln!(
+            f,
+            "reference scene {0}x{0}: {n} nodes, {t} triangles, {j} crack elements, {1} threads",
+            self.size, self.threads
+        )?;
+        writeln!(
+            f,
+            "steps {} in {:.3} s; contact detections {}; pairs {}",
+            self.steps, self.wall_time, self.detections, self.contact_pairs
+        )?;
+        writeln!(
+            f,
+            "crack-element-steps/s {:.4e}",
+            j as f64 * self.steps as f64 / self.wall_time
+        )?;
+        if let Some(c) = &self.stages {
+            write!(f, "{}", c.report())?;
+        }
+        writeln!(f, "triangle-steps/s")?;
+        write!(f, "{:.0}", self.triangle_steps_per_s())
+    }
+}
+
+/// Runs the `n × n` reference scene for `steps` steps on the current thread pool
+/// (`stages`: with per-stage timing); an unstable run is an error.
+pub fn run_reference(n: usize, steps: u64, stages: bool) -> crate::Result<BenchReport> {
+    let model = reference_scene(n, steps).build()?;
+    let mut sim = crate::Simulation::new(std::sync::Arc::new(model))?;
+    if stages {
+        sim.time_stages();
+    }
+    let r = sim.run(&mut ());
+    if let crate::sim::EndState::Unstable(reason) = &r.end {
+        return Err(crate::FdemError::Unstable {
+            step: sim.state.step,
+            time: sim.state.time,
+            reason: reason.clone(),
+        });
+    }
+    Ok(BenchReport {
+        size: n,
+        counts: sim.counts(),
+        threads: rayon::current_num_threads(),
+        steps: r.steps,
+        wall_time: r.wall_time,
+        detections: sim.detections(),
+        contact_pairs: sim.contact_pairs(),
+        stages: sim.stage_times().cloned(),
+    })
+}
+
 /// STREAM-style triad `a = b + s c` over three 64 MiB arrays of f64, split in fixed
 /// chunks over the current thread pool; the best of five passes, in GB/s (24 bytes moved
 /// per element). A simple bound: a step that must stream its arrays once cannot run

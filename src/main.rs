@@ -244,7 +244,17 @@ fn main() -> ExitCode {
                     fdem::bench::memory_bandwidth()
                 );
             }
-            bench(size, steps, stages)
+            match fdem::bench::run_reference(size, steps, stages) {
+                Ok(report) => {
+                    println!("{report}");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    let unstable = matches!(e, fdem::FdemError::Unstable { .. });
+                    ExitCode::from(if unstable { 3 } else { 2 })
+                }
+            }
         }
         Command::Sweep { out, reuse, docs } => exit(
             fdem::study::sweep::run(&project_root(), &out, reuse, docs),
@@ -352,52 +362,6 @@ fn script(
             ExitCode::SUCCESS
         }
     }
-}
-
-fn bench(size: usize, steps: u64, stages: bool) -> ExitCode {
-    let model = match fdem::bench::reference_scene(size, steps).build() {
-        Ok(m) => m,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    let mut sim = match fdem::Simulation::new(std::sync::Arc::new(model)) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    let (n, t, j) = sim.counts();
-    let threads = rayon::current_num_threads();
-    println!("reference scene {size}x{size}: {n} nodes, {t} triangles, {j} crack elements, {threads} threads");
-    if stages {
-        sim.time_stages();
-    }
-    let r = sim.run(&mut ());
-    if let EndState::Unstable(reason) = &r.end {
-        eprintln!("error: unstable: {reason}");
-        return ExitCode::from(3);
-    }
-    let tps = t as f64 * r.steps as f64 / r.wall_time;
-    println!(
-        "steps {} in {:.3} s; contact detections {}; pairs {}",
-        r.steps,
-        r.wall_time,
-        sim.detections(),
-        sim.contact_pairs()
-    );
-    println!(
-        "crack-element-steps/s {:.4e}",
-        j as f64 * r.steps as f64 / r.wall_time
-    );
-    if let Some(c) = sim.stage_times() {
-        print!("{}", c.report());
-    }
-    println!("triangle-steps/s");
-    println!("{tps:.0}");
-    ExitCode::SUCCESS
 }
 
 /// The checkout the binary was built from: its scripts, stdlib and docs.

@@ -25,6 +25,7 @@ mod cli {
     mod bonds;
     mod fuzz;
     mod install;
+    mod interrupt;
     mod record;
     mod scripts;
     mod validation;

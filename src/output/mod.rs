@@ -1,6 +1,7 @@
 //! Files a run leaves behind: `curve.csv`, `curve.png` and `summary.json`.
 mod check;
 mod compare;
+mod curve;
 mod laws;
 pub use crate::sim::peak;
 mod plot;
@@ -10,6 +11,7 @@ use crate::error::{FdemError, Result};
 use crate::sim::RunResult;
 pub use check::{check_report, write_mesh_png};
 pub use compare::{comparison_png, markers_png, pareto_png, Band, Curve, Marker, Trial};
+pub use curve::CurveCsv;
 pub use laws::{compression_paths, crack_paths, write_law_pngs};
 pub use plot::{register_font, write_curve_png};
 use std::path::Path;
@@ -41,37 +43,16 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> FdemError + '_ {
 pub fn write_run(dir: &Path, r: &RunResult) -> Result<()> {
     let path = dir.join("curve.csv");
     let mut w = table::writer(&path)?;
-    let mut header = vec!["step".to_string(), "time_s".into(), "phase".into()];
-    header.extend(r.measures.iter().cloned());
-    header.extend(ENERGY_COLUMNS.iter().map(|s| s.to_string()));
-    table::write_row(&mut w, &path, &header)?;
+    table::write_row(&mut w, &path, curve::header(&r.measures))?;
     for s in &r.samples {
-        let e = &s.energy;
-        let mut row = vec![
-            s.step.to_string(),
-            format!("{:.9e}", s.time),
-            s.phase.to_string(),
-        ];
-        row.extend(s.values.iter().map(|v| format!("{v:.9e}")));
-        for v in [
-            e.kinetic,
-            e.strain,
-            e.external,
-            e.support,
-            e.viscous,
-            e.mass_damping,
-            e.joint,
-            e.contact,
-            e.friction,
-            e.crushing,
-            e.joint_elastic,
-            e.balance_error(),
-        ] {
-            row.push(format!("{v:.6e}"));
-        }
-        table::write_row(&mut w, &path, &row)?;
+        table::write_row(&mut w, &path, curve::cells(s))?;
     }
     table::finish(w, &path)?;
+    write_summary(dir, r)
+}
+
+/// Writes `summary.json` into `dir`.
+pub fn write_summary(dir: &Path, r: &RunResult) -> Result<()> {
     let path = dir.join("summary.json");
     std::fs::write(&path, serde_json::to_string_pretty(&summary(r)).unwrap()).map_err(io(&path))
 }

@@ -131,17 +131,25 @@ pub(super) struct Context {
 /// its files written), and the script stops at its next operation.
 pub static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
-/// What a script's run reports to: the progress bar and the recorders, if any.
+/// What a script's run reports to: `curve.csv`, the progress bar and the recorders, if any.
 struct RunSinks {
+    curve: crate::output::CurveCsv,
     bar: indicatif::ProgressBar,
     recorders: Option<crate::record::Recorders>,
 }
 
+impl RunSinks {
+    /// Feeds the curve, then the recorders, and returns the first error.
+    fn both(&mut self, mut f: impl FnMut(&mut dyn Sink) -> Result<()>) -> Result<()> {
+        let curve = f(&mut self.curve);
+        let rec = self.recorders.as_mut().map_or(Ok(()), |r| f(r));
+        curve.and(rec)
+    }
+}
+
 impl Sink for RunSinks {
     fn topology(&mut self, model: &Model) -> Result<()> {
-        self.recorders
-            .as_mut()
-            .map_or(Ok(()), |r| r.topology(model))
+        self.both(|s| s.topology(model))
     }
     fn wants_frames(&self) -> bool {
         self.recorders.as_ref().is_some_and(|r| r.wants_frames())
@@ -150,7 +158,7 @@ impl Sink for RunSinks {
         self.recorders.as_mut().map_or(Ok(()), |r| r.frame(frame))
     }
     fn row(&mut self, row: &crate::sim::Row) -> Result<()> {
-        self.recorders.as_mut().map_or(Ok(()), |r| r.row(row))
+        self.both(|s| s.row(row))
     }
     fn progress(&mut self, s: &crate::sim::Status) {
         self.bar.set_position((s.fraction * 1000.0) as u64);
@@ -160,7 +168,7 @@ impl Sink for RunSinks {
         ));
     }
     fn finish(&mut self) -> Result<()> {
-        self.recorders.as_mut().map_or(Ok(()), |r| r.finish())
+        self.both(|s| s.finish())
     }
 }
 
@@ -302,7 +310,11 @@ impl Context {
                 sim.planned_steps()
             );
         }
-        let mut sinks = RunSinks { bar, recorders };
+        let mut sinks = RunSinks {
+            curve: crate::output::CurveCsv::create(&out)?,
+            bar,
+            recorders,
+        };
         let result = sim.run_with(
             &mut sinks,
             &RunOptions {
@@ -312,7 +324,7 @@ impl Context {
             },
         );
         sinks.bar.finish_and_clear();
-        crate::output::write_run(&out, &result)?;
+        crate::output::write_summary(&out, &result)?;
         for w in &result.warnings {
             eprintln!("warning: run `{name}`: {w}");
         }

@@ -1,7 +1,7 @@
 //! Scripts run through the binary: outputs, error positions and exit codes.
 use std::path::PathBuf;
 
-fn write_script(name: &str, body: &str) -> (PathBuf, PathBuf) {
+pub(super) fn write_script(name: &str, body: &str) -> (PathBuf, PathBuf) {
     let dir = std::env::temp_dir().join(format!("fdem-cli-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join(format!("{name}.rhai"));
@@ -481,78 +481,6 @@ fn bench_prints_its_rate_last() {
     let text = String::from_utf8_lossy(&o.stdout);
     let rate: f64 = text.lines().last().unwrap().trim().parse().unwrap();
     assert!(rate > 0.0 && text.contains("220 triangles"), "{text}");
-}
-
-/// Sends SIGINT to `child` and returns how long it took to exit with code 130; `None`
-/// when there is no `kill` command to send it with.
-fn interrupt(child: &mut std::process::Child) -> Option<std::time::Duration> {
-    let sent = std::time::Instant::now();
-    let kill = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status();
-    if !kill.is_ok_and(|s| s.success()) {
-        let _ = child.kill();
-        eprintln!("skipped: no `kill` to send SIGINT with");
-        return None;
-    }
-    loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            assert_eq!(status.code(), Some(130));
-            return Some(sent.elapsed());
-        }
-        if sent.elapsed() > std::time::Duration::from_secs(5) {
-            let _ = child.kill();
-            panic!("still going 5 s after Ctrl-C");
-        }
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-}
-
-fn spawn_fdem(file: &std::path::Path, out: &std::path::Path) -> std::process::Child {
-    std::process::Command::new(env!("CARGO_BIN_EXE_fdem"))
-        .args([
-            "script",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .args(["--quiet", "--max-operations", "100000000000"])
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap()
-}
-
-/// Ctrl-C (SIGINT) stops a runaway script's evaluation at once, with exit code 130.
-#[test]
-fn ctrl_c_stops_a_script_at_once() {
-    let (file, out) = write_script("sigint", "let s = scene();\nlet i = 0;\nloop { i += 1; }\n");
-    let mut child = spawn_fdem(&file, &out);
-    std::thread::sleep(std::time::Duration::from_millis(500));
-    if let Some(took) = interrupt(&mut child) {
-        assert!(took < std::time::Duration::from_secs(2), "{took:?}");
-    }
-}
-
-/// Ctrl-C during a run stops it within moments (every 64 steps), exit code 130, and the
-/// curve holds the rows sampled until then.
-#[test]
-fn ctrl_c_stops_a_run_and_keeps_its_rows() {
-    let tail = "s.block(\"stone\", rect(0.1, 0, 0.2, 0.1), #{ material: \"stone\", size: 0.04, thickness: 0.1 });\ns.fix(#{ body: \"base\" });\ns.gravity(9.81);\ns.numerics(#{ samples: 100000 });\ns.phase(\"long\", #{ duration: 100.0 });\ns.run();\n";
-    let (file, out) = write_script("sigint_run", &format!("{BASE}{tail}"));
-    let mut child = spawn_fdem(&file, &out);
-    let curve = out.join("curve.csv");
-    let rows = || std::fs::read_to_string(&curve).map_or(0, |t| t.lines().count());
-    // the run's rows are written when it ends; 1.5 s is well into the 100 s of it
-    std::thread::sleep(std::time::Duration::from_millis(1500));
-    if let Some(status) = child.try_wait().unwrap() {
-        let err = super::take_stderr(&mut child);
-        panic!("the run ended ({status}) before it was interrupted: {err}");
-    }
-    assert_eq!(rows(), 0, "no rows before the run ends");
-    if let Some(took) = interrupt(&mut child) {
-        assert!(took < std::time::Duration::from_secs(2), "{took:?}");
-        assert!(rows() >= 3, "the rows sampled before Ctrl-C are kept");
-    }
 }
 
 /// Curved outlines are flattened within their tolerance: a circle's area falls short of
