@@ -17,7 +17,8 @@ walls::tu_eindhoven_test(s, "J7D", #{
     vertical: param("vertical", "hold"),
     numerics: param("numerics", #{}),
     damping: param("damping", 20.0),
-    fracturable: param("fracturable", ())
+    fracturable: param("fracturable", ()),
+    works: param("works", false)
 });
 let r = s.run();
 print(`J7D: ${r.state}, peak force ${r.peak("force_N") / 1000.0} kN`);

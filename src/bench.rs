@@ -88,6 +88,8 @@ pub struct BenchReport {
     pub contact_pairs: usize,
     /// Per-stage times, when asked for.
     pub stages: Option<crate::sim::StageClock>,
+    /// Peak resident memory of the process (bytes), where the system reports it.
+    pub peak_memory: Option<u64>,
 }
 
 impl BenchReport {
@@ -119,6 +121,7 @@ impl std::fmt::Display for BenchReport {
         if let Some(c) = &self.stages {
             write!(f, "{}", c.report())?;
         }
+        write_memory(f, self.peak_memory, t)?;
         writeln!(f, "triangle-steps/s")?;
         write!(f, "{:.0}", self.triangle_steps_per_s())
     }
@@ -149,6 +152,98 @@ pub fn run_reference(n: usize, steps: u64, stages: bool) -> crate::Result<BenchR
         detections: sim.detections(),
         contact_pairs: sim.contact_pairs(),
         stages: sim.stage_times().cloned(),
+        peak_memory: peak_memory(),
+    })
+}
+
+/// Peak resident memory of this process so far (bytes): `VmHWM` of `/proc/self/status`,
+/// `None` where there is no such file.
+pub fn peak_memory() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
+}
+
+fn write_memory(
+    f: &mut std::fmt::Formatter<'_>,
+    bytes: Option<u64>,
+    triangles: usize,
+) -> std::fmt::Result {
+    match bytes {
+        Some(b) => writeln!(
+            f,
+            "peak memory {:.0} MiB (resident, whole process), {:.0} bytes per triangle",
+            b as f64 / (1 << 20) as f64,
+            b as f64 / triangles.max(1) as f64
+        ),
+        None => writeln!(f, "peak memory not reported on this system"),
+    }
+}
+
+/// A shipped script run as a benchmark (`fdem bench --case NAME`): its first run.
+#[derive(Clone, Debug)]
+pub struct CaseReport {
+    pub name: String,
+    pub counts: (usize, usize, usize),
+    pub threads: usize,
+    pub steps: u64,
+    pub wall_time: f64,
+    pub end: String,
+    pub peak_memory: Option<u64>,
+}
+
+impl std::fmt::Display for CaseReport {
+    /// Like [`BenchReport`]: triangle-steps per second alone on the last line.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (n, t, j) = self.counts;
+        writeln!(
+            f,
+            "case {}: {n} nodes, {t} triangles, {j} crack elements, {} threads",
+            self.name, self.threads
+        )?;
+        writeln!(
+            f,
+            "{} after {} steps in {:.1} s ({:.1} min)",
+            self.end,
+            self.steps,
+            self.wall_time,
+            self.wall_time / 60.0
+        )?;
+        write_memory(f, self.peak_memory, t)?;
+        writeln!(f, "triangle-steps/s")?;
+        write!(f, "{:.0}", t as f64 * self.steps as f64 / self.wall_time)
+    }
+}
+
+/// Runs `scripts/<name>.rhai` of the checkout `root` quietly into `out` and reports its
+/// first run (the wall time is the run's own, without building the model).
+pub fn run_case(
+    root: &std::path::Path,
+    name: &str,
+    out: &std::path::Path,
+) -> crate::Result<CaseReport> {
+    let path = root.join("scripts").join(format!("{name}.rhai"));
+    if !path.is_file() {
+        return Err(crate::FdemError::Invalid(format!(
+            "bench case `{name}`: there is no {}",
+            path.display()
+        )));
+    }
+    let runs = crate::Script::new(path).out(out).run()?;
+    let Some(r) = runs.first() else {
+        return Err(crate::FdemError::Invalid(format!(
+            "bench case `{name}`: the script ran nothing"
+        )));
+    };
+    Ok(CaseReport {
+        name: name.to_string(),
+        counts: r.result.counts,
+        threads: rayon::current_num_threads(),
+        steps: r.result.steps,
+        wall_time: r.result.wall_time,
+        end: r.result.end.label().to_string(),
+        peak_memory: peak_memory(),
     })
 }
 

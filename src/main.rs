@@ -131,6 +131,9 @@ enum Command {
         /// Also time every stage of the step and print its share.
         #[arg(long)]
         stages: bool,
+        /// Run a shipped script instead (`facade`, `j4d`, … of scripts/), into out/bench/NAME.
+        #[arg(long, conflicts_with_all = ["size", "steps", "stages"])]
+        case: Option<String>,
     },
 }
 
@@ -236,6 +239,24 @@ fn main() -> ExitCode {
             steps,
             bandwidth,
             stages,
+            case: Some(name),
+        } => {
+            let _ = (size, steps, bandwidth, stages);
+            let out = PathBuf::from("out/bench").join(&name);
+            match fdem::bench::run_case(&project_root(), &name, &out) {
+                Ok(report) => {
+                    println!("{report}");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => exit(Err(e), 2),
+            }
+        }
+        Command::Bench {
+            size,
+            steps,
+            bandwidth,
+            stages,
+            case: None,
         } => {
             if bandwidth {
                 println!(

@@ -12,9 +12,10 @@ fn with_window(o, x, y, w, h, lintel_h, bearing) {
 }
 
 /// The lintel block over a window made by with_window; bonded to the wall's group.
+/// `size`: an element size (m), or [nx, ny] for a structured grid over the lintel.
 fn lintel(s, name, x, y, w, h, lintel_h, bearing, material, size, thickness, group) {
-    s.block(name, rect(x - bearing, y + h, w + 2.0 * bearing, lintel_h), #{
-        material: material, size: size, thickness: thickness, group: group,
-        tag: "lintel", fidelity: "elastic"
-    });
+    let spec = #{ material: material, thickness: thickness, group: group,
+                  tag: "lintel", fidelity: "elastic" };
+    if type_of(size) == "array" { spec.grid = size; } else { spec.size = size; }
+    s.block(name, rect(x - bearing, y + h, w + 2.0 * bearing, lintel_h), spec);
 }

@@ -7,14 +7,16 @@ import "arches" as arches;
 import "stone" as stone;
 
 /// A running-bond wall between two steel beams, bonded by mortar. Options:
-/// length, courses, unit_w, unit_h, thickness, size (mesh, m), variant ("J4D"...),
-/// law ("nonlinear" | "linear"), precompression (Pa), window (optional [x, y, w, h]),
-/// rig (optional vertical stiffness of a loading rig over the beam, N/m).
+/// length, courses, unit_w, unit_h, thickness, size (mesh: an element size in m, or
+/// [nx, ny] per unit), variant ("J4D"...), law ("nonlinear" | "linear"), precompression
+/// (Pa), window (optional [x, y, w, h]) or windows (a list of them), each under a steel
+/// lintel one course high bearing half a unit on each side, rig (optional vertical
+/// stiffness of a loading rig over the beam, N/m).
 /// Measures: displacement_m and force_N (the top beam, horizontal), uplift_m.
 fn beam_wall(s, o) {
     check_options(o, "typologies::beam_wall", ["length", "courses", "unit_w", "unit_h",
                   "thickness", "size", "variant", "law", "precompression"],
-                  ["window", "fracturable", "rig"]);
+                  ["window", "windows", "fracturable", "rig"]);
     materials::tu_eindhoven(s, o.variant, o.law);
     materials::steel(s);
     let h = o.courses * o.unit_h;
@@ -46,10 +48,17 @@ fn beam_wall(s, o) {
         s.block("rig", rect(0.0, h + beam_h, o.length, hr), layer);
         loaded = "rig";
     }
-    if "window" in o {
-        let w = o.window;
-        b = openings::with_window(b, w[0], w[1], w[2], w[3], o.unit_h, o.unit_w / 2.0);
-        openings::lintel(s, "lintel", w[0], w[1], w[2], w[3], o.unit_h, o.unit_w / 2.0, "steel", o.size, o.thickness, "wall");
+    let windows = if "windows" in o { o.windows } else { [] };
+    if "window" in o { windows.push(o.window); }
+    let bearing = o.unit_w / 2.0;
+    for (w, k) in windows {
+        b = openings::with_window(b, w[0], w[1], w[2], w[3], o.unit_h, bearing);
+        // a structured lintel keeps the units' grid lines: [nx, ny] over its whole width
+        let mesh = if type_of(o.size) == "array" {
+            [((w[2] + 2.0 * bearing) / (o.unit_w / o.size[0])).round().to_int(), o.size[1]]
+        } else { o.size };
+        let name = if windows.len() == 1 { "lintel" } else { `lintel${k}` };
+        openings::lintel(s, name, w[0], w[1], w[2], w[3], o.unit_h, bearing, "steel", mesh, o.thickness, "wall");
     }
     bonds::running_bond(s, b);
     s.bond("wall", "mortar");
@@ -89,10 +98,12 @@ fn tu_eindhoven_geometry(variant, law, size) {
 /// to 0.8 here: Δt is set by the contact bound, 1.5–2 times below the contact limit, and
 /// the J4D sweep in docs/speed-accuracy.md gives the same peak at 0.3–1.0). Measures
 /// displacement_m, force_N, vertical_N (the beam's vertical reaction: compression added
-/// by the restraint).
+/// by the restraint); with works: true also the work absorbed by the crack elements by
+/// kind (J): bottom_bed_work_J and top_bed_work_J (the bed joints on the base and under
+/// the beam), bed_joint_work_J (every bed joint), head_joint_work_J, unit_crack_work_J.
 fn tu_eindhoven_test(s, variant, o) {
     check_options(o, "typologies::tu_eindhoven_test", [],
-                  ["law", "mesh", "rate", "push", "vertical", "damping", "fracturable", "numerics"]);
+                  ["law", "mesh", "rate", "push", "vertical", "damping", "fracturable", "numerics", "works"]);
     let numerics = #{ dt_safety: 0.8 };
     if "numerics" in o { numerics += o.numerics; }
     s.numerics(numerics);
@@ -106,6 +117,15 @@ fn tu_eindhoven_test(s, variant, o) {
     if "fracturable" in o && type_of(o.fracturable) == "array" { wall.fracturable = o.fracturable; }
     if type_of(vertical) != "string" { wall.rig = vertical; }
     let w = beam_wall(s, wall);
+    if "works" in o && o.works {
+        // where the work goes: crack elements by kind (J, absorbed so far: stored +
+        // dissipated); booked element by element, which costs J4D about 10-20 % more time
+        s.measure("bottom_bed_work_J", "bed_joint_work", #{ body: "base" });
+        s.measure("top_bed_work_J", "bed_joint_work", #{ body: "beam" });
+        s.measure("bed_joint_work_J", "bed_joint_work", #{});
+        s.measure("head_joint_work_J", "head_joint_work", #{});
+        s.measure("unit_crack_work_J", "unit_crack_work", #{});
+    }
     let moves = [];
     if type_of(vertical) == "string" {
         s.measure("vertical_N", "reaction_y", #{ body: "beam" });

@@ -95,6 +95,20 @@ pub(super) fn assemble(b: &ModelBuilder) -> Result<Model> {
         let kind = match spec {
             MeasureSpec::Reaction(s, d) => MeasureKind::Reaction(select(&m, s)?, *d),
             MeasureSpec::Displacement(s, d) => MeasureKind::Displacement(select(&m, s)?, *d),
+            MeasureSpec::JointWork(s, kind) => {
+                let mut touched = vec![false; m.nodes.len()];
+                for n in select(&m, s)? {
+                    touched[n as usize] = true;
+                }
+                // a kind the model has none of (units that cannot crack) measures 0
+                MeasureKind::JointWork(
+                    (0..m.joints.len())
+                        .filter(|&j| m.joint_is(j, *kind))
+                        .filter(|&j| m.joints[j].nodes.iter().any(|&n| touched[n as usize]))
+                        .map(|j| j as u32)
+                        .collect(),
+                )
+            }
         };
         m.measures.push(Measure {
             name: name.clone(),

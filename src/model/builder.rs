@@ -151,6 +151,8 @@ impl PhaseSpec {
 pub enum MeasureSpec {
     Reaction(Selector, usize),
     Displacement(Selector, usize),
+    /// Crack elements of a kind with at least one node in the selection.
+    JointWork(Selector, super::JointKind),
 }
 
 /// Collects a scene; `build()` validates it into a [`Model`].

@@ -107,6 +107,21 @@ pub enum MeasureKind {
     Reaction(Vec<u32>, usize),
     /// Mean displacement of the nodes in direction 0 or 1, m.
     Displacement(Vec<u32>, usize),
+    /// Work absorbed by these crack elements since the start (J): what they store
+    /// elastically plus what they dissipate in fracture and friction.
+    JointWork(Vec<u32>),
+}
+
+/// Which crack elements a work measure counts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    All,
+    /// Crack elements inside a unit (both triangles in one block).
+    Unit,
+    /// Mortar joints between blocks whose edge is closer to horizontal.
+    Bed,
+    /// Mortar joints between blocks whose edge is closer to vertical.
+    Head,
 }
 
 /// When a phase stops early.
@@ -217,6 +232,21 @@ impl Model {
     pub fn joint_between_blocks(&self, j: usize) -> bool {
         let t = self.joints[j].tris;
         self.tri_body[t[0] as usize] != self.tri_body[t[1] as usize]
+    }
+
+    /// Whether crack element `j` is of `kind`: inside a unit, or a mortar joint closer to
+    /// horizontal (bed) or to vertical (head) in its initial position.
+    pub fn joint_is(&self, j: usize, kind: JointKind) -> bool {
+        let between = self.joint_between_blocks(j);
+        let n = self.joints[j].nodes;
+        let (p, q) = (self.nodes[n[0] as usize], self.nodes[n[1] as usize]);
+        let flat = (q[0] - p[0]).abs() >= (q[1] - p[1]).abs();
+        match kind {
+            JointKind::All => true,
+            JointKind::Unit => !between,
+            JointKind::Bed => between && flat,
+            JointKind::Head => between && !flat,
+        }
     }
 
     /// `(crack elements inside units, mortar joints between blocks)`.

@@ -6,7 +6,7 @@ use super::runner::Context;
 use super::specs::{block, material, motion, phase};
 use crate::geometry::Polygon;
 use crate::model::builder::{LoadSpec, MeasureSpec, MotionSpec, Origin};
-use crate::model::{Dof, ModelBuilder};
+use crate::model::{Dof, JointKind, ModelBuilder};
 use rhai::{Array, Dynamic, Engine, Map, NativeCallContext};
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -401,9 +401,13 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
                 "reaction_y" => MeasureSpec::Reaction(sel, 1),
                 "displacement_x" => MeasureSpec::Displacement(sel, 0),
                 "displacement_y" => MeasureSpec::Displacement(sel, 1),
+                "joint_work" => MeasureSpec::JointWork(sel, JointKind::All),
+                "unit_crack_work" => MeasureSpec::JointWork(sel, JointKind::Unit),
+                "bed_joint_work" => MeasureSpec::JointWork(sel, JointKind::Bed),
+                "head_joint_work" => MeasureSpec::JointWork(sel, JointKind::Head),
                 _ => {
                     return err(format!(
-                        "measure `{name}`: kind `{kind}` is not reaction_x/y or displacement_x/y"
+                        "measure `{name}`: kind `{kind}` is not reaction_x/y, displacement_x/y, joint_work, unit_crack_work, bed_joint_work or head_joint_work"
                     ))
                 }
             };

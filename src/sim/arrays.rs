@@ -49,6 +49,9 @@ pub struct Arrays {
     pub(crate) joint_slot_start: Vec<u32>,
     pub(crate) joint_slots: Vec<u32>,
     pub(crate) rigid: Vec<RigidBody>,
+    /// Crack elements whose work a measure reads (sorted): the ledger books their work
+    /// one by one, the others only in the total.
+    pub(crate) work_joints: Vec<u32>,
 }
 
 /// Sum over one node's slots of a per-element force buffer: slot `s` is local node
@@ -206,7 +209,19 @@ impl Arrays {
                 RigidBody { nodes, mass }
             })
             .collect();
+        let mut work_joints: Vec<u32> = m
+            .measures
+            .iter()
+            .flat_map(|ms| match &ms.kind {
+                crate::model::MeasureKind::JointWork(ids) => ids.as_slice(),
+                _ => &[],
+            })
+            .copied()
+            .collect();
+        work_joints.sort_unstable();
+        work_joints.dedup();
         Ok(Arrays {
+            work_joints,
             inv_mass: mass.iter().map(|m| 1.0 / m).collect(),
             mass,
             h_inv2: h_node.iter().map(|h| 1.0 / (h * h)).collect(),
@@ -252,6 +267,11 @@ impl Arrays {
                 0.5 * e * 1e-12 * self.tri_ref[i].area * self.tri_thick[i]
             })
             .sum()
+    }
+
+    /// Whether the step must keep the positions and velocities it started from.
+    pub(crate) fn keeps_previous(&self) -> bool {
+        !self.rigid.is_empty() || !self.work_joints.is_empty()
     }
 
     /// Smallest element size of triangle `t`'s nodes (m).

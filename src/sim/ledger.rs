@@ -34,11 +34,14 @@ pub struct Ledger {
     pub tri_strength: Vec<f64>,
     /// Largest estimated contact overlap over element size seen at a curve row.
     pub max_overlap: f64,
+    /// Work absorbed by each crack element of `Arrays::work_joints` (J).
+    pub joint_work: Vec<f64>,
 }
 
 impl Ledger {
-    pub(crate) fn new(nodes: usize, triangles: usize, noise_energy: f64) -> Self {
+    pub(crate) fn new(nodes: usize, triangles: usize, tracked: usize, noise_energy: f64) -> Self {
         Ledger {
+            joint_work: vec![0.0; tracked],
             energy: Energy::default(),
             partials: vec![Partial::default(); nodes.div_ceil(super::arrays::CHUNK)],
             rigid_power: Partial::default(),
@@ -114,5 +117,54 @@ impl Ledger {
             out[b as usize] = out[b as usize].max(self.tri_strength[t]);
         }
         out
+    }
+}
+
+/// Below this many tracked crack elements their work is booked on one thread.
+const SEQUENTIAL_WORK_BOOKING: usize = 8192;
+
+impl super::Simulation {
+    /// Adds the step's work of every tracked crack element, `−Δt Σ_k f_k · (v_k⁻ + v_k⁺)/2`
+    /// over its four nodes: the ledger's joint work (booked per node), element by element.
+    pub(crate) fn book_joint_work(&mut self) {
+        use rayon::prelude::*;
+        let (ids, st, dt) = (&self.arrays.work_joints, &self.state, self.dt);
+        if ids.is_empty() {
+            return;
+        }
+        let joints = &self.model.joints;
+        let book = |work: &mut [f64], ids: &[u32]| {
+            for (w, &j) in work.iter_mut().zip(ids) {
+                let f = &st.joint_f[j as usize];
+                let mut p = 0.0;
+                for (k, &n) in joints[j as usize].nodes.iter().enumerate() {
+                    let (v0, v1) = (st.v_prev[n as usize], st.v[n as usize]);
+                    p += f[2 * k] * 0.5 * (v0[0] + v1[0]) + f[2 * k + 1] * 0.5 * (v0[1] + v1[1]);
+                }
+                *w -= p * dt;
+            }
+        };
+        // a parallel region costs a thread wake-up, more than a few thousand elements take
+        if ids.len() < SEQUENTIAL_WORK_BOOKING {
+            book(&mut self.ledger.joint_work, ids);
+        } else {
+            self.ledger
+                .joint_work
+                .par_chunks_mut(super::arrays::CHUNK)
+                .zip(ids.par_chunks(super::arrays::CHUNK))
+                .for_each(|(work, ids)| book(work, ids));
+        }
+    }
+
+    /// Work absorbed so far by the crack elements `ids`, all of them tracked (J).
+    pub(crate) fn joint_work_of(&self, ids: &[u32]) -> f64 {
+        let tracked = &self.arrays.work_joints;
+        ids.iter()
+            .map(|j| {
+                tracked
+                    .binary_search(j)
+                    .map_or(0.0, |k| self.ledger.joint_work[k])
+            })
+            .sum()
     }
 }

@@ -87,6 +87,7 @@ impl Simulation {
             .enumerate()
             .map(|(k, m)| match &m.kind {
                 MeasureKind::Reaction(..) => reaction_sum[k] / window.max(1) as f64,
+                MeasureKind::JointWork(ids) => self.joint_work_of(ids),
                 MeasureKind::Displacement(nodes, d) => {
                     nodes
                         .iter()

@@ -62,10 +62,15 @@ impl Simulation {
         let arrays = Arrays::new(m)?;
         let h_min = arrays.h_node.iter().copied().fold(f64::INFINITY, f64::min);
         let mut sim = Simulation {
-            state: State::at_rest(m, !arrays.rigid.is_empty()),
+            state: State::at_rest(m, arrays.keeps_previous()),
             loading: Loading::new(m),
             contacts: Contacts::new(m, h_min),
-            ledger: Ledger::new(m.nodes.len(), m.tris.len(), arrays.noise_energy()),
+            ledger: Ledger::new(
+                m.nodes.len(),
+                m.tris.len(),
+                arrays.work_joints.len(),
+                arrays.noise_energy(),
+            ),
             arrays,
             dt: 0.0,
             limit: Default::default(),

@@ -11,7 +11,7 @@ pub struct State {
     pub v: Vec<[f64; 2]>,
     /// Support reaction of every prescribed direction in the last step (N).
     pub reaction: Vec<[f64; 2]>,
-    /// Positions and velocities before the step, kept only when there are rigid bodies.
+    /// Positions and velocities before the step, kept only for rigid bodies and joint work.
     pub(crate) x_prev: Vec<[f64; 2]>,
     pub(crate) v_prev: Vec<[f64; 2]>,
     /// Forces of each triangle on its three nodes, and its viscous power (W).
@@ -35,10 +35,11 @@ pub struct State {
 }
 
 impl State {
-    /// The model at rest in its reference positions.
-    pub fn at_rest(m: &Model, rigid_bodies: bool) -> Self {
+    /// The model at rest in its reference positions; `keep_previous` allocates the
+    /// positions and velocities before the step (rigid bodies and joint-work measures).
+    pub fn at_rest(m: &Model, keep_previous: bool) -> Self {
         let (nn, nt, nj) = (m.nodes.len(), m.tris.len(), m.joints.len());
-        let prev = if rigid_bodies { nn } else { 0 };
+        let prev = if keep_previous { nn } else { 0 };
         State {
             x: m.nodes.clone(),
             v: vec![[0.0; 2]; nn],

@@ -21,13 +21,14 @@ impl Simulation {
         self.lap(2);
         self.contact_forces();
         self.lap(3);
-        if !self.arrays.rigid.is_empty() {
+        if self.arrays.keeps_previous() {
             let st = &mut self.state;
             st.x_prev.copy_from_slice(&st.x);
             st.v_prev.copy_from_slice(&st.v);
         }
         self.integrate();
         self.move_rigid_bodies();
+        self.book_joint_work();
         self.lap(4);
         let r = self.account_step();
         self.lap(5);

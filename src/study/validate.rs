@@ -11,7 +11,7 @@ const CASES: &[Case] = &[
     Case {
         id: "j4d",
         script: "scripts/j4d.rhai",
-        sets: &[],
+        sets: &[("works", "true")],
         label: "fdem, nonlinear units, top beam held vertically (as in the test), to 24 mm",
         record: true,
         analysis: None,
@@ -83,7 +83,7 @@ const CASES: &[Case] = &[
     Case {
         id: "j7d",
         script: "scripts/j7d.rhai",
-        sets: &[],
+        sets: &[("works", "true")],
         label: "fdem, nonlinear units, top beam held vertically",
         record: true,
         analysis: None,
@@ -468,6 +468,7 @@ fn write_page(
         .map(|(id, n)| (*n, peak(get(results, id)).0))
         .collect();
     let (pdb, _) = peak(get(results, "dry_beam"));
+    let _ = writeln!(md, "## Where the work goes at the peak (J4D, J7D)\n\nWork absorbed so far by each mechanism at the row of the smoothed peak (the `*_work_J` columns that `--set works=true` adds to the walls' curve.csv: the crack elements by kind, each the elastic energy they hold plus what they dissipated in fracture and friction; `crushing_J`, `contact_work_J`, `strain_J`, `kinetic_J`), and its share of the work put in by the supports and loads. The shares add up to the energy balance's residual (below 1 %).\n\n{}", super::mechanisms::table(&[("J4D", get(results, "j4d")), ("J7D", get(results, "j7d"))]));
     let _ = writeln!(md, "## Dry-stone wall: vertical load and loading\n\nThe beam is pushed at one point (its lower left corner) so that it may rotate and lift, with the vertical load constant. The sliding bound is μ (N + W) with the stones' and the beam's weight W = 6.7 kN.\n\n| vertical load (kN) | peak (kN) | sliding bound μ(N + W) (kN) | peak / bound |\n|---|---|---|---|");
     for (n, p) in &dry_rows {
         let bound = 0.62 * (n + 6.7);

@@ -184,6 +184,11 @@ fn try_mutant(file: &Path, out: &Path) -> Result<[i32; 2], String> {
     Ok(codes)
 }
 
+/// Scripts left out of the fuzz: each of their mutants would mesh tens of thousands of
+/// triangles (the façade: 44,000, 4 s) for what the smaller walls test with the same
+/// stdlib functions.
+const TOO_LARGE_TO_FUZZ: &[&str] = &["facade.rhai"];
+
 /// A few hundred mutants of `scripts/*.rhai`, the same ones every run (fixed seed).
 #[test]
 fn mutants_of_the_shipped_scripts_never_panic_or_hang() {
@@ -193,6 +198,7 @@ fn mutants_of_the_shipped_scripts_never_panic_or_hang() {
         .flatten()
         .map(|e| e.path())
         .filter(|p| p.extension().is_some_and(|x| x == "rhai"))
+        .filter(|p| !TOO_LARGE_TO_FUZZ.iter().any(|n| p.ends_with(n)))
         .collect();
     scripts.sort();
     let mut mutants = Vec::new();

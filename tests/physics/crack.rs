@@ -1,8 +1,8 @@
 //! Crack elements in a mesh: traction–separation in tension and the energy it absorbs.
 use super::common::*;
 use fdem::geometry::{Mesher, Polygon};
-use fdem::model::builder::{MeasureSpec, MotionSpec, PhaseSpec, Side};
-use fdem::model::{Dof, Fidelity, ModelBuilder};
+use fdem::model::builder::{MeasureSpec, MotionSpec, PhaseSpec, Selector, Side};
+use fdem::model::{Dof, Fidelity, JointKind, ModelBuilder};
 
 /// Two cells stacked and pulled apart: peak traction ft, absorbed work GfI per area.
 #[test]
@@ -337,4 +337,78 @@ fn a_unit_split_in_tension_absorbs_about_gf1_when_pulled_slowly() {
     assert!(ratio > 0.97 && ratio < 1.2, "absorbed {ratio:.3} × GfI");
     let peak = r.peak("force_N").unwrap().abs() / area;
     assert!((peak / ft - 1.0).abs() < 0.02, "peak {peak:.4e} Pa vs ft");
+}
+
+/// Work measures by kind: two fracturable units side by side under a third, bonded; the
+/// left one held, the right one pulled away by its right side and the top one lifted and
+/// slid by its top. The bed,
+/// head and unit shares add up to all crack elements, and those to the ledger's joint
+/// work, which books the same forces and velocities node by node (rounding apart); a
+/// selection counts only the crack elements it touches.
+#[test]
+fn joint_work_measures_split_the_ledger_by_kind() {
+    let mut b = ModelBuilder::new();
+    b.solid(solid("unit", 7.5e9, 0.0, 1800.0));
+    let mut mortar = solid("mortar", 7.5e9, 0.0, 1800.0);
+    mortar.crack = fdem::joint::CrackLaw::new(0.25e6, 0.35e6, 18.0, 125.0, 0.75);
+    b.solid(mortar);
+    for (name, x, y, w) in [
+        ("left", 0.0, 0.0, 0.1),
+        ("right", 0.1, 0.0, 0.1),
+        ("top", 0.05, 0.05, 0.1),
+    ] {
+        let mut blk = block(
+            name,
+            Polygon::rectangle(x, y, w, 0.05),
+            "unit",
+            Fidelity::Fracturable,
+            Mesher::Grid { nx: 2, ny: 1 },
+        );
+        blk.group = Some("wall".into());
+        b.block(blk);
+    }
+    b.bond("wall", "mortar", "mortar");
+    b.support(hold(on("left")));
+    // only an outer side of each unit is driven, so the units deform too
+    let moved = |nodes: Selector, vx: f64, vy: f64| MotionSpec {
+        nodes,
+        dof: [Some(Dof::Velocity(vx)), Some(Dof::Velocity(vy))],
+    };
+    b.support(moved(side("right", Side::Right), 0.005, 0.0));
+    b.support(moved(side("top", Side::Top), 0.004, 0.003));
+    let mut pull = PhaseSpec::new("pull", 0.04);
+    pull.velocity_ramp = 0.002;
+    b.phase(pull);
+    let all = Selector::default();
+    for (name, kind) in [
+        ("all_J", JointKind::All),
+        ("bed_J", JointKind::Bed),
+        ("head_J", JointKind::Head),
+        ("unit_J", JointKind::Unit),
+    ] {
+        b.measure(name, MeasureSpec::JointWork(all.clone(), kind));
+    }
+    b.measure(
+        "top_head_J",
+        MeasureSpec::JointWork(on("top"), JointKind::Head),
+    );
+    let mut s = sim(&b);
+    let r = s.run(&mut ());
+    assert_eq!(r.end, fdem::sim::EndState::Completed);
+    let last = |m: &str| *r.column(m).unwrap().last().unwrap();
+    let (all, bed, head, unit) = (last("all_J"), last("bed_J"), last("head_J"), last("unit_J"));
+    assert!(bed > 0.0 && head > 0.0 && unit > 0.0, "{bed} {head} {unit}");
+    assert!(
+        ((bed + head + unit) / all - 1.0).abs() < 1e-12,
+        "{bed} + {head} + {unit} ≠ {all}"
+    );
+    let ledger = s.ledger.energy.joint;
+    assert!(
+        (all / ledger - 1.0).abs() < 1e-9,
+        "{all} J by element, {ledger} J by node"
+    );
+    // the only head joint is between the bottom units: the top unit touches none
+    assert_eq!(last("top_head_J"), 0.0);
+    // the pulled joints broke and took at least their fracture energy with them
+    assert!(s.state.joint_broken.iter().any(|&b| b));
 }

@@ -1,0 +1,127 @@
+//! Where the work goes at a wall's peak: the crack elements by kind, crushing, friction.
+use super::cases::{peak, Outcome};
+use std::fmt::Write as _;
+
+/// The row of `o` nearest to displacement `d_mm` (mm).
+fn row_near(o: &Outcome, d_mm: f64) -> Option<usize> {
+    let d = o.column("displacement_m")?;
+    (0..d.len()).min_by(|&a, &b| {
+        (d[a] * 1e3 - d_mm)
+            .abs()
+            .total_cmp(&(d[b] * 1e3 - d_mm).abs())
+    })
+}
+
+/// `(label, J)` of every mechanism at the row nearest to the smoothed peak of `o`, the
+/// interior bed joints being every bed joint less those on the base and under the beam;
+/// `None` when the run did not measure the joint works.
+pub fn at_peak(o: &Outcome) -> Option<Vec<(&'static str, f64)>> {
+    let k = row_near(o, peak(o).1)?;
+    let v = |name: &str| o.column(name).map(|c| c[k]);
+    let (bottom, top, bed) = (
+        v("bottom_bed_work_J")?,
+        v("top_bed_work_J")?,
+        v("bed_joint_work_J")?,
+    );
+    Some(vec![
+        ("bottom bed joint (on the base)", bottom),
+        ("top bed joint (under the beam)", top),
+        ("interior bed joints", bed - bottom - top),
+        ("head joints", v("head_joint_work_J")?),
+        ("crack elements inside units", v("unit_crack_work_J")?),
+        ("crushing of the units", v("crushing_J")?),
+        ("contacts between broken faces", v("contact_work_J")?),
+        ("elastic energy of the triangles", v("strain_J")?),
+        ("kinetic energy", v("kinetic_J")?),
+    ])
+}
+
+/// A markdown table of [`at_peak`] for several walls side by side, with each share of the
+/// work put in (support and external work at that row).
+pub fn table(walls: &[(&str, &Outcome)]) -> String {
+    let rows: Vec<(&str, Vec<(&str, f64)>, f64)> = walls
+        .iter()
+        .filter_map(|(name, o)| {
+            let k = row_near(o, peak(o).1)?;
+            let input = o.column("support_work_J")?[k] + o.column("external_work_J")?[k];
+            Some((*name, at_peak(o)?, input))
+        })
+        .collect();
+    let mut md = String::new();
+    if rows.is_empty() {
+        return md;
+    }
+    let _ = write!(md, "| at the peak |");
+    for (name, _, _) in &rows {
+        let _ = write!(md, " {name} (J) | share |");
+    }
+    let _ = write!(md, "\n|---|");
+    for _ in &rows {
+        let _ = write!(md, "---|---|");
+    }
+    for (i, (label, _)) in rows[0].1.iter().enumerate() {
+        let _ = write!(md, "\n| {label} |");
+        for (_, parts, input) in &rows {
+            let j = parts[i].1;
+            let _ = write!(md, " {j:.1} | {:.0} % |", 100.0 * j / input);
+        }
+    }
+    let _ = write!(md, "\n| work put in (supports and loads) |");
+    for (_, _, input) in &rows {
+        let _ = write!(md, " {input:.1} | 100 % |");
+    }
+    md.push('\n');
+    md
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mechanisms_are_read_at_the_peak_row() {
+        let header = [
+            "phase",
+            "displacement_m",
+            "force_N",
+            "bottom_bed_work_J",
+            "top_bed_work_J",
+            "bed_joint_work_J",
+            "head_joint_work_J",
+            "unit_crack_work_J",
+            "crushing_J",
+            "contact_work_J",
+            "strain_J",
+            "kinetic_J",
+            "support_work_J",
+            "external_work_J",
+        ];
+        // force peaks at row 2 (2 mm); each work column is row index × its column number
+        let rows = (0..5)
+            .map(|k| {
+                let f = [0.0, 50e3, 100e3, 60e3, 20e3][k];
+                let mut r = vec![1.0, k as f64 * 1e-3, f];
+                r.extend((3..header.len()).map(|c| (k * c) as f64));
+                r
+            })
+            .collect();
+        let o = Outcome {
+            header: header.map(String::from).to_vec(),
+            rows,
+            steps: 0,
+            wall_time: 0.0,
+            end: "completed".into(),
+            dt_ratio: 0.5,
+            warnings: vec![],
+        };
+        let m = at_peak(&o).unwrap();
+        // row 2: bottom 6, top 8, bed 10 → interior −4 (a synthetic table), head 12
+        assert_eq!(m[0].1, 6.0);
+        assert_eq!(m[2].1, 10.0 - 6.0 - 8.0);
+        assert_eq!(m[3].1, 12.0);
+        let t = table(&[("A", &o)]);
+        // work put in at row 2: support 24 + external 26
+        assert!(t.contains("| 50.0 | 100 % |"), "{t}");
+        assert!(t.lines().count() == 2 + m.len() + 1, "{t}");
+    }
+}
