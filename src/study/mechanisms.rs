@@ -12,7 +12,8 @@ fn row_near(o: &Outcome, d_mm: f64) -> Option<usize> {
     })
 }
 
-/// `(label, J)` of every mechanism at the row nearest to the smoothed peak of `o`, the
+/// `(label, J)` of every mechanism at the row nearest to the smoothed peak of `o` (the
+/// crack elements first, the units' crushing at index 5), the
 /// interior bed joints being every bed joint less those on the base and under the beam;
 /// `None` when the run did not measure the joint works.
 pub fn at_peak(o: &Outcome) -> Option<Vec<(&'static str, f64)>> {
@@ -33,6 +34,10 @@ pub fn at_peak(o: &Outcome) -> Option<Vec<(&'static str, f64)>> {
         ("contacts between broken faces", v("contact_work_J")?),
         ("elastic energy of the triangles", v("strain_J")?),
         ("kinetic energy", v("kinetic_J")?),
+        (
+            "damping (mass and viscous)",
+            v("mass_damping_J")? + v("viscous_J")?,
+        ),
     ])
 }
 
@@ -74,6 +79,26 @@ pub fn table(walls: &[(&str, &Outcome)]) -> String {
     md
 }
 
+/// One sentence on how much of the work the units (cracking and crushing) and the interior
+/// bed joints take in J4D and in J7D by the peak.
+pub fn units_share(j4d: &Outcome, j7d: &Outcome) -> String {
+    let share = |o: &Outcome| -> Option<(f64, f64, f64)> {
+        let k = row_near(o, peak(o).1)?;
+        let input = o.column("support_work_J")?[k] + o.column("external_work_J")?[k];
+        let m = at_peak(o)?;
+        let pct = |i: usize| 100.0 * m[i].1 / input;
+        Some((pct(4), pct(5), pct(2)))
+    };
+    match (share(j4d), share(j7d)) {
+        (Some((c4, p4, b4)), Some((c7, p7, b7))) => format!(
+            "By the peak the units take {:.0} % of the work put into J4D (cracking {c4:.0} %, crushing {p4:.0} %) and {:.0} % in J7D (cracking {c7:.0} %, crushing {p7:.0} %), and the interior bed joints {b4:.0} % and {b7:.0} %.\n",
+            c4 + p4,
+            c7 + p7
+        ),
+        _ => String::new(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -93,6 +118,8 @@ mod tests {
             "contact_work_J",
             "strain_J",
             "kinetic_J",
+            "mass_damping_J",
+            "viscous_J",
             "support_work_J",
             "external_work_J",
         ];
@@ -120,8 +147,9 @@ mod tests {
         assert_eq!(m[2].1, 10.0 - 6.0 - 8.0);
         assert_eq!(m[3].1, 12.0);
         let t = table(&[("A", &o)]);
-        // work put in at row 2: support 24 + external 26
-        assert!(t.contains("| 50.0 | 100 % |"), "{t}");
+        // work put in at row 2: support 28 + external 30; damping 24 + 26
+        assert!(t.contains("| 58.0 | 100 % |"), "{t}");
+        assert_eq!(m.last().unwrap().1, 50.0);
         assert!(t.lines().count() == 2 + m.len() + 1, "{t}");
     }
 }
