@@ -7,7 +7,8 @@ use crate::model::{Dof, Fidelity, ModelBuilder, Solid};
 
 /// The reference scene: a 1 m square of `n × n` cells (two triangles each, crack elements
 /// everywhere) on a fixed base strip one cell high; E = 30 GPa, ν = 0.25, ρ = 2700 kg/m³,
-/// penalty 3e11 Pa, no damping, gravity, top driven down at 1 m/s, Δt = 1e-7 s.
+/// penalty 3e11 Pa, no damping, gravity, top driven down at 1 m/s, Δt = 1e-7 s (scaled
+/// by 100/n above n = 100, where 1e-7 s would exceed the critical step).
 pub fn reference_scene(n: usize, steps: u64) -> ModelBuilder {
     let mut b = ModelBuilder::new();
     b.solid(Solid {
@@ -48,7 +49,8 @@ pub fn reference_scene(n: usize, steps: u64) -> ModelBuilder {
     // E_max of plane stress is E/(1-ν²); α so that p = 3e11 Pa
     b.numerics.penalty_factor = 3e11 / (30e9 / (1.0 - 0.0625));
     b.numerics.contact_penalty_factor = b.numerics.penalty_factor;
-    b.numerics.dt = Some(1e-7);
+    // the step of the Y2D comparison up to 100 × 100; finer scenes need a smaller one
+    b.numerics.dt = Some(1e-7 * (100.0 / n as f64).min(1.0));
     b.numerics.contact_buffer = Some(1e-5);
     b.numerics.contact_damping = 0.0;
     b.numerics.samples_per_phase = 10;
@@ -72,7 +74,8 @@ pub fn reference_scene(n: usize, steps: u64) -> ModelBuilder {
         dof: [None, Some(Dof::Velocity(-1.0))],
     });
     b.load(LoadSpec::Gravity([0.0, -9.81]), 1.0);
-    b.phase(PhaseSpec::new("drive", steps as f64 * 1e-7 * (1.0 - 1e-9)));
+    let dt = b.numerics.dt.unwrap();
+    b.phase(PhaseSpec::new("drive", steps as f64 * dt * (1.0 - 1e-9)));
     b
 }
 
