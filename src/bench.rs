@@ -275,3 +275,40 @@ pub fn memory_bandwidth() -> f64 {
     std::hint::black_box(&a);
     24.0 * n as f64 / best / 1e9
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Both reports end with the rate alone on the last line, after the memory line.
+    #[test]
+    fn reports_end_with_the_rate() {
+        let case = CaseReport {
+            name: "wall".into(),
+            counts: (30, 10, 12),
+            threads: 2,
+            steps: 1000,
+            wall_time: 0.5,
+            end: "completed".into(),
+            peak_memory: Some(20 << 20),
+        };
+        let text = case.to_string();
+        let last: f64 = text.lines().last().unwrap().parse().unwrap();
+        assert_eq!(last, 20_000.0);
+        assert!(
+            text.contains("peak memory 20 MiB") && text.contains("2097152 bytes per triangle"),
+            "{text}"
+        );
+        let r = run_reference(4, 10, false).unwrap();
+        assert_eq!(r.counts.1, 2 * 4 * 4 + 2 * 4);
+        assert!(
+            r.to_string()
+                .lines()
+                .last()
+                .unwrap()
+                .parse::<f64>()
+                .unwrap()
+                > 0.0
+        );
+    }
+}

@@ -481,6 +481,14 @@ fn bench_prints_its_rate_last() {
     let text = String::from_utf8_lossy(&o.stdout);
     let rate: f64 = text.lines().last().unwrap().trim().parse().unwrap();
     assert!(rate > 0.0 && text.contains("220 triangles"), "{text}");
+    // a case that is not a shipped script is refused in one line
+    let o = super::run_fdem(["bench", "--case", "no_such_wall"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("no_such_wall") && err.lines().count() == 1,
+        "{err}"
+    );
 }
 
 /// Curved outlines are flattened within their tolerance: a circle's area falls short of
