@@ -202,17 +202,58 @@ impl Simulation {
         if !(s.worst <= MAX_STEP_MOTION) {
             let n = s.worst_node as usize;
             let body = &self.model.bodies[self.model.node_body[n] as usize].name;
+            let speed = st.v[n][0].hypot(st.v[n][1]);
+            if let Some(source) = self.first_nonfinite_force() {
+                return Err(format!(
+                    "node {n} of block `{body}` got a velocity of {speed:.3e} m/s: {source} (a defect of the element law, not of the time step; please report it)"
+                ));
+            }
             return Err(format!(
-                "node {n} of block `{body}` moved {:.3} of its element size in one step (velocity {:.3e} m/s); \
+                "node {n} of block `{body}` moved {:.3} of its element size in one step (velocity {speed:.3e} m/s); \
                  reduce dt_safety (Δt = {:.3e} s, Δt_crit = {:.3e} s, limited by {})",
                 s.worst,
-                st.v[n][0].hypot(st.v[n][1]),
                 self.dt,
                 self.limit.dt_crit,
                 self.limit.limited_by
             ));
         }
         Ok(())
+    }
+
+    /// The first element whose forces of this step are not finite, named with its block
+    /// and the positions it saw: where a NaN or infinity entered the step.
+    fn first_nonfinite_force(&self) -> Option<String> {
+        let (m, st) = (&*self.model, &self.state);
+        let bad = |f: &[f64]| f.iter().any(|v| !v.is_finite());
+        let block = |t: u32| &m.bodies[m.tri_body[t as usize] as usize].name;
+        if let Some(i) = st.tri_f.iter().position(|f| bad(f)) {
+            let x = m.tris[i].map(|n| st.x[n as usize]);
+            return Some(format!(
+                "triangle {i} of block `{}` gave non-finite forces at {x:?} (plastic state {:?})",
+                block(i as u32),
+                st.tri_plastic[i]
+            ));
+        }
+        if let Some(j) = st.joint_f.iter().position(|f| bad(f)) {
+            let e = &m.joints[j];
+            let x = e.nodes.map(|n| st.x[n as usize]);
+            return Some(format!(
+                "crack element {j} (between blocks `{}` and `{}`) gave non-finite forces at {x:?} (state {:?})",
+                block(e.tris[0]),
+                block(e.tris[1]),
+                st.joint_state[j]
+            ));
+        }
+        let c = &self.contacts;
+        let k = c.forces.iter().position(|f| bad(f))?;
+        let [a, b] = c.pairs[k];
+        let xa = m.tris[a as usize].map(|n| st.x[n as usize]);
+        let xb = m.tris[b as usize].map(|n| st.x[n as usize]);
+        Some(format!(
+            "the contact of triangles {a} (block `{}`) and {b} (block `{}`) gave non-finite forces at {xa:?} and {xb:?}",
+            block(a),
+            block(b)
+        ))
     }
 }
 

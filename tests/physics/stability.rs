@@ -330,3 +330,20 @@ fn an_unloaded_block_runs_to_the_end() {
     assert_eq!(r.end, fdem::sim::EndState::Completed);
     assert!(r.warnings.is_empty(), "{:?}", r.warnings);
 }
+
+/// A non-finite position (as a defect of some law would make) stops the step with the
+/// element that gave non-finite forces named, not with advice to lower the time step.
+#[test]
+fn a_nan_names_the_element_it_came_from() {
+    let (mut s, _) = clamped_block(None);
+    assert!(steps_until_unstable(&mut s, 10).is_none());
+    let n = s.state.x.len() - 1;
+    s.state.x[n][0] = f64::NAN;
+    let (_, msg) = steps_until_unstable(&mut s, 1).expect("a NaN must stop the step");
+    assert!(
+        msg.contains("gave non-finite forces")
+            && msg.contains("block `w`")
+            && !msg.contains("reduce dt_safety"),
+        "{msg}"
+    );
+}
