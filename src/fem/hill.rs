@@ -163,19 +163,33 @@ impl HillCompression {
         out
     }
 
-    /// `σ(Δλ) = (I + Δλ C P)⁻¹ σ_trial` and its `q`.
+    /// `σ(Δλ) = (I + Δλ C P)⁻¹ σ_trial` and its `q`. Above Δλ = 1 (far beyond any
+    /// physical multiplier, which is a strain over a stress) the normal block is solved as
+    /// `(1/Δλ) (I/Δλ + C P)⁻¹ σ_trial`, so that a bracket searched that far out cannot
+    /// overflow the determinant into a NaN.
     #[inline(always)]
     fn stress_at(&self, t: [f64; 3], c: &Orthotropic, rho: f64, dl: f64) -> ([f64; 3], f64) {
         let (p11, p12, p22) = (2.0 * rho, self.beta, 2.0 / rho);
         // M = I + Δλ Cn Pn (normal block); the shear decouples
-        let m11 = 1.0 + dl * (c.q11 * p11 + c.q12 * p12);
-        let m12 = dl * (c.q11 * p12 + c.q12 * p22);
-        let m21 = dl * (c.q12 * p11 + c.q22 * p12);
-        let m22 = 1.0 + dl * (c.q12 * p12 + c.q22 * p22);
+        let a = [
+            c.q11 * p11 + c.q12 * p12,
+            c.q11 * p12 + c.q12 * p22,
+            c.q12 * p11 + c.q22 * p12,
+            c.q12 * p12 + c.q22 * p22,
+        ];
+        let (scale, diag, off) = if dl > 1.0 {
+            (1.0 / dl, 1.0 / dl, 1.0)
+        } else {
+            (1.0, 1.0, dl)
+        };
+        let m11 = diag + off * a[0];
+        let m12 = off * a[1];
+        let m21 = off * a[2];
+        let m22 = diag + off * a[3];
         let det = m11 * m22 - m12 * m21;
         let s = [
-            (m22 * t[0] - m12 * t[1]) / det,
-            (m11 * t[1] - m21 * t[0]) / det,
+            scale * (m22 * t[0] - m12 * t[1]) / det,
+            scale * (m11 * t[1] - m21 * t[0]) / det,
             t[2] / (1.0 + dl * c.g * 2.0 * self.gamma),
         ];
         (s, self.q(s, rho))
@@ -228,7 +242,8 @@ impl HillCompression {
                 // the root lies above: move the upper end out
                 lo = hi;
                 f_lo = f_hi;
-                hi *= k;
+                // finite however far the bracket is pushed out
+                hi = (hi * k).min(1e300);
                 f_hi = f(hi);
             } else {
                 // the root lies below: move the lower end in, down to 0

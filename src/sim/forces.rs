@@ -227,7 +227,8 @@ impl Inputs<'_> {
             );
             *f = o.forces;
             *pw = o.damping_power;
-            if hill.is_some() {
+            // a non-finite result keeps the state it came from, for the report of the step
+            if hill.is_some() && o.plastic.kappa.is_finite() {
                 *hist = o.plastic;
             }
         }

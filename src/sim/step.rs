@@ -226,19 +226,22 @@ impl Simulation {
         let (m, st) = (&*self.model, &self.state);
         let bad = |f: &[f64]| f.iter().any(|v| !v.is_finite());
         let block = |t: u32| &m.bodies[m.tri_body[t as usize] as usize].name;
+        // the positions the forces came from: those before the step, where they are kept
+        let before = |n: u32| st.x_prev.get(n as usize).copied().unwrap_or([f64::NAN; 2]);
         if let Some(i) = st.tri_f.iter().position(|f| bad(f)) {
-            let x = m.tris[i].map(|n| st.x[n as usize]);
+            let x = m.tris[i].map(before);
+            let v = m.tris[i].map(|n| st.v_prev.get(n as usize).copied().unwrap_or([f64::NAN; 2]));
             return Some(format!(
-                "triangle {i} of block `{}` gave non-finite forces at {x:?} (plastic state {:?})",
+                "triangle {i} of block `{}` gave non-finite forces from positions {x:?}, velocities {v:?} and plastic state {:?}",
                 block(i as u32),
                 st.tri_plastic[i]
             ));
         }
         if let Some(j) = st.joint_f.iter().position(|f| bad(f)) {
             let e = &m.joints[j];
-            let x = e.nodes.map(|n| st.x[n as usize]);
+            let x = e.nodes.map(before);
             return Some(format!(
-                "crack element {j} (between blocks `{}` and `{}`) gave non-finite forces at {x:?} (state {:?})",
+                "crack element {j} (between blocks `{}` and `{}`) gave non-finite forces from positions {x:?} (state {:?})",
                 block(e.tris[0]),
                 block(e.tris[1]),
                 st.joint_state[j]
@@ -247,10 +250,12 @@ impl Simulation {
         let c = &self.contacts;
         let k = c.forces.iter().position(|f| bad(f))?;
         let [a, b] = c.pairs[k];
-        let xa = m.tris[a as usize].map(|n| st.x[n as usize]);
-        let xb = m.tris[b as usize].map(|n| st.x[n as usize]);
+        let (xa, xb) = (
+            m.tris[a as usize].map(before),
+            m.tris[b as usize].map(before),
+        );
         Some(format!(
-            "the contact of triangles {a} (block `{}`) and {b} (block `{}`) gave non-finite forces at {xa:?} and {xb:?}",
+            "the contact of triangles {a} (block `{}`) and {b} (block `{}`) gave non-finite forces from positions {xa:?} and {xb:?}",
             block(a),
             block(b)
         ))

@@ -412,3 +412,69 @@ fn prisms_crush_at_fc_in_every_direction() {
         );
     }
 }
+
+/// Regression: a triangle of J4D meshed at 20 mm, at the step (201,332, 4.93 mm) where its
+/// forces came out NaN. Its stress was barely above the surface, but the multiplier's
+/// bracket was pushed so far out that the determinant of `I + Δλ C P` overflowed. The
+/// return now lands on the surface (`q(σ) = σ̄x σ̄y` at the new κ) with finite forces.
+#[test]
+fn a_near_surface_return_from_j4d_stays_finite() {
+    use fdem::fem::{cst_forces, cst_reference, HillCompression, Orthotropic, PlasticState};
+    let law = Orthotropic {
+        q11: 7552213403.87536,
+        q12: 357926709.7262205,
+        q22: 3976963441.40245,
+        g: 1816513761.4678898,
+    };
+    let axis = |peak_strain: f64, gfc: f64| CompressionSpec {
+        fc: 10.5e6,
+        peak_strain,
+        gfc,
+        start_ratio: 1.0 / 3.0,
+        mid_ratio: 0.5,
+        residual_ratio: 0.1,
+    };
+    let spec = HillSpec::new(
+        axis(0.002792553191489362, 20_000.0),
+        axis(0.005303030303030303, 15_000.0),
+    );
+    let reference = [
+        [0.8299851365131579, 0.27230937499999996],
+        [0.8436194380931622, 0.2647310206356126],
+        [0.8368749999999999, 0.29010625],
+    ];
+    let r = cst_reference(reference).unwrap();
+    let hill = HillCompression::new(&spec, 7.52e9, 3.96e9, (2.0 * r.area).sqrt()).unwrap();
+    let x = [
+        [0.8329714203235739, 0.27224841500566926],
+        [0.846564009046965, 0.26461899110268805],
+        [0.8399443003609944, 0.28999746132134635],
+    ];
+    let v = [
+        [0.093912598078675, 0.003956236886439196],
+        [0.09305719634142573, 0.0032238768098227766],
+        [0.09520269575263651, 0.0036890721969773175],
+    ];
+    let before = PlasticState {
+        strain: [
+            -1.535113500958942e-6,
+            -4.553244416247519e-6,
+            2.454079162345968e-6,
+        ],
+        kappa: 6.883401416607895e-6,
+        work: 26.83860180813706,
+        surface: [0.9546638334925314, 16793897646111.271],
+    };
+    let o = cst_forces(x, v, &r, &law, 0.1, 4140.563747530375, Some(&hill), before);
+    assert!(o.forces.iter().all(|f| f.is_finite()), "{:?}", o.forces);
+    let p = o.plastic;
+    assert!(
+        p.kappa >= before.kappa && p.kappa - before.kappa < 1e-8,
+        "{p:?}"
+    );
+    // on the surface it keeps: q(σ) with ρ = σ̄y/σ̄x equals σ̄x σ̄y
+    let [rho, ab] = p.surface;
+    let s = o.stress;
+    let q = rho * s[0] * s[0] - s[0] * s[1] + s[1] * s[1] / rho + 3.0 * s[2] * s[2];
+    assert!((q / ab - 1.0).abs() < 1e-6, "q {q:.6e} against {ab:.6e}");
+}
