@@ -23,7 +23,7 @@ impl Simulation {
     /// Estimates the critical step. `ω_max²` is the largest eigenvalue of `M⁻¹K`, found by
     /// power iteration with the Rayleigh quotient on finite differences of the internal
     /// forces at the reference state (supported directions held).
-    pub(crate) fn critical_step(&self) -> StepLimit {
+    pub(crate) fn critical_step(&mut self) -> StepLimit {
         let dt_triangles = 2.0 / self.omega_max(false).sqrt();
         let dt_elements = if self.state.joint_f.is_empty() {
             dt_triangles
@@ -59,8 +59,20 @@ impl Simulation {
         }
     }
 
-    fn omega_max(&self, with_joints: bool) -> f64 {
-        let mut s = self.clone();
+    /// The largest eigenvalue of the linearised system, by power iteration on the force
+    /// stages. They run on the simulation's own arrays; its state and contacts (which a
+    /// crack element broken by the probe would change) are put back afterwards, so no
+    /// copy of the whole simulation is made.
+    fn omega_max(&mut self, with_joints: bool) -> f64 {
+        let (state, contacts) = (self.state.clone(), self.contacts.clone());
+        let lambda = self.power_iteration(with_joints);
+        (self.state, self.contacts) = (state, contacts);
+        lambda
+    }
+
+    fn power_iteration(&mut self, with_joints: bool) -> f64 {
+        let prescribed = self.loading.prescribed.clone();
+        let s = self;
         let nn = s.state.x.len();
         let x0 = s.state.x.clone();
         for v in s.state.v.iter_mut() {
@@ -88,8 +100,8 @@ impl Simulation {
         };
         let mut f0 = vec![[0.0; 2]; nn];
         let mut f = vec![[0.0; 2]; nn];
-        force(&mut s, &mut f0);
-        let free = |i: usize, d: usize| !self.loading.prescribed[i][d];
+        force(&mut *s, &mut f0);
+        let free = |i: usize, d: usize| !prescribed[i][d];
         let mut seed = 0x9E37_79B9_7F4A_7C15u64;
         let mut u: Vec<[f64; 2]> = (0..nn)
             .map(|i| {
@@ -122,7 +134,7 @@ impl Simulation {
                     x0[i][1] + eps * u[i][1] / umax,
                 ];
             }
-            force(&mut s, &mut f);
+            force(&mut *s, &mut f);
             let (mut uku, mut umu) = (0.0, 0.0);
             for i in 0..nn {
                 for d in 0..2 {
