@@ -31,7 +31,7 @@ pub fn stress_rgb(x: f64) -> [u8; 3] {
     [lerp(235.0, 20.0), lerp(225.0, 40.0), lerp(210.0, 140.0)]
 }
 
-/// Sends everything to several recorders (MCAP and Rerun side by side).
+/// Sends everything to several sinks (curve.csv, MCAP and Rerun side by side).
 #[derive(Default)]
 pub struct Recorders(pub Vec<Box<dyn Sink>>);
 

@@ -131,34 +131,25 @@ pub(super) struct Context {
 /// its files written), and the script stops at its next operation.
 pub static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
-/// What a script's run reports to: `curve.csv`, the progress bar and the recorders, if any.
+/// What a script's run reports to: `curve.csv` and the recorders (one fan-out), and the
+/// progress bar.
 struct RunSinks {
-    curve: crate::output::CurveCsv,
+    sinks: crate::record::Recorders,
     bar: indicatif::ProgressBar,
-    recorders: Option<crate::record::Recorders>,
-}
-
-impl RunSinks {
-    /// Feeds the curve, then the recorders, and returns the first error.
-    fn both(&mut self, mut f: impl FnMut(&mut dyn Sink) -> Result<()>) -> Result<()> {
-        let curve = f(&mut self.curve);
-        let rec = self.recorders.as_mut().map_or(Ok(()), |r| f(r));
-        curve.and(rec)
-    }
 }
 
 impl Sink for RunSinks {
     fn topology(&mut self, model: &Model) -> Result<()> {
-        self.both(|s| s.topology(model))
+        self.sinks.topology(model)
     }
     fn wants_frames(&self) -> bool {
-        self.recorders.as_ref().is_some_and(|r| r.wants_frames())
+        self.sinks.wants_frames()
     }
     fn frame(&mut self, frame: &crate::sim::Frame) -> Result<()> {
-        self.recorders.as_mut().map_or(Ok(()), |r| r.frame(frame))
+        self.sinks.frame(frame)
     }
     fn row(&mut self, row: &crate::sim::Row) -> Result<()> {
-        self.both(|s| s.row(row))
+        self.sinks.row(row)
     }
     fn progress(&mut self, s: &crate::sim::Status) {
         self.bar.set_position((s.fraction * 1000.0) as u64);
@@ -168,7 +159,7 @@ impl Sink for RunSinks {
         ));
     }
     fn finish(&mut self) -> Result<()> {
-        self.both(|s| s.finish())
+        self.sinks.finish()
     }
 }
 
@@ -310,11 +301,11 @@ impl Context {
                 sim.planned_steps()
             );
         }
-        let mut sinks = RunSinks {
-            curve: crate::output::CurveCsv::create(&out)?,
-            bar,
-            recorders,
-        };
+        let mut sinks = recorders.unwrap_or_default();
+        sinks
+            .0
+            .insert(0, Box::new(crate::output::CurveCsv::create(&out)?));
+        let mut sinks = RunSinks { sinks, bar };
         let result = sim.run_with(
             &mut sinks,
             &RunOptions {
