@@ -108,6 +108,19 @@ fn j7d_coarse_peak() {
     );
 }
 
+/// J7D at the default mesh lies in the band of the converged study (docs/validation.md,
+/// "Convergence"): the largest single values of the structured [6, 3], [8, 4] and the
+/// Delaunay 40, 30, 20 mm meshes were 119.6, 119.8, 119.3, 119.0 and 118.3 kN, the
+/// default [4, 2] 121.0 kN; the band is their middle, 119.5 kN, ± 3 %.
+#[test]
+fn j7d_default_mesh_peak_in_the_converged_band() {
+    let (peak, at, _, _) = wall("j7d.rhai", &["push=3*mm"]);
+    assert!(
+        (peak / 119.5 - 1.0).abs() < 0.03,
+        "J7D peak {peak:.1} kN at {at:.2} mm"
+    );
+}
+
 /// The dry-stone wall, pushed at one point of its beam: sliding at the base bounds the
 /// force by μ(N + W), W = 6.7 kN of stones and beam; the wall fails below that bound and
 /// its peak rises with the vertical load (30 and 100 kN; the full runs of
