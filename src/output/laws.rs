@@ -29,7 +29,7 @@ pub fn table1_brick() -> (HillCompression, Orthotropic) {
     (hill, Orthotropic::new(ex, ey, 0.09, ey / (2.0 * 1.09)))
 }
 
-/// Stress paths of the [`PRISMS`], each loaded past its peak, unloaded to zero stress,
+/// Stress paths of the prisms of `PRISMS`, each loaded past its peak, unloaded to zero stress,
 /// reloaded into softening, unloaded and reloaded again: strain along the load in ‰,
 /// stress in MPa (compression positive).
 pub fn compression_paths() -> Vec<Series> {
