@@ -239,24 +239,7 @@ fn main() -> ExitCode {
             steps,
             bandwidth,
             stages,
-            case: Some(name),
-        } => {
-            let _ = (size, steps, bandwidth, stages);
-            let out = PathBuf::from("out/bench").join(&name);
-            match fdem::bench::run_case(&project_root(), &name, &out) {
-                Ok(report) => {
-                    println!("{report}");
-                    ExitCode::SUCCESS
-                }
-                Err(e) => exit(Err(e), 2),
-            }
-        }
-        Command::Bench {
-            size,
-            steps,
-            bandwidth,
-            stages,
-            case: None,
+            case,
         } => {
             if bandwidth {
                 println!(
@@ -265,9 +248,18 @@ fn main() -> ExitCode {
                     fdem::bench::memory_bandwidth()
                 );
             }
-            match fdem::bench::run_reference(size, steps, stages) {
-                Ok(report) => {
-                    println!("{report}");
+            let report = match &case {
+                Some(name) => fdem::bench::run_case(
+                    &project_root(),
+                    name,
+                    &PathBuf::from("out/bench").join(name),
+                )
+                .map(|r| r.to_string()),
+                None => fdem::bench::run_reference(size, steps, stages).map(|r| r.to_string()),
+            };
+            match report {
+                Ok(text) => {
+                    println!("{text}");
                     ExitCode::SUCCESS
                 }
                 Err(e) => {

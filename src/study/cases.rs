@@ -81,6 +81,16 @@ impl Outcome {
         r.get(r.len() / 2).copied().unwrap_or(f64::NAN)
     }
 
+    /// The row whose displacement is nearest to `d_mm` (mm), the first of equal ones.
+    pub fn row_near(&self, d_mm: f64) -> Option<usize> {
+        let d = self.column("displacement_m")?;
+        (0..d.len()).min_by(|&a, &b| {
+            (d[a] * 1e3 - d_mm)
+                .abs()
+                .total_cmp(&(d[b] * 1e3 - d_mm).abs())
+        })
+    }
+
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
         let i = self.header.iter().position(|c| c == name)?;
         Some(self.rows.iter().map(|r| r[i]).collect())

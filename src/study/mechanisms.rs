@@ -2,22 +2,12 @@
 use super::cases::{peak, Outcome};
 use std::fmt::Write as _;
 
-/// The row of `o` nearest to displacement `d_mm` (mm).
-fn row_near(o: &Outcome, d_mm: f64) -> Option<usize> {
-    let d = o.column("displacement_m")?;
-    (0..d.len()).min_by(|&a, &b| {
-        (d[a] * 1e3 - d_mm)
-            .abs()
-            .total_cmp(&(d[b] * 1e3 - d_mm).abs())
-    })
-}
-
 /// `(label, J)` of every mechanism at the row nearest to the smoothed peak of `o` (the
 /// crack elements first, the units' crushing at index 5), the
 /// interior bed joints being every bed joint less those on the base and under the beam;
 /// `None` when the run did not measure the joint works.
 pub fn at_peak(o: &Outcome) -> Option<Vec<(&'static str, f64)>> {
-    let k = row_near(o, peak(o).1)?;
+    let k = o.row_near(peak(o).1)?;
     let v = |name: &str| o.column(name).map(|c| c[k]);
     let (bottom, top, bed) = (
         v("bottom_bed_work_J")?,
@@ -47,7 +37,7 @@ pub fn table(walls: &[(&str, &Outcome)]) -> String {
     let rows: Vec<(&str, Vec<(&str, f64)>, f64)> = walls
         .iter()
         .filter_map(|(name, o)| {
-            let k = row_near(o, peak(o).1)?;
+            let k = o.row_near(peak(o).1)?;
             let input = o.column("support_work_J")?[k] + o.column("external_work_J")?[k];
             Some((*name, at_peak(o)?, input))
         })
@@ -83,7 +73,7 @@ pub fn table(walls: &[(&str, &Outcome)]) -> String {
 /// bed joints take in J4D and in J7D by the peak.
 pub fn units_share(j4d: &Outcome, j7d: &Outcome) -> String {
     let share = |o: &Outcome| -> Option<(f64, f64, f64)> {
-        let k = row_near(o, peak(o).1)?;
+        let k = o.row_near(peak(o).1)?;
         let input = o.column("support_work_J")?[k] + o.column("external_work_J")?[k];
         let m = at_peak(o)?;
         let pct = |i: usize| 100.0 * m[i].1 / input;

@@ -549,18 +549,9 @@ fn write_page(
 /// The restraint's added vertical force (kN, compression positive) at top displacement
 /// `d_mm`: the run's `vertical_N` at the row nearest to it.
 fn added_vertical_at(r: &Outcome, d_mm: f64) -> f64 {
-    let (v, d) = (
-        r.column("vertical_N").unwrap_or_default(),
-        r.column("displacement_m").unwrap_or_default(),
-    );
-    d.iter()
-        .zip(&v)
-        .min_by(|a, b| {
-            (a.0 * 1e3 - d_mm)
-                .abs()
-                .total_cmp(&(b.0 * 1e3 - d_mm).abs())
-        })
-        .map_or(0.0, |(_, v)| -v / 1e3)
+    r.row_near(d_mm)
+        .zip(r.column("vertical_N"))
+        .map_or(0.0, |(k, v)| -v[k] / 1e3)
 }
 
 /// The hand-written part of the page: what the numbers above mean.
