@@ -98,10 +98,11 @@ fn tu_eindhoven_geometry(variant, law, size) {
 /// fracturable (unit names that may split; the others
 /// stay elastic; default all), unit_cracks ("everywhere", or "middle": only the vertical
 /// middle line of each unit, Lourenço's potential cracks), peak_strain (k: the units'
-/// peak compressive strains k fc/E, default 2, assumed), numerics (a map for s.numerics; dt_safety defaults
-/// to 0.8 here: Δt is set by the crack elements (the steel–steel contact penalty is
-/// lowered so that contact does not set it); J4D's peak moved by under 0.5 % between
-/// Δt = 0.7e-6 s and 3.3e-6 s, 0.89 of this Δt_crit). Measures
+/// peak compressive strains k fc/E, default 2, assumed), numerics (a map for s.numerics; here
+/// dt_safety defaults to 0.8 and mass_scaling to 2, both from the speed–accuracy sweep of
+/// docs/speed-accuracy.md: Δt is set by the crack elements (the steel–steel contact penalty
+/// is lowered so that contact does not set it), J4D's peak moved by under 0.5 % between
+/// dt_safety 0.3 and 0.8, and by under 1 % with the inertia doubled). Measures
 /// displacement_m, force_N, vertical_N (the beam's vertical reaction: compression added
 /// by the restraint); with works: true also the work absorbed by the crack elements by
 /// kind (J): bottom_bed_work_J and top_bed_work_J (the bed joints on the base and under
@@ -110,7 +111,7 @@ fn tu_eindhoven_test(s, variant, o) {
     check_options(o, "typologies::tu_eindhoven_test", [],
                   ["law", "mesh", "rate", "push", "vertical", "damping", "fracturable", "numerics", "works",
                    "unit_cracks", "peak_strain"]);
-    let numerics = #{ dt_safety: 0.8 };
+    let numerics = #{ dt_safety: 0.8, mass_scaling: 2.0 };
     if "numerics" in o { numerics += o.numerics; }
     s.numerics(numerics);
     let law = if "law" in o { o.law } else { "nonlinear" };

@@ -5,6 +5,7 @@ pub mod mechanisms;
 pub mod reference;
 pub mod sweep;
 pub mod validate;
+mod shear_bounds;
 mod validate_cases;
 
 pub use cases::{peak, raw_peak, ringing, run_case, Case, Outcome, SMOOTH_MM};

@@ -22,10 +22,10 @@ macro_rules! case {
 
 /// The reference (finest) run first, then one change at a time from the defaults.
 const CASES: &[Case] = &[
-    case!("mesh_6x3", "reference: [6, 3] grid per unit, dt_safety 0.8, 100 mm/s", "mesh" => "[6, 3]"),
+    case!("mesh_6x3", "reference: [6, 3] grid per unit, dt_safety 0.8, 100 mm/s, no mass scaling", "mesh" => "[6, 3]", "numerics" => "#{ mass_scaling: 1.0 }"),
     case!(
         "default",
-        "defaults: [4, 2] grid, dt_safety 0.8, 100 mm/s, penalty 10, contact 1",
+        "defaults: [4, 2] grid, dt_safety 0.8, mass scaling 2, 100 mm/s, penalty 10, contact 1",
     ),
     case!("mesh_2x1", "mesh: [2, 1] grid per unit", "mesh" => "[2, 1]"),
     case!("mesh_delaunay_60", "mesh: Delaunay 60 mm", "mesh" => "60*mm"),
@@ -37,17 +37,18 @@ const CASES: &[Case] = &[
     case!("safety_0.3", "dt_safety 0.3", "numerics" => "#{ dt_safety: 0.3 }"),
     case!("safety_0.5", "dt_safety 0.5", "numerics" => "#{ dt_safety: 0.5 }"),
     case!("safety_1.0", "dt_safety 1.0", "numerics" => "#{ dt_safety: 1.0 }"),
-    case!("dt_2x", "Δt = 2 × Δt_crit (forced)", "numerics" => "#{ dt: 4.776e-6 }"),
-    case!("dt_4x", "Δt = 4 × Δt_crit (forced)", "numerics" => "#{ dt: 9.552e-6 }"),
+    // Δt_crit of the default run: 5.231e-6 s (3.699e-6 s × √2 for the mass scaling)
+    case!("dt_2x", "Δt = 2 × Δt_crit (forced)", "numerics" => "#{ dt: 1.0462e-5 }"),
+    case!("dt_4x", "Δt = 4 × Δt_crit (forced)", "numerics" => "#{ dt: 2.0924e-5 }"),
     case!("rate_800", "loading rate 800 mm/s", "rate" => "800*mm_s"),
     case!("penalty_5", "joint penalty 5 E", "numerics" => "#{ penalty: 5.0 }"),
     case!("penalty_20", "joint penalty 20 E", "numerics" => "#{ penalty: 20.0 }"),
     case!("contact_0.3", "contact penalty 0.3 E", "numerics" => "#{ contact_penalty: 0.3 }"),
     case!("contact_10", "contact penalty 10 E (the joint's)", "numerics" => "#{ contact_penalty: 10.0 }"),
     case!("elastic_units", "fidelity: every unit elastic (only mortar joints crack)", "fracturable" => "[]"),
-    case!("mass_2", "mass scaling 2 (Δt × 1.41)", "numerics" => "#{ mass_scaling: 2.0 }"),
-    case!("mass_4", "mass scaling 4 (Δt × 2)", "numerics" => "#{ mass_scaling: 4.0 }"),
-    case!("mass_16", "mass scaling 16 (Δt × 4)", "numerics" => "#{ mass_scaling: 16.0 }"),
+    case!("mass_1", "no mass scaling (Δt / 1.41)", "numerics" => "#{ mass_scaling: 1.0 }"),
+    case!("mass_4", "mass scaling 4 (Δt × 1.41)", "numerics" => "#{ mass_scaling: 4.0 }"),
+    case!("mass_16", "mass scaling 16 (Δt × 2.83)", "numerics" => "#{ mass_scaling: 16.0 }"),
     case!("damping_0", "no mass damping in the push (default 20 /s)", "damping" => "0.0"),
     case!("damping_5", "mass damping 5 /s", "damping" => "5.0"),
     case!("damping_100", "mass damping 100 /s", "damping" => "100.0"),
@@ -204,8 +205,8 @@ pub fn run(root: &Path, out: &Path, reuse: bool, to_docs: bool) -> Result<()> {
         None,
     )?;
     let mass = [
-        ("default", 1.0),
-        ("mass_2", 2.0),
+        ("mass_1", 1.0),
+        ("default", 2.0),
         ("mass_4", 4.0),
         ("mass_16", 16.0),
     ];

@@ -284,6 +284,7 @@ fn write_page(
     let (pl, _) = peak(get(results, "j4d_linear"));
     let (ps, _) = peak(get(results, "j4d_slow"));
     let (pc, _) = peak(get(results, "j4d_delaunay"));
+    let (pm, _) = peak(get(results, "j4d_mass1"));
     let (pf, df) = peak(get(results, "j4d_free"));
     let (p7, _) = peak(get(results, "j7d"));
     let (p7l, _) = peak(get(results, "j7d_linear"));
@@ -303,8 +304,8 @@ fn write_page(
         .fold(0.0_f64, |a, b| a.max(-b))
         / 1e3;
     let _ = writeln!(md, "## Linear against nonlinear units\n\nThe paper finds about +25 % peak for J4D/J5D with linear-elastic units and no significant difference for J7D.\n\n| wall | nonlinear (kN) | linear (kN) | linear / nonlinear | paper |\n|---|---|---|---|---|\n| J4D/J5D | {pj:.1} | {pl:.1} | {:+.0} % | about +25 % |\n| J7D | {p7:.1} | {p7l:.1} | {:+.0} % | no significant difference |\n", 100.0 * (pl / pj - 1.0), 100.0 * (p7l / p7 - 1.0));
-    let _ = writeln!(md, "## Loading rate, mesh and boundary condition (J4D)\n\n| change | peak (kN) | against the default run |\n|---|---|---|\n| default: 100 mm/s, [4, 2] grid per unit, top beam held vertically | {pj:.1} | – |\n| half the loading rate, 50 mm/s | {ps:.1} | {} |\n| Delaunay mesh, 40 mm | {pc:.1} | {} |\n| top beam free vertically, pre-compression constant | {pf:.1} (at {df:.2} mm) | {} |\n", err_pct(ps, pj), err_pct(pc, pj), err_pct(pf, pj));
-    let _ = writeln!(md, "- **Loading rate.** Halving the rate changes the peak by {}: inertia is not what sets the peak at 100 mm/s, so the default rate is quasi-static enough for the peak (the post-peak drops are dynamic at either rate).", err_pct(ps, pj));
+    let _ = writeln!(md, "## Loading rate, mesh and boundary condition (J4D)\n\n| change | peak (kN) | against the default run |\n|---|---|---|\n| default: 100 mm/s, [4, 2] grid per unit, mass scaling 2, top beam held vertically | {pj:.1} | – |\n| half the loading rate, 50 mm/s | {ps:.1} | {} |\n| no mass scaling (half the inertia) | {pm:.1} | {} |\n| Delaunay mesh, 40 mm | {pc:.1} | {} |\n| top beam free vertically, pre-compression constant | {pf:.1} (at {df:.2} mm) | {} |\n", err_pct(ps, pj), err_pct(pm, pj), err_pct(pc, pj), err_pct(pf, pj));
+    let _ = writeln!(md, "- **Loading rate and inertia.** Halving the rate changes the peak by {}, and halving the inertia (no mass scaling) by {}: inertia is not what sets the peak at 100 mm/s with the default mass scaling 2, so the default is quasi-static enough for the peak (the post-peak drops are dynamic either way).", err_pct(ps, pj), err_pct(pm, pj));
     let _ = writeln!(md, "- **Mesh.** The structured [4, 2] grid per unit and a 40 mm Delaunay mesh differ by {}: cracks through units can only follow element edges, so the unit mesh changes the crack path and the peak. This is the largest numerical uncertainty of these runs.", err_pct(pc, pj));
     let _ = writeln!(md, "- **Boundary condition.** With the top beam held vertically, as the test is described, the wall cannot lift as it rocks and cracks, and the restraint adds compression: the beam's vertical reaction grows from 0 to {vmax:.0} kN on top of the {:.1} kN pre-compression. With the pre-compression held constant instead the peak is {pf:.1} kN. The experimental peak lies between the two idealisations; the real test rig restrained the beam with a finite stiffness that is not known here, so neither idealisation is the test exactly.\n", 0.30 * 0.99 * 0.1 * 1e3);
     let hold_v = added_vertical_at(get(results, "j4d"), peak(get(results, "j4d")).1);
@@ -314,8 +315,8 @@ fn write_page(
         let _ = writeln!(md, "| K = {k} N/m | {p:.1} | {v:.0} |");
     }
     let _ = writeln!(md, "| none (pre-compression constant) | {pf:.1} | 0 |\n\nJ7D with K = 3e8 N/m: {p7r:.1} kN against {p7:.1} kN rigid ({}): the high pre-compression wall hardly feels the restraint, the low one is governed by it. The J4D experiment (45–55 kN) lies in the range of a rig about as stiff as the wall; the J7D experiment is above every fdem run.\n", err_pct(p7r, p7));
-    let _ = writeln!(md, "## What the J7D peak does not depend on\n\nJ7D is below the test and further below the paper's FDEM. These runs change one numerical or modelling choice each:\n\n| change | J7D peak (kN) | against the default run |\n|---|---|---|\n| default: 100 mm/s, mass damping 20 1/s, joint penalty 10 E | {p7:.1} | – |");
-    let numerical = ["j7d_slow", "j7d_damped", "j7d_p20", "j7d_p40"];
+    let _ = writeln!(md, "## What the J7D peak does not depend on\n\nJ7D is below the test and further below the paper's FDEM. These runs change one numerical or modelling choice each:\n\n| change | J7D peak (kN) | against the default run |\n|---|---|---|\n| default: 100 mm/s, mass damping 20 1/s, mass scaling 2, joint penalty 10 E | {p7:.1} | – |");
+    let numerical = ["j7d_slow", "j7d_mass1", "j7d_damped", "j7d_p20", "j7d_p40"];
     for id in numerical {
         let label = CASES.iter().find(|c| c.id == id).map_or("", |c| c.label);
         let _ = writeln!(
@@ -330,7 +331,21 @@ fn write_page(
         .iter()
         .map(|id| (pk(id) / p7 - 1.0).abs())
         .fold(0.0, f64::max);
-    let _ = writeln!(md, "| units that cannot crack (elastic, crushing kept) | {pu:.1} | {} |\n\nRate, damping and joint penalty move the J7D peak by at most {:.1} %: it is converged in them and quasi-static. Even with units that cannot crack the peak is {pu:.1} kN, so the cracks through units take {:.0} % off it, and the joints alone carry {} than the derived paper value of 167 kN.\n", err_pct(pu, p7), 100.0 * spread, 100.0 * (1.0 - p7 / pu), if pu < 167.0 { "less" } else { "more" });
+    let _ = writeln!(md, "| units that cannot crack (elastic, crushing kept) | {pu:.1} | {} |\n\nRate, inertia, damping and joint penalty move the J7D peak by at most {:.1} %: it is converged in them and quasi-static. Even with units that cannot crack the peak is {pu:.1} kN, so the cracks through units take {:.0} % off it, and the joints alone carry {} than the derived paper value of 167 kN.\n", err_pct(pu, p7), 100.0 * spread, 100.0 * (1.0 - p7 / pu), if pu < 167.0 { "less" } else { "more" });
+    md.push_str(&super::shear_bounds::section(&[
+        super::shear_bounds::Wall {
+            name: "J4D",
+            sigma: 0.30e6,
+            bond: super::shear_bounds::J4D_BOND,
+            run: get(results, "j4d"),
+        },
+        super::shear_bounds::Wall {
+            name: "J7D",
+            sigma: 2.12e6,
+            bond: super::shear_bounds::J7D_BOND,
+            run: get(results, "j7d"),
+        },
+    ]));
     let _ = writeln!(md, "## An assumed value: the units' peak compressive strain
 
 The paper gives no peak strain for the units' compression curves; fdem assumes εc = 2 fc/E per axis (`docs/materials.md`). `--set peak_strain=k` sets k fc/E:
