@@ -4,12 +4,12 @@
 // top), so that it may rotate and lift: the paper reports failure "by rotation of the
 // wall", which a beam with its rotation held cannot show (docs/validation.md).
 // Variants: --set vertical=30*kN | 200*kN, --set load_at=beam (x prescribed on every node
-// of the beam: no rotation), --set push=3*mm, --set rate=50*mm_s.
+// of the beam: no rotation), --set push=3*mm, --set rate=50*mm_s, --set mesh=60*mm (stone mesh).
 import "typologies" as walls;
 
 let s = scene();
 s.numerics(param("numerics", #{}));
-let w = walls::dry_stone_wall(s, 1.0, 1.0, 0.2, 2003, param("vertical", 100*kN));
+let w = walls::dry_stone_wall(s, 1.0, 1.0, 0.2, 2003, param("vertical", 100*kN), param("mesh", 30*mm));
 s.phase("load", #{ duration: 20*ms, ramp: [#{ load: w.vertical, to: 1.0, over: 10*ms }], mass_damping: 300.0 });
 // pushed to `push` (default 10 mm) with no end condition: dry walls shed and regain load
 // in stick-slip while they slide, so a drop-below stop would end the run at the first slip

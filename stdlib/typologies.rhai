@@ -168,15 +168,22 @@ fn pier(s, width, courses, size, precompression) {
                     size: size, variant: "J4D", law: "nonlinear", precompression: precompression })
 }
 
-/// The dry-stone shear wall after Oliveira (2003): granite stones in dry joints on a
-/// steel base, a steel beam on top carrying `vertical` (N). Measures displacement_m and
-/// force_N of the beam. Returns #{ vertical: load id }.
+/// The dry-stone shear wall after Oliveira (2003) with stones meshed at 30 mm (see the
+/// form with `size`).
 fn dry_stone_wall(s, length, height, thickness, seed, vertical) {
+    dry_stone_wall(s, length, height, thickness, seed, vertical, 0.03)
+}
+
+/// The dry-stone shear wall after Oliveira (2003): granite stones in dry joints on a
+/// steel base, a steel beam on top carrying `vertical` (N); the stones meshed at `size`
+/// (m; 30 mm resolves the splitting of the toe stone, 60 mm does not: docs/validation.md).
+/// Measures displacement_m and force_N of the beam. Returns #{ vertical: load id }.
+fn dry_stone_wall(s, length, height, thickness, seed, vertical, size) {
     materials::granite(s, "nonlinear");
     materials::steel(s);
     s.block("base", rect(-0.05, -0.1, length + 0.1, 0.1), #{ material: "steel", fidelity: "elastic", size: 0.1, thickness: thickness });
     stone::courses(s, #{ x0: 0.0, y0: 0.0, length: length, height: height, stone_w: 0.25, stone_h: 0.15,
-                         scatter: 0.2, slant: 0.0, seed: seed, material: "granite", size: 0.06,
+                         scatter: 0.2, slant: 0.0, seed: seed, material: "granite", size: size,
                          thickness: thickness, prefix: "g" });
     s.block("beam", rect(0.0, height, length, 0.1), #{ material: "steel", fidelity: "elastic", size: 0.1, thickness: thickness });
     s.fix(#{ body: "base" });

@@ -34,6 +34,8 @@ pub struct Outcome {
     pub dt_ratio: f64,
     /// The run's warnings (summary.json).
     pub warnings: Vec<String>,
+    /// Crack elements broken by the end of the run (summary.json).
+    pub broken: u64,
 }
 
 impl Outcome {
@@ -51,6 +53,7 @@ impl Outcome {
             wall_time: summary["wall_time_s"].as_f64().unwrap_or(0.0),
             end: summary["end_state"].as_str().unwrap_or("").to_string(),
             dt_ratio: summary["dt_over_dt_crit"].as_f64().unwrap_or(f64::NAN),
+            broken: summary["broken_crack_elements"].as_u64().unwrap_or(0),
             warnings: summary["warnings"]
                 .as_array()
                 .map(|a| {
@@ -218,6 +221,7 @@ mod tests {
             end: "completed".into(),
             dt_ratio: 0.5,
             warnings: vec![],
+            broken: 0,
         }
     }
 

@@ -66,8 +66,12 @@ const CASES: &[Case] = &[
 const DRY: &str = "scripts/dry_stone_wall.rhai";
 const DRY_PUSH: (&str, &str) = ("push", "4*mm");
 
+/// The dry-stone sweep keeps the stones at 60 mm (the script's default is 30 mm, about
+/// 9 times the cost): it measures rate, Δt and contact, not the mesh.
 macro_rules! dry {
-    ($($t:tt)*) => { case_of!(DRY, DRY_PUSH, $($t)*) };
+    ($id:expr, $label:expr $(, $k:expr => $v:expr)* $(,)?) => {
+        case_of!(DRY, DRY_PUSH, $id, $label, "mesh" => "60*mm" $(, $k => $v)*)
+    };
 }
 
 /// The dry-stone wall to 4 mm: the reference (slowest, smallest step) first.
@@ -75,7 +79,7 @@ const DRY_CASES: &[Case] = &[
     dry!("dry_ref", "reference: 25 mm/s, dt_safety 0.3", "rate" => "25*mm_s", "numerics" => "#{ dt_safety: 0.3 }"),
     dry!(
         "dry_default",
-        "defaults: 50 mm/s, dt_safety 0.5, contact penalty 1 E",
+        "defaults but stones at 60 mm: 50 mm/s, dt_safety 0.5, contact penalty 1 E",
     ),
     dry!("dry_rate_100", "loading rate 100 mm/s", "rate" => "100*mm_s"),
     dry!("dry_rate_200", "loading rate 200 mm/s", "rate" => "200*mm_s"),
@@ -281,7 +285,7 @@ fn dry_section(root: &Path, out: &Path, reuse: bool, img: &Path, md: &mut String
         "dry-stone wall to 4 mm: peak error against wall time",
         &trials,
     )?;
-    let _ = writeln!(md, "## Second case: the dry-stone wall\n\n`scripts/dry_stone_wall.rhai` pushed to 4 mm (its peak comes at 1–3 mm), one setting changed at a time; the reference is the slowest run with the smallest step. No experimental peak is known for it (`docs/validation.md`).\n\n![dry-stone speed against accuracy](img/speed_accuracy_dry.png)\n");
+    let _ = writeln!(md, "## Second case: the dry-stone wall\n\n`scripts/dry_stone_wall.rhai` pushed to 4 mm (its peak comes at 1–3 mm) with its stones meshed at 60 mm (the script's default is 30 mm, `docs/validation.md`; 60 mm keeps this sweep short), one setting changed at a time; the reference is the slowest run with the smallest step. No experimental peak is known for it (`docs/validation.md`).\n\n![dry-stone speed against accuracy](img/speed_accuracy_dry.png)\n");
     write_table(md, &results, reference, None);
     let _ = writeln!(md);
     Ok(())

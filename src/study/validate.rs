@@ -373,6 +373,8 @@ The assumption moves neither wall by more than a few per cent, so it does not ex
     let rising = dry_rows.windows(2).all(|w| w[1].1 > w[0].1);
     let yes = |b: bool| if b { "yes" } else { "**no**" };
     let _ = writeln!(md, "\nTargets of the accuracy issue: the peak stays below the sliding bound at every load: {}; it rises with the vertical load: {}. With the beam's rotation held (x prescribed on every beam node, the loading of earlier versions) the 100 kN wall carries {pdb:.1} kN.\n", yes(below), yes(rising));
+    let (d60, d30) = (get(results, "dry_60"), get(results, "dry"));
+    let _ = writeln!(md, "Stone mesh (100 kN, pushed 5 mm): at 30 mm, the default, the peak is {:.1} kN and {} crack elements inside stones have broken; at 60 mm, the mesh before 15 December 2026, {:.1} kN and {} broken. A 60 mm mesh cannot resolve the stress under the rotating wall's toe, so its stones do not split at 100 kN.\n", peak(d30).0, d30.broken, peak(d60).0, d60.broken);
     // crack sequence and pictures
     let _ = writeln!(md, "## Crack sequence\n\nThe paper: horizontal tensile cracks in the bottom and top bed joints first, then a diagonal stepped crack that runs through units and leads to collapse. First broken crack element of each kind, from the recording (`fdem replay out/validation/j4d/run.mcap`):\n");
     let mut beams_first = false;

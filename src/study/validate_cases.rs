@@ -189,7 +189,7 @@ pub(super) const CASES: &[Case] = &[
     Case {
         id: "dry_30",
         script: "scripts/dry_stone_wall.rhai",
-        sets: &[("vertical", "30*kN"), ("rate", "25*mm_s")],
+        sets: &[("vertical", "30*kN"), ("rate", "25*mm_s"), ("push", "4*mm")],
         label: "30 kN (pushed at 25 mm/s)",
         record: false,
         analysis: None,
@@ -197,7 +197,7 @@ pub(super) const CASES: &[Case] = &[
     Case {
         id: "dry",
         script: "scripts/dry_stone_wall.rhai",
-        sets: &[],
+        sets: &[("push", "5*mm")],
         label: "fdem, granite blocks, mu = 0.62, 100 kN",
         record: true,
         analysis: None,
@@ -205,7 +205,7 @@ pub(super) const CASES: &[Case] = &[
     Case {
         id: "dry_200",
         script: "scripts/dry_stone_wall.rhai",
-        sets: &[("vertical", "200*kN")],
+        sets: &[("vertical", "200*kN"), ("push", "8*mm")],
         label: "200 kN",
         record: true,
         analysis: None,
@@ -213,8 +213,16 @@ pub(super) const CASES: &[Case] = &[
     Case {
         id: "dry_beam",
         script: "scripts/dry_stone_wall.rhai",
-        sets: &[("load_at", "beam")],
+        sets: &[("load_at", "beam"), ("push", "3*mm")],
         label: "100 kN, beam rotation held (x prescribed on every beam node)",
+        record: false,
+        analysis: None,
+    },
+    Case {
+        id: "dry_60",
+        script: "scripts/dry_stone_wall.rhai",
+        sets: &[("mesh", "60*mm"), ("push", "5*mm")],
+        label: "100 kN, stones meshed at 60 mm (the default before 15 December 2026)",
         record: false,
         analysis: None,
     },

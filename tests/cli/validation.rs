@@ -127,10 +127,11 @@ fn j7d_default_mesh_peak_in_the_converged_band() {
 /// docs/validation.md peak at 0.75–0.77 of the bound at 30, 100 and 200 kN).
 #[test]
 fn dry_stone_peak_below_friction_bound_and_rising_with_load() {
-    let (p100, at100, _, _) = wall("dry_stone_wall.rhai", &["push=3*mm"]);
+    // the coarse stone mesh (60 mm; the script's default is 30 mm) keeps this test short
+    let (p100, at100, _, _) = wall("dry_stone_wall.rhai", &["push=3*mm", "mesh=60*mm"]);
     let (p30, at30, _, _) = wall(
         "dry_stone_wall.rhai",
-        &["push=3*mm", "vertical=30*kN", "rate=25*mm_s"],
+        &["push=3*mm", "vertical=30*kN", "rate=25*mm_s", "mesh=60*mm"],
     );
     for (p, at, n) in [(p100, at100, 100.0), (p30, at30, 30.0)] {
         let bound = 0.62 * (n + 6.7);
