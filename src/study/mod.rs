@@ -3,9 +3,9 @@
 pub mod cases;
 pub mod mechanisms;
 pub mod reference;
+mod shear_bounds;
 pub mod sweep;
 pub mod validate;
-mod shear_bounds;
 mod validate_cases;
 
 pub use cases::{peak, raw_peak, ringing, run_case, Case, Outcome, SMOOTH_MM};
