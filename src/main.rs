@@ -79,7 +79,7 @@ enum Command {
         #[arg(long)]
         at: Option<String>,
     },
-    /// Runs the validation walls (about 4 minutes) and writes validation.md into OUT (docs/ with --docs).
+    /// Runs the validation walls (about 7 minutes) and writes validation.md into OUT (docs/ with --docs).
     Validate {
         /// Folder for the runs and their recordings.
         #[arg(long, default_value = "out/validation")]
@@ -91,7 +91,7 @@ enum Command {
         #[arg(long)]
         docs: bool,
     },
-    /// Runs the J4D and dry-stone speed–accuracy sweeps (about 9 minutes) and writes speed-accuracy.md into OUT (docs/ with --docs).
+    /// Runs the J4D and dry-stone speed–accuracy sweeps (about 4 minutes) and writes speed-accuracy.md into OUT (docs/ with --docs).
     Sweep {
         /// Folder for the runs.
         #[arg(long, default_value = "out/sweep")]
