@@ -130,6 +130,7 @@ mod tests {
             end: "completed".into(),
             dt_ratio: 0.5,
             warnings: vec![],
+            broken: 0,
         };
         let m = at_peak(&o).unwrap();
         // row 2: bottom 6, top 8, bed 10 → interior −4 (a synthetic table), head 12
