@@ -68,11 +68,7 @@ pub fn section(walls: &[Wall<'_>]) -> String {
     );
     for w in walls {
         let (p, d) = super::peak(w.run);
-        let added = w
-            .run
-            .row_near(d)
-            .zip(w.run.column("vertical_N"))
-            .map_or(0.0, |(k, v)| -v[k]);
+        let added = 1e3 * super::validate::added_vertical_at(w.run, d);
         for (label, sigma) in [
             ("nominal", w.sigma),
             ("at fdem's peak", w.sigma + added / SECTION),

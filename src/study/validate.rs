@@ -456,7 +456,7 @@ The assumption moves neither wall by more than a few per cent, so it does not ex
 
 /// The restraint's added vertical force (kN, compression positive) at top displacement
 /// `d_mm`: the run's `vertical_N` at the row nearest to it.
-fn added_vertical_at(r: &Outcome, d_mm: f64) -> f64 {
+pub(super) fn added_vertical_at(r: &Outcome, d_mm: f64) -> f64 {
     r.row_near(d_mm)
         .zip(r.column("vertical_N"))
         .map_or(0.0, |(k, v)| -v[k] / 1e3)
