@@ -32,6 +32,8 @@ pub struct Outcome {
     pub end: String,
     /// Δt / Δt_crit of the run.
     pub dt_ratio: f64,
+    /// Δt_crit of the run (s).
+    pub dt_crit: f64,
     /// The run's warnings (summary.json).
     pub warnings: Vec<String>,
     /// Crack elements broken by the end of the run (summary.json).
@@ -53,6 +55,7 @@ impl Outcome {
             wall_time: summary["wall_time_s"].as_f64().unwrap_or(0.0),
             end: summary["end_state"].as_str().unwrap_or("").to_string(),
             dt_ratio: summary["dt_over_dt_crit"].as_f64().unwrap_or(f64::NAN),
+            dt_crit: summary["dt_crit_s"].as_f64().unwrap_or(f64::NAN),
             broken: summary["broken_crack_elements"].as_u64().unwrap_or(0),
             warnings: summary["warnings"]
                 .as_array()
@@ -220,6 +223,7 @@ mod tests {
             wall_time: 0.0,
             end: "completed".into(),
             dt_ratio: 0.5,
+            dt_crit: 1e-6,
             warnings: vec![],
             broken: 0,
         }

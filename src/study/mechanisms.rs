@@ -129,6 +129,7 @@ mod tests {
             wall_time: 0.0,
             end: "completed".into(),
             dt_ratio: 0.5,
+            dt_crit: 1e-6,
             warnings: vec![],
             broken: 0,
         };

@@ -37,9 +37,9 @@ const CASES: &[Case] = &[
     case!("safety_0.3", "dt_safety 0.3", "numerics" => "#{ dt_safety: 0.3 }"),
     case!("safety_0.5", "dt_safety 0.5", "numerics" => "#{ dt_safety: 0.5 }"),
     case!("safety_1.0", "dt_safety 1.0", "numerics" => "#{ dt_safety: 1.0 }"),
-    // Δt_crit of the default run: 5.231e-6 s (3.699e-6 s × √2 for the mass scaling)
-    case!("dt_2x", "Δt = 2 × Δt_crit (forced)", "numerics" => "#{ dt: 1.0462e-5 }"),
-    case!("dt_4x", "Δt = 4 × Δt_crit (forced)", "numerics" => "#{ dt: 2.0924e-5 }"),
+    // their Δt is set when the sweep reaches them, from the default run's Δt_crit (FORCED_DT)
+    case!("dt_2x", "Δt = 2 × Δt_crit (forced)",),
+    case!("dt_4x", "Δt = 4 × Δt_crit (forced)",),
     case!("rate_800", "loading rate 800 mm/s", "rate" => "800*mm_s"),
     case!("penalty_5", "joint penalty 5 E", "numerics" => "#{ penalty: 5.0 }"),
     case!("penalty_20", "joint penalty 20 E", "numerics" => "#{ penalty: 20.0 }"),
@@ -89,6 +89,17 @@ const DRY_CASES: &[Case] = &[
     dry!("dry_contact_3", "contact penalty 3 E", "numerics" => "#{ contact_penalty: 3.0 }"),
 ];
 
+/// Forced steps of the stability map, as multiples of the default run's Δt_crit.
+const FORCED_DT: &[(&str, f64)] = &[("dt_2x", 2.0), ("dt_4x", 4.0)];
+
+/// `c` with its Δt forced to `k` × `dt_crit` (s), made when the sweep reaches it so that the
+/// factor in its label stays true whatever Δt_crit the defaults give.
+fn forced(c: &Case, k: f64, dt_crit: f64) -> &'static Case {
+    let numerics: &'static str = Box::leak(format!("#{{ dt: {:e} }}", k * dt_crit).into());
+    let sets: &'static [(&str, &str)] = Box::leak(vec![PUSH, ("numerics", numerics)].into());
+    Box::leak(Box::new(Case { sets, ..*c }))
+}
+
 /// Experimental J4D peak (kN), tests/data/validation_peaks.csv.
 const EXPERIMENT_KN: f64 = 50.0;
 
@@ -102,6 +113,22 @@ pub fn run(root: &Path, out: &Path, reuse: bool, to_docs: bool) -> Result<()> {
     };
     let mut results: Vec<(&Case, Outcome)> = vec![];
     for c in CASES {
+        let c = match FORCED_DT.iter().find(|(id, _)| *id == c.id) {
+            Some((_, k)) => {
+                let dt_crit = results
+                    .iter()
+                    .find(|r| r.0.id == "default")
+                    .map_or(f64::NAN, |r| r.1.dt_crit);
+                if !dt_crit.is_finite() {
+                    return Err(crate::FdemError::Invalid(format!(
+                        "sweep: {} needs the default run's Δt_crit first",
+                        c.id
+                    )));
+                }
+                forced(c, *k, dt_crit)
+            }
+            None => c,
+        };
         results.push((c, run_case(root, out, c, reuse, "sweep")?));
     }
     let (reference, _) = peak(&results[0].1);
