@@ -160,7 +160,8 @@ pub fn api_markdown() -> String {
             .iter_functions()
             .filter(|f| !f.comments.is_empty())
             .collect();
-        fns.sort_by_key(|f| f.name);
+        // overloads (same name, other arity) come in no fixed order from the AST
+        fns.sort_by_key(|f| (f.name, f.params.len()));
         for func in fns {
             let doc: Vec<String> = func
                 .comments
