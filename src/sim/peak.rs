@@ -38,6 +38,19 @@ pub fn smoothed_peak(f: &[f64], x: &[f64], half_window: f64) -> Option<(usize, f
     largest(&m).map(|k| (k, m[k]))
 }
 
+/// The magnitude of `f` averaged over `x ± half_window` at the row nearest to `at`, or
+/// `None` when `at` lies outside the rows' range of `x` (a curve that stopped short of it).
+pub fn moving_magnitude_at(f: &[f64], x: &[f64], half_window: f64, at: f64) -> Option<f64> {
+    let n = f.len().min(x.len());
+    if n == 0 || !(at >= x[0] && at <= x[n - 1]) {
+        return None;
+    }
+    let k = (0..n).min_by(|&a, &b| (x[a] - at).abs().total_cmp(&(x[b] - at).abs()))?;
+    let (lo, hi) = (x[k] - half_window, x[k] + half_window);
+    let window: Vec<f64> = (0..n).filter(|&j| x[j] >= lo && x[j] <= hi).map(|j| f[j].abs()).collect();
+    Some(window.iter().sum::<f64>() / window.len() as f64)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -74,5 +87,19 @@ mod tests {
         assert_eq!(k, 100);
         // mean of 2x over x in [0.9, 1.0], 11 rows: 1.9
         assert!((p - 1.9).abs() < 1e-9, "{p}");
+    }
+
+    /// On the ramp |f| = 2x the average about an interior row is the ramp's value there,
+    /// and a point past the curve's end has none.
+    #[test]
+    fn the_average_at_a_point_of_a_ramp_is_its_value() {
+        let x: Vec<f64> = (0..=100).map(|k| k as f64 * 0.01).collect();
+        let f: Vec<f64> = x.iter().map(|v| -2.0 * v).collect();
+        let m = moving_magnitude_at(&f, &x, 0.1, 0.5).unwrap();
+        assert!((m - 1.0).abs() < 1e-12, "{m}");
+        // the row nearest to 0.504 is 0.50
+        assert!((moving_magnitude_at(&f, &x, 0.1, 0.504).unwrap() - 1.0).abs() < 1e-12);
+        assert_eq!(moving_magnitude_at(&f, &x, 0.1, 1.2), None);
+        assert_eq!(moving_magnitude_at(&[], &[], 0.1, 0.0), None);
     }
 }

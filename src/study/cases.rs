@@ -128,6 +128,14 @@ pub fn peak(r: &Outcome) -> (f64, f64) {
         .map_or((0.0, 0.0), |(k, m)| (m / 1e3, d_mm[k]))
 }
 
+/// The force (kN) averaged over ±SMOOTH_MM of displacement at top displacement `d_mm`,
+/// or `None` if the run stopped before it: a point of the curve rather than its peak.
+pub fn force_at(r: &Outcome, d_mm: f64) -> Option<f64> {
+    let (f, d) = force_and_displacement(r);
+    let d_mm_rows: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
+    crate::output::peak::moving_magnitude_at(&f, &d_mm_rows, SMOOTH_MM, d_mm).map(|m| m / 1e3)
+}
+
 /// Ringing of the force in phase `phase`: the RMS of its departure from the ±SMOOTH_MM
 /// average, over the smoothed peak (%). Oscillations that damping should remove show here.
 pub fn ringing(r: &Outcome, phase: f64) -> f64 {

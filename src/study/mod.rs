@@ -1,6 +1,7 @@
 //! Studies over many runs: `fdem validate` (the paper's walls against the tests) and
 //! `fdem sweep` (the speed–accuracy sweeps), each a list of named script cases.
 pub mod cases;
+mod convergence;
 pub mod mechanisms;
 pub mod reference;
 mod shear_bounds;

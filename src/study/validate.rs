@@ -8,7 +8,8 @@ use crate::Result;
 use std::fmt::Write as _;
 use std::path::Path;
 
-fn curve(r: &Outcome, label: &str) -> Curve {
+/// The force (kN) against the top displacement (mm) of a run, for a chart.
+pub(super) fn curve(r: &Outcome, label: &str) -> Curve {
     let (f, d) = (
         r.column("force_N").unwrap_or_default(),
         r.column("displacement_m").unwrap_or_default(),
@@ -129,7 +130,7 @@ pub fn run(root: &Path, out: &Path, reuse: bool, to_docs: bool) -> Result<()> {
     write_page(&docs, &img, out, &refs, &results)
 }
 
-fn get<'a>(results: &'a [(&Case, Outcome)], id: &str) -> &'a Outcome {
+pub(super) fn get<'a>(results: &'a [(&Case, Outcome)], id: &str) -> &'a Outcome {
     &results.iter().find(|r| r.0.id == id).unwrap().1
 }
 
@@ -315,6 +316,7 @@ fn write_page(
         let _ = writeln!(md, "| K = {k} N/m | {p:.1} | {v:.0} |");
     }
     let _ = writeln!(md, "| none (pre-compression constant) | {pf:.1} | 0 |\n\nJ7D with K = 3e8 N/m: {p7r:.1} kN against {p7:.1} kN rigid ({}): the high pre-compression wall hardly feels the restraint, the low one is governed by it. The J4D experiment (45–55 kN) lies in the range of a rig about as stiff as the wall; the J7D experiment is above every fdem run.\n", err_pct(p7r, p7));
+    md.push_str(&super::convergence::section(results, img)?);
     let _ = writeln!(md, "## What the J7D peak does not depend on\n\nJ7D is below the test and further below the paper's FDEM. These runs change one numerical or modelling choice each:\n\n| change | J7D peak (kN) | against the default run |\n|---|---|---|\n| default: 100 mm/s, mass damping 20 1/s, mass scaling 2, joint penalty 10 E | {p7:.1} | – |");
     let numerical = ["j7d_slow", "j7d_mass1", "j7d_damped", "j7d_p20", "j7d_p40"];
     for id in numerical {

@@ -1,6 +1,26 @@
 //! The analyses of `fdem validate`: the validation walls and their variants.
 use super::cases::Case;
 
+/// A variant that is neither recorded nor prepared by an earlier run.
+const fn variant(
+    id: &'static str,
+    script: &'static str,
+    sets: &'static [(&'static str, &'static str)],
+    label: &'static str,
+) -> Case {
+    Case {
+        id,
+        script,
+        sets,
+        label,
+        record: false,
+        analysis: None,
+    }
+}
+
+const J4D: &str = "scripts/j4d.rhai";
+const J7D: &str = "scripts/j7d.rhai";
+
 pub(super) const CASES: &[Case] = &[
     Case {
         id: "j4d",
@@ -226,4 +246,16 @@ pub(super) const CASES: &[Case] = &[
         record: false,
         analysis: None,
     },
+    // mesh convergence (src/study/convergence.rs): J4D rigid and on a 3e8 N/m rig, J7D
+    variant("j4d_6x3", J4D, &[("mesh", "[6, 3]"), ("push", "6*mm")], "[6, 3] grid per unit"),
+    variant("j4d_8x4", J4D, &[("mesh", "[8, 4]"), ("push", "6*mm")], "[8, 4] grid per unit"),
+    variant("j4d_delaunay_30", J4D, &[("mesh", "30*mm"), ("push", "6*mm")], "Delaunay mesh, 30 mm elements"),
+    variant("j4d_rig_3e8_6x3", J4D, &[("vertical", "3e8"), ("mesh", "[6, 3]"), ("push", "5*mm")], "rig 3e8 N/m, [6, 3] grid per unit"),
+    variant("j4d_rig_3e8_8x4", J4D, &[("vertical", "3e8"), ("mesh", "[8, 4]"), ("push", "5*mm")], "rig 3e8 N/m, [8, 4] grid per unit"),
+    variant("j4d_rig_3e8_delaunay", J4D, &[("vertical", "3e8"), ("mesh", "40*mm"), ("push", "5*mm")], "rig 3e8 N/m, Delaunay 40 mm"),
+    variant("j4d_rig_3e8_delaunay_30", J4D, &[("vertical", "3e8"), ("mesh", "30*mm"), ("push", "5*mm")], "rig 3e8 N/m, Delaunay 30 mm"),
+    variant("j7d_6x3", J7D, &[("mesh", "[6, 3]"), ("push", "4*mm")], "[6, 3] grid per unit"),
+    variant("j7d_8x4", J7D, &[("mesh", "[8, 4]"), ("push", "4*mm")], "[8, 4] grid per unit"),
+    variant("j7d_delaunay", J7D, &[("mesh", "40*mm"), ("push", "4*mm")], "Delaunay mesh, 40 mm elements"),
+    variant("j7d_delaunay_30", J7D, &[("mesh", "30*mm"), ("push", "4*mm")], "Delaunay mesh, 30 mm elements"),
 ];

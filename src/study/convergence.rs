@@ -1,0 +1,150 @@
+//! Mesh convergence of the TU Eindhoven walls for the validation page: the force at a
+//! point of the curve before the first diagonal crack, and the peak after it.
+use super::cases::{force_at, peak, Case, Outcome};
+use crate::output::{comparison_png, Band, Curve};
+use crate::Result;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Top displacement (mm) at which the curves are compared: on the J4D plateau, before
+/// the first diagonal crack (which opens at 2.3–2.8 mm in every mesh).
+pub const PLATEAU_MM: f64 = 2.0;
+
+/// The charts end here (mm): the default J4D run goes on to collapse at 24 mm.
+const CHART_MM: f64 = 8.0;
+
+/// The meshes of every series, in the order of its runs.
+const MESHES: [&str; 5] = [
+    "[4, 2] grid per unit (default)",
+    "[6, 3] grid per unit",
+    "[8, 4] grid per unit",
+    "Delaunay, 40 mm",
+    "Delaunay, 30 mm",
+];
+
+/// One wall and restraint: its runs on the five meshes.
+struct Series {
+    title: &'static str,
+    ids: [&'static str; 5],
+}
+
+const SERIES: [Series; 3] = [
+    Series {
+        title: "J4D, top beam held",
+        ids: ["j4d", "j4d_6x3", "j4d_8x4", "j4d_delaunay", "j4d_delaunay_30"],
+    },
+    Series {
+        title: "J4D, rig of 3e8 N/m",
+        ids: [
+            "j4d_rig_3e8",
+            "j4d_rig_3e8_6x3",
+            "j4d_rig_3e8_8x4",
+            "j4d_rig_3e8_delaunay",
+            "j4d_rig_3e8_delaunay_30",
+        ],
+    },
+    Series {
+        title: "J7D, top beam held",
+        ids: ["j7d", "j7d_6x3", "j7d_8x4", "j7d_delaunay", "j7d_delaunay_30"],
+    },
+];
+
+/// Middle of the band that `values` span and its half-width relative to the middle (%).
+pub fn band(values: &[f64]) -> (f64, f64) {
+    let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mid = 0.5 * (lo + hi);
+    (mid, 100.0 * 0.5 * (hi - lo) / mid)
+}
+
+/// Whether a band and the last structured refinement both stay within ±3 % (the accuracy
+/// issue's criterion for a converged value).
+fn converged(half_width: f64, last: f64) -> &'static str {
+    if half_width <= 3.0 && last.abs() <= 3.0 {
+        "yes"
+    } else {
+        "**no**"
+    }
+}
+
+/// The section: a table over the meshes, the bands, and the J4D curves on every mesh.
+pub fn section(results: &[(&Case, Outcome)], img: &Path) -> Result<String> {
+    let get = |id: &str| super::validate::get(results, id);
+    let mut md = String::new();
+    let _ = writeln!(md, "## Mesh convergence: the curve to {PLATEAU_MM} mm, and the peak after it\n\nEvery wall on five meshes, with everything else at its default (J4D pushed 6 to 8 mm, J4D on the rig 5 to 8 mm, J7D 4 to 8 mm). F({PLATEAU_MM} mm) is the force at {PLATEAU_MM} mm of top displacement, averaged over ±0.125 mm like the peaks: a point of the curve where J4D is on its plateau and no diagonal crack has opened yet. The peak is the page's smoothed peak.\n");
+    let mut head = String::from("| mesh |");
+    let mut rule = String::from("|---|");
+    for s in &SERIES {
+        let _ = write!(head, " {}: F({PLATEAU_MM} mm) (kN) | {}: peak (kN at mm) |", s.title, s.title);
+        rule.push_str("---|---|");
+    }
+    let _ = writeln!(md, "{head}\n{rule}");
+    let at = |id: &str| force_at(get(id), PLATEAU_MM).unwrap_or(f64::NAN);
+    for (k, mesh) in MESHES.iter().enumerate() {
+        let mut row = format!("| {mesh} |");
+        for s in &SERIES {
+            let (p, d) = peak(get(s.ids[k]));
+            let _ = write!(row, " {:.1} | {p:.1} at {d:.2} |", at(s.ids[k]));
+        }
+        let _ = writeln!(md, "{row}");
+    }
+    let mut verdicts = vec![];
+    let (mut band_row, mut last_row, mut ok_row) = (
+        "| band of the five meshes (middle ± half-width) |".to_string(),
+        "| last structured refinement, [6, 3] → [8, 4] |".to_string(),
+        "| converged (both within ±3 %) |".to_string(),
+    );
+    for s in &SERIES {
+        let f: Vec<f64> = s.ids.iter().map(|id| at(id)).collect();
+        let p: Vec<f64> = s.ids.iter().map(|id| peak(get(id)).0).collect();
+        let ((fm, fw), (pm, pw)) = (band(&f), band(&p));
+        let (fl, pl) = (100.0 * (f[2] / f[1] - 1.0), 100.0 * (p[2] / p[1] - 1.0));
+        let _ = write!(band_row, " {fm:.1} ± {fw:.1} % | {pm:.1} ± {pw:.1} % |");
+        let _ = write!(last_row, " {fl:+.1} % | {pl:+.1} % |");
+        let _ = write!(ok_row, " {} | {} |", converged(fw, fl), converged(pw, pl));
+        verdicts.push((s.title, fm, fw, pm, pw));
+    }
+    let _ = writeln!(md, "{band_row}\n{last_row}\n{ok_row}\n");
+    for (title, fm, fw, pm, pw) in verdicts {
+        let _ = writeln!(md, "- {title}: F({PLATEAU_MM} mm) = {fm:.1} kN ± {fw:.1} %, peak {pm:.1} kN ± {pw:.1} % over the five meshes.");
+    }
+    let experiment: Band = ("experiment, recalled (45–55 kN)".into(), 45.0, 55.0);
+    for (s, file, title) in [
+        (&SERIES[0], "j4d_meshes.png", "J4D, top beam held: five meshes"),
+        (&SERIES[1], "j4d_rig_meshes.png", "J4D on a rig of 3e8 N/m: five meshes"),
+    ] {
+        let curves: Vec<Curve> = s
+            .ids
+            .iter()
+            .zip(MESHES)
+            .map(|(id, mesh)| {
+                let (label, pts) = super::validate::curve(get(id), mesh);
+                (label, pts.into_iter().filter(|p| p.0 <= CHART_MM).collect())
+            })
+            .collect();
+        comparison_png(
+            &img.join(file),
+            title,
+            ("top displacement (mm)", "horizontal force (kN)"),
+            &curves,
+            std::slice::from_ref(&experiment),
+        )?;
+        let _ = writeln!(md, "\n![{title}](img/validation/{file})");
+    }
+    md.push('\n');
+    Ok(md)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn band_is_the_middle_and_the_relative_half_width() {
+        let (m, w) = band(&[60.0, 61.2, 60.3]);
+        assert!((m - 60.6).abs() < 1e-12 && (w - 100.0 * 0.6 / 60.6).abs() < 1e-12);
+        assert_eq!(converged(2.9, -3.0), "yes");
+        assert_eq!(converged(3.1, 0.0), "**no**");
+        assert_eq!(converged(1.0, 3.5), "**no**");
+    }
+}
