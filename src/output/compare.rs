@@ -118,8 +118,9 @@ pub fn pareto_front<'a>(trials: &[&'a Trial], floor: f64) -> Vec<&'a Trial> {
 }
 
 /// Error against wall time on log axes; the Pareto front (no other run is both faster
-/// and more accurate) joined by a line and its points labelled.
-pub fn pareto_png(path: &Path, title: &str, trials: &[Trial]) -> Result<()> {
+/// and more accurate) joined by a line and its points labelled. `quantity` names what
+/// the error is of ("peak", "force at 2 mm").
+pub fn pareto_png(path: &Path, title: &str, quantity: &str, trials: &[Trial]) -> Result<()> {
     let pts: Vec<&Trial> = trials
         .iter()
         .filter(|t| t.1 > 0.0 && t.2.is_finite())
@@ -146,7 +147,7 @@ pub fn pareto_png(path: &Path, title: &str, trials: &[Trial]) -> Result<()> {
             .configure_mesh()
             .x_desc("wall time (s, 2 threads)")
             .x_label_formatter(&one_two_five)
-            .y_desc("|peak error| against the reference run (%)")
+            .y_desc(format!("|error of the {quantity}| against the reference run (%)"))
             .label_style(("sans-serif", 15))
             .draw()?;
         chart.draw_series(

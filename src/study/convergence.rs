@@ -7,7 +7,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 /// Top displacement (mm) at which the curves are compared: on the J4D plateau, before
-/// the first diagonal crack (which opens at 2.3–2.8 mm in every mesh).
+/// the force first drops (at 2.3–2.8 mm in every mesh, as head joints, interior bed
+/// joints and units begin to break).
 pub const PLATEAU_MM: f64 = 2.0;
 
 /// The charts end here (mm): the default J4D run goes on to collapse at 24 mm.
@@ -71,7 +72,7 @@ fn converged(half_width: f64, last: f64) -> &'static str {
 pub fn section(results: &[(&Case, Outcome)], img: &Path) -> Result<String> {
     let get = |id: &str| super::validate::get(results, id);
     let mut md = String::new();
-    let _ = writeln!(md, "## Mesh convergence: the curve to {PLATEAU_MM} mm, and the peak after it\n\nEvery wall on five meshes, with everything else at its default (J4D pushed 6 to 8 mm, J4D on the rig 5 to 8 mm, J7D 4 to 8 mm). F({PLATEAU_MM} mm) is the force at {PLATEAU_MM} mm of top displacement, averaged over ±0.125 mm like the peaks: a point of the curve where J4D is on its plateau and no diagonal crack has opened yet. The peak is the page's smoothed peak.\n");
+    let _ = writeln!(md, "## Mesh convergence: the curve to {PLATEAU_MM} mm, and the peak after it\n\nEvery wall on five meshes, with everything else at its default (J4D pushed 6 to 8 mm, J4D on the rig 5 to 8 mm, J7D 4 to 8 mm). F({PLATEAU_MM} mm) is the force at {PLATEAU_MM} mm of top displacement, averaged over ±0.125 mm like the peaks: a point of the curve where J4D is on its plateau, before its force first drops as head joints, interior bed joints and units begin to break. The peak is the page's smoothed peak.\n");
     let mut head = String::from("| mesh |");
     let mut rule = String::from("|---|");
     for s in &SERIES {
