@@ -5,11 +5,21 @@ use crate::sim::Simulation;
 use plotters::prelude::*;
 use std::path::Path;
 
-/// Throughput used for the run-time estimate, in element-steps per second (triangles and
-/// crack elements counted alike): the reference benchmark's 1-thread rate
-/// (docs/performance.md), with 85 % parallel efficiency per extra thread. J4D to collapse:
-/// estimated 19 s on 2 threads, measured 17 s.
-const TRIANGLE_STEPS_PER_S: f64 = 1.1e7;
+/// Cost of one step on one thread, `a + b E` for E elements (triangles and crack elements
+/// counted alike), fitted on 2 threads to J4D to collapse (2,938 elements, 161 µs per step,
+/// 9.8 s) and the façade (108,294 elements, 2.78 ms per step), docs/performance.md; the
+/// element part is shared by the threads at 85 % parallel efficiency per extra thread,
+/// the fixed part (contact, the ledger, the parallel regions' start) is not. Estimates
+/// against runs: J4D 1 thread 13.6 s (13.7–14.6 s measured), J7D 3.7 s (4–5 s), the
+/// dry-stone wall 112 s (122 s).
+const STEP_FIXED_S: f64 = 88e-6;
+const STEP_PER_ELEMENT_S: f64 = 46e-9;
+
+/// Estimated wall time (s) of `steps` steps of a model of `elements` elements on `threads`.
+pub fn run_time_estimate(steps: f64, elements: usize, threads: usize) -> f64 {
+    let share = 1.0 + 0.85 * (threads.max(1) as f64 - 1.0);
+    steps * (STEP_FIXED_S + STEP_PER_ELEMENT_S * elements as f64 / share)
+}
 
 /// A few lines describing the model, its time step and the expected cost.
 pub fn check_report(name: &str, sim: &Simulation) -> String {
@@ -17,14 +27,13 @@ pub fn check_report(name: &str, sim: &Simulation) -> String {
     let (inside, between) = m.joint_counts();
     let duration: f64 = m.phases.iter().map(|p| p.duration).sum();
     let steps = (duration / sim.dt).ceil();
-    let threads = rayon::current_num_threads() as f64;
-    let rate = TRIANGLE_STEPS_PER_S * (1.0 + 0.85 * (threads - 1.0));
-    let seconds = steps * (m.tris.len() + m.joints.len()) as f64 / rate;
+    let threads = rayon::current_num_threads();
+    let seconds = run_time_estimate(steps, m.tris.len() + m.joints.len(), threads);
     let l = &sim.limit;
     format!(
         "{name}: {} blocks, {} nodes, {} triangles, {inside} crack elements in units, {between} bonded joints\n\
          {name}: dt = {:.3e} s = {:.2} dt_crit (triangles {:.3e} s, with crack elements {:.3e} s, contact {:.3e} s; limited by {}{})\n\
-         {name}: {} phases, {:.4} s simulated = {:.3e} steps; about {:.0} s on {} threads (estimate)",
+         {name}: {} phases, {:.4} s simulated = {:.3e} steps; about {:.0} s on {} threads (estimate; less if the script stops the push at collapse)",
         m.bodies.len(),
         m.nodes.len(),
         m.tris.len(),
@@ -103,4 +112,20 @@ pub fn write_mesh_png(path: &Path, sim: &Simulation) -> Result<()> {
     chart.draw_series(dots).map_err(|e| fail(e.to_string()))?;
     root.present().map_err(|e| fail(e.to_string()))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::run_time_estimate;
+
+    /// The fit reproduces its two 2-thread points and the runs it was not fitted to within
+    /// a fifth: J4D on 1 thread (13.7–14.6 s) and the dry-stone wall (122 s).
+    #[test]
+    fn the_run_time_estimate_matches_measured_runs() {
+        let close = |est: f64, measured: f64, tol: f64| (est / measured - 1.0).abs() < tol;
+        assert!(close(run_time_estimate(60935.0, 2938, 2), 9.8, 0.05));
+        assert!(close(run_time_estimate(72323.0, 108294, 2), 201.0, 0.05));
+        assert!(close(run_time_estimate(60935.0, 2938, 1), 14.1, 0.2));
+        assert!(close(run_time_estimate(421200.0, 7154, 2), 122.0, 0.2));
+    }
 }
