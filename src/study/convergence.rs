@@ -136,9 +136,69 @@ pub fn section(results: &[(&Case, Outcome)], img: &Path) -> Result<String> {
     Ok(md)
 }
 
+/// Joint penalties of the penalty series (× E) and the runs at them, the default 10 E second.
+const PENALTIES: [f64; 5] = [5.0, 10.0, 20.0, 40.0, 80.0];
+const J4D_PENALTY: [&str; 5] = ["j4d_p5", "j4d", "j4d_p20", "j4d_p40", "j4d_p80"];
+const J7D_PENALTY: [&str; 5] = ["j7d_p5", "j7d", "j7d_p20", "j7d_p40", "j7d_p80"];
+
+/// The limit of a sequence whose steps shrink geometrically, from its last three values
+/// (Aitken): `v∞ = v3 + d2 r / (1 − r)` with `d1 = v2 − v1`, `d2 = v3 − v2`, `r = d2/d1`,
+/// and the correction `|d2 r / (1 − r)|` as its uncertainty; `None` unless `0 < r < 1`.
+pub fn extrapolated([v1, v2, v3]: [f64; 3]) -> Option<(f64, f64)> {
+    let (d1, d2) = (v2 - v1, v3 - v2);
+    let r = d2 / d1;
+    (r > 0.0 && r < 1.0).then(|| {
+        let c = d2 * r / (1.0 - r);
+        (v3 + c, c.abs())
+    })
+}
+
+/// The section on the joint penalty: J4D's F(PLATEAU_MM) and J7D's peak from 5 to 80 E.
+pub fn penalty_section(results: &[(&Case, Outcome)]) -> String {
+    let get = |id: &str| super::validate::get(results, id);
+    let f4: Vec<f64> = J4D_PENALTY
+        .iter()
+        .map(|id| force_at(get(id), PLATEAU_MM).unwrap_or(f64::NAN))
+        .collect();
+    let p7: Vec<f64> = J7D_PENALTY.iter().map(|id| peak(get(id)).0).collect();
+    let mut md = String::new();
+    let _ = writeln!(md, "## Joint penalty: the compliance of the crack elements
+
+Every crack element, in the mortar joints and inside the units, is elastic with the slope p/h before it softens, p = α E; its compliance is an artefact of the method that vanishes as α grows (the default is α = 10; the time step shrinks as 1/√α). J4D on the default mesh, F({PLATEAU_MM} mm), and the J7D peak:\n\n| penalty α | J4D F({PLATEAU_MM} mm) (kN) | change from the previous α | J7D peak (kN) | change from the previous α |\n|---|---|---|---|---|");
+    for k in 0..PENALTIES.len() {
+        let change = |v: &[f64]| {
+            if k == 0 {
+                "–".to_string()
+            } else {
+                format!("{:+.1} %", 100.0 * (v[k] / v[k - 1] - 1.0))
+            }
+        };
+        let _ = writeln!(md, "| {} E{} | {:.1} | {} | {:.1} | {} |", PENALTIES[k], if k == 1 { " (default)" } else { "" }, f4[k], change(&f4), p7[k], change(&p7));
+    }
+    md.push('\n');
+    for (what, v) in [(format!("J4D F({PLATEAU_MM} mm)"), &f4), ("The J7D peak".to_string(), &p7)] {
+        let line = match extrapolated([v[2], v[3], v[4]]) {
+            Some((lim, u)) => format!("- {what} tends to {lim:.1} kN ± {u:.1} kN as α grows (Aitken's extrapolation over 20, 40 and 80 E); the default 10 E lies {:.1} % below that limit.", 100.0 * (1.0 - v[1] / lim)),
+            None => format!("- {what}: the changes over 20, 40 and 80 E do not shrink steadily, so no limit is extrapolated."),
+        };
+        let _ = writeln!(md, "{line}");
+    }
+    md.push('\n');
+    md
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// 1 − 2⁻ⁿ: steps halve, the limit is 1 and the last correction 0.125.
+    #[test]
+    fn aitken_finds_the_limit_of_halving_steps() {
+        let (lim, u) = extrapolated([0.5, 0.75, 0.875]).unwrap();
+        assert!((lim - 1.0).abs() < 1e-12 && (u - 0.125).abs() < 1e-12);
+        assert_eq!(extrapolated([1.0, 2.0, 4.0]), None);
+        assert_eq!(extrapolated([1.0, 2.0, 1.5]), None);
+    }
 
     #[test]
     fn band_is_the_middle_and_the_relative_half_width() {

@@ -258,4 +258,11 @@ pub(super) const CASES: &[Case] = &[
     variant("j7d_8x4", J7D, &[("mesh", "[8, 4]"), ("push", "4*mm")], "[8, 4] grid per unit"),
     variant("j7d_delaunay", J7D, &[("mesh", "40*mm"), ("push", "4*mm")], "Delaunay mesh, 40 mm elements"),
     variant("j7d_delaunay_30", J7D, &[("mesh", "30*mm"), ("push", "4*mm")], "Delaunay mesh, 30 mm elements"),
+    // joint-penalty convergence (src/study/convergence.rs): every crack element's p = α E
+    variant("j4d_p5", J4D, &[("numerics", "#{ penalty: 5.0 }"), ("push", "3*mm")], "joint penalty 5 E"),
+    variant("j4d_p20", J4D, &[("numerics", "#{ penalty: 20.0 }"), ("push", "3*mm")], "joint penalty 20 E"),
+    variant("j4d_p40", J4D, &[("numerics", "#{ penalty: 40.0 }"), ("push", "3*mm")], "joint penalty 40 E"),
+    variant("j4d_p80", J4D, &[("numerics", "#{ penalty: 80.0 }"), ("push", "3*mm")], "joint penalty 80 E"),
+    variant("j7d_p5", J7D, &[("numerics", "#{ penalty: 5.0 }"), ("push", "3*mm")], "joint penalty 5 E"),
+    variant("j7d_p80", J7D, &[("numerics", "#{ penalty: 80.0 }"), ("push", "3*mm")], "joint penalty 80 E"),
 ];
