@@ -68,6 +68,9 @@
 //! `examples/` has both ways as programs (`cargo run --release --example run_script`,
 //! `--example build_in_rust`); `docs/` has the method, the materials and the scene
 //! language.
+// `!(x > 0.0)` is how the checks reject a NaN along with the values out of range.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod bench;
 pub mod contact;
 mod embed;

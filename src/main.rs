@@ -1,4 +1,6 @@
 //! The `fdem` command line.
+// `!(x > 0.0)` rejects a NaN along with the values out of range.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 use clap::{Parser, Subcommand};
 use fdem::record::FrameRate;
 use fdem::script::{run_script, RecordSpec, ScriptOptions};

@@ -128,9 +128,9 @@ fn edge_in_target(
             acc.f[ia][1] += (1.0 - s) * fy;
             acc.f[ib][0] += s * fx;
             acc.f[ib][1] += s * fy;
-            for j in 0..3 {
-                acc.f[3 + j][0] -= lam[j] * fx;
-                acc.f[3 + j][1] -= lam[j] * fy;
+            for (f, l) in acc.f[3..].iter_mut().zip(lam) {
+                f[0] -= l * fx;
+                f[1] -= l * fy;
             }
             acc.wp[0] += mag * (a[0] + s * ex);
             acc.wp[1] += mag * (a[1] + s * ey);
@@ -205,12 +205,12 @@ fn overlapping_pair_forces(
     }
     let mut fa = [0.0; 2];
     for k in 0..3 {
-        for d in 0..2 {
+        for (d, fa_d) in fa.iter_mut().enumerate() {
             let on_a = ab.f[k][d] + ba.f[3 + k][d];
             let on_b = ab.f[3 + k][d] + ba.f[k][d];
             out.forces[2 * k + d] = on_a;
             out.forces[6 + 2 * k + d] = on_b;
-            fa[d] += on_a;
+            *fa_d += on_a;
         }
     }
     let fn_mag = (fa[0] * fa[0] + fa[1] * fa[1]).sqrt();

@@ -306,11 +306,11 @@ pub fn crack_stored_energy(
 ) -> f64 {
     let f = CrackFrame::of(x);
     let mut e = 0.0;
-    for k in 0..3 {
-        if state[k].damage == 0.0 {
+    for (k, st) in state.iter().enumerate() {
+        if st.damage == 0.0 {
             let (o, s) = f.opening_sliding(k);
-            let (sig, tau, _) = crack_point_traction(o, s, h0, state[k], law, pt);
-            e += 0.5 * (sig * o + tau * (s - state[k].slip)) * f.w[k] * thickness;
+            let (sig, tau, _) = crack_point_traction(o, s, h0, *st, law, pt);
+            e += 0.5 * (sig * o + tau * (s - st.slip)) * f.w[k] * thickness;
         }
     }
     e

@@ -128,6 +128,11 @@ pub fn crack_paths() -> (Vec<Series>, Vec<Series>) {
     )
 }
 
+/// Draws one chart into a drawing area.
+type Painter<'a> = &'a dyn Fn(
+    &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+) -> std::result::Result<(), Box<dyn std::error::Error>>;
+
 /// Writes `compression.png` and `crack.png` into `dir`.
 pub fn write_law_pngs(dir: &Path) -> Result<()> {
     register_font();
@@ -135,10 +140,7 @@ pub fn write_law_pngs(dir: &Path) -> Result<()> {
         path: dir.display().to_string(),
         source,
     })?;
-    let draw = |name: &str,
-                f: &dyn Fn(
-        &DrawingArea<BitMapBackend, plotters::coord::Shift>,
-    ) -> std::result::Result<(), Box<dyn std::error::Error>>| {
+    let draw = |name: &str, f: Painter| {
         let path = dir.join(name);
         let root = BitMapBackend::new(&path, (1400, 560)).into_drawing_area();
         let res = root

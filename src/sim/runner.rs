@@ -214,7 +214,7 @@ impl Runner<'_> {
 
     fn frame_due(&mut self, time: f64) -> bool {
         match self.opts.frames {
-            FrameRate::Rows(n) => self.rows_total % n.max(1) == 0,
+            FrameRate::Rows(n) => self.rows_total.is_multiple_of(n.max(1)),
             FrameRate::PerSecond(f) => {
                 let due = time - self.last_frame >= 1.0 / f;
                 if due {

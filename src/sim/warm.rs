@@ -51,7 +51,7 @@ fn steal_until(started: &AtomicUsize, done: &AtomicBool) {
             idle = 0;
         } else {
             idle += 1;
-            if idle % SPINS_PER_OS_YIELD == 0 {
+            if idle.is_multiple_of(SPINS_PER_OS_YIELD) {
                 std::thread::yield_now();
             } else {
                 std::hint::spin_loop();

@@ -31,10 +31,13 @@ pub fn at_peak(o: &Outcome) -> Option<Vec<(&'static str, f64)>> {
     ])
 }
 
+/// One wall of the table: its name, its works at the peak (J) and the work put in (J).
+type WallWorks<'a> = (&'a str, Vec<(&'static str, f64)>, f64);
+
 /// A markdown table of [`at_peak`] for several walls side by side, with each share of the
 /// work put in (support and external work at that row).
 pub fn table(walls: &[(&str, &Outcome)]) -> String {
-    let rows: Vec<(&str, Vec<(&str, f64)>, f64)> = walls
+    let rows: Vec<WallWorks> = walls
         .iter()
         .filter_map(|(name, o)| {
             let k = o.row_near(peak(o).1)?;

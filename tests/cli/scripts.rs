@@ -1,5 +1,5 @@
 //! Scripts run through the binary: outputs, error positions and exit codes.
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 pub(super) fn write_script(name: &str, body: &str) -> (PathBuf, PathBuf) {
     let dir = std::env::temp_dir().join(format!("fdem-cli-{}-{name}", std::process::id()));
@@ -9,7 +9,7 @@ pub(super) fn write_script(name: &str, body: &str) -> (PathBuf, PathBuf) {
     (file, dir.join("out"))
 }
 
-fn fdem(file: &PathBuf, out: &PathBuf) -> std::process::Output {
+fn fdem(file: &Path, out: &Path) -> std::process::Output {
     super::run_fdem([
         "script",
         file.to_str().unwrap(),

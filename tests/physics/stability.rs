@@ -93,7 +93,7 @@ fn critical_step_is_reported_with_its_limit() {
     );
     assert!((s.dt / l.dt_crit - 0.5).abs() < 1e-12);
     // a CST bound: Δt ≤ h_min / c for the triangles alone, within a factor of 2
-    let c = (10e9 / (2000.0 * (1.0 - 0.04)) as f64).sqrt();
+    let c = (10e9_f64 / (2000.0 * (1.0 - 0.04))).sqrt();
     assert!(
         l.dt_triangles > 0.2 * 0.05 / c && l.dt_triangles < 2.0 * 0.05 / c,
         "{l:?}"
