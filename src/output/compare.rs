@@ -147,7 +147,9 @@ pub fn pareto_png(path: &Path, title: &str, quantity: &str, trials: &[Trial]) ->
             .configure_mesh()
             .x_desc("wall time (s, 2 threads)")
             .x_label_formatter(&one_two_five)
-            .y_desc(format!("|error of the {quantity}| against the reference run (%)"))
+            .y_desc(format!(
+                "|error of the {quantity}| against the reference run (%)"
+            ))
             .label_style(("sans-serif", 15))
             .draw()?;
         chart.draw_series(

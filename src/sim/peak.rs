@@ -47,7 +47,10 @@ pub fn moving_magnitude_at(f: &[f64], x: &[f64], half_window: f64, at: f64) -> O
     }
     let k = (0..n).min_by(|&a, &b| (x[a] - at).abs().total_cmp(&(x[b] - at).abs()))?;
     let (lo, hi) = (x[k] - half_window, x[k] + half_window);
-    let window: Vec<f64> = (0..n).filter(|&j| x[j] >= lo && x[j] <= hi).map(|j| f[j].abs()).collect();
+    let window: Vec<f64> = (0..n)
+        .filter(|&j| x[j] >= lo && x[j] <= hi)
+        .map(|j| f[j].abs())
+        .collect();
     Some(window.iter().sum::<f64>() / window.len() as f64)
 }
 

@@ -1,7 +1,7 @@
 //! Mesh convergence of the TU Eindhoven walls for the validation page: the force at a
 //! point of the curve before the first diagonal crack, and the peak after it.
 use super::cases::{force_at, peak, Case, Outcome};
-use crate::output::{comparison_png, Band, Curve};
+use crate::output::{Band, Curve};
 use crate::Result;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -32,7 +32,13 @@ struct Series {
 const SERIES: [Series; 3] = [
     Series {
         title: "J4D, top beam held",
-        ids: ["j4d", "j4d_6x3", "j4d_8x4", "j4d_delaunay", "j4d_delaunay_30"],
+        ids: [
+            "j4d",
+            "j4d_6x3",
+            "j4d_8x4",
+            "j4d_delaunay",
+            "j4d_delaunay_30",
+        ],
     },
     Series {
         title: "J4D, rig of 3e8 N/m",
@@ -46,7 +52,13 @@ const SERIES: [Series; 3] = [
     },
     Series {
         title: "J7D, top beam held",
-        ids: ["j7d", "j7d_6x3", "j7d_8x4", "j7d_delaunay", "j7d_delaunay_30"],
+        ids: [
+            "j7d",
+            "j7d_6x3",
+            "j7d_8x4",
+            "j7d_delaunay",
+            "j7d_delaunay_30",
+        ],
     },
 ];
 
@@ -76,7 +88,11 @@ pub fn section(results: &[(&Case, Outcome)], img: &Path) -> Result<String> {
     let mut head = String::from("| mesh |");
     let mut rule = String::from("|---|");
     for s in &SERIES {
-        let _ = write!(head, " {}: F({PLATEAU_MM} mm) (kN) | {}: peak (kN at mm) |", s.title, s.title);
+        let _ = write!(
+            head,
+            " {}: F({PLATEAU_MM} mm) (kN) | {}: peak (kN at mm) |",
+            s.title, s.title
+        );
         rule.push_str("---|---|");
     }
     let _ = writeln!(md, "{head}\n{rule}");
@@ -111,8 +127,16 @@ pub fn section(results: &[(&Case, Outcome)], img: &Path) -> Result<String> {
     }
     let experiment: Band = ("experiment, recalled (45–55 kN)".into(), 45.0, 55.0);
     for (s, file, title) in [
-        (&SERIES[0], "j4d_meshes.png", "J4D, top beam held: five meshes"),
-        (&SERIES[1], "j4d_rig_meshes.png", "J4D on a rig of 3e8 N/m: five meshes"),
+        (
+            &SERIES[0],
+            "j4d_meshes.png",
+            "J4D, top beam held: five meshes",
+        ),
+        (
+            &SERIES[1],
+            "j4d_rig_meshes.png",
+            "J4D on a rig of 3e8 N/m: five meshes",
+        ),
     ] {
         let curves: Vec<Curve> = s
             .ids
@@ -123,10 +147,9 @@ pub fn section(results: &[(&Case, Outcome)], img: &Path) -> Result<String> {
                 (label, pts.into_iter().filter(|p| p.0 <= CHART_MM).collect())
             })
             .collect();
-        comparison_png(
+        super::validate::force_chart(
             &img.join(file),
             title,
-            ("top displacement (mm)", "horizontal force (kN)"),
             &curves,
             std::slice::from_ref(&experiment),
         )?;
@@ -173,10 +196,22 @@ Every crack element, in the mortar joints and inside the units, is elastic with 
                 format!("{:+.1} %", 100.0 * (v[k] / v[k - 1] - 1.0))
             }
         };
-        let _ = writeln!(md, "| {} E{} | {:.1} | {} | {:.1} | {} |", PENALTIES[k], if k == 1 { " (default)" } else { "" }, f4[k], change(&f4), p7[k], change(&p7));
+        let _ = writeln!(
+            md,
+            "| {} E{} | {:.1} | {} | {:.1} | {} |",
+            PENALTIES[k],
+            if k == 1 { " (default)" } else { "" },
+            f4[k],
+            change(&f4),
+            p7[k],
+            change(&p7)
+        );
     }
     md.push('\n');
-    for (what, v) in [(format!("J4D F({PLATEAU_MM} mm)"), &f4), ("The J7D peak".to_string(), &p7)] {
+    for (what, v) in [
+        (format!("J4D F({PLATEAU_MM} mm)"), &f4),
+        ("The J7D peak".to_string(), &p7),
+    ] {
         let line = match extrapolated([v[2], v[3], v[4]]) {
             Some((lim, u)) => format!("- {what} tends to {lim:.1} kN ± {u:.1} kN as α grows (Aitken's extrapolation over 20, 40 and 80 E); the default 10 E lies {:.1} % below that limit.", 100.0 * (1.0 - v[1] / lim)),
             None => format!("- {what}: the changes over 20, 40 and 80 E do not shrink steadily, so no limit is extrapolated."),

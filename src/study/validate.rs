@@ -23,6 +23,22 @@ pub(super) fn curve(r: &Outcome, label: &str) -> Curve {
     (label.to_string(), pts)
 }
 
+/// A chart of horizontal force against top displacement over reference bands.
+pub(super) fn force_chart(
+    path: &Path,
+    title: &str,
+    curves: &[Curve],
+    bands: &[Band],
+) -> Result<()> {
+    comparison_png(
+        path,
+        title,
+        ("top displacement (mm)", "horizontal force (kN)"),
+        curves,
+        bands,
+    )
+}
+
 /// Displacement (mm) at which the first crack element of each kind broke, in order.
 fn crack_sequence(rec: &Recording) -> Vec<(String, f64)> {
     let t = &rec.topology;
@@ -276,13 +292,7 @@ fn write_page(
                 )
             })
             .collect();
-        comparison_png(
-            &img.join(file),
-            title,
-            ("top displacement (mm)", "horizontal force (kN)"),
-            &curves,
-            &bands,
-        )?;
+        force_chart(&img.join(file), title, &curves, &bands)?;
         let _ = writeln!(md, "![{title}](img/validation/{file})\n");
     }
     // variants

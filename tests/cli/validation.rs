@@ -136,7 +136,10 @@ fn j4d_default_mesh_force_at_2_mm_in_the_converged_band() {
     );
     let d_mm: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
     let f2 = fdem::output::peak::moving_magnitude_at(&f, &d_mm, 0.125, 2.0).unwrap() / 1e3;
-    assert!((f2 / 60.6 - 1.0).abs() < 0.03, "J4D force at 2 mm {f2:.1} kN");
+    assert!(
+        (f2 / 60.6 - 1.0).abs() < 0.03,
+        "J4D force at 2 mm {f2:.1} kN"
+    );
 }
 
 /// The dry-stone wall, pushed at one point of its beam: sliding at the base bounds the
