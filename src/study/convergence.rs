@@ -1,5 +1,5 @@
-//! Mesh convergence of the TU Eindhoven walls for the validation page: the force at a
-//! point of the curve before the first diagonal crack, and the peak after it.
+//! Mesh and penalty convergence of the TU Eindhoven walls for the validation page: the
+//! force at a point of the curve on J4D's plateau, and the peak after it.
 use super::cases::{force_at, peak, Case, Outcome};
 use crate::output::{Band, Curve};
 use crate::Result;
@@ -10,6 +10,11 @@ use std::path::Path;
 /// the force first drops (at 2.3–2.8 mm in every mesh, as head joints, interior bed
 /// joints and units begin to break).
 pub const PLATEAU_MM: f64 = 2.0;
+
+/// The force (kN) at PLATEAU_MM of a run, NaN if it stopped before.
+pub fn plateau_force(o: &Outcome) -> f64 {
+    force_at(o, PLATEAU_MM).unwrap_or(f64::NAN)
+}
 
 /// The charts end here (mm): the default J4D run goes on to collapse at 24 mm.
 const CHART_MM: f64 = 8.0;
@@ -96,7 +101,7 @@ pub fn section(results: &[(&Case, Outcome)], img: &Path) -> Result<String> {
         rule.push_str("---|---|");
     }
     let _ = writeln!(md, "{head}\n{rule}");
-    let at = |id: &str| force_at(get(id), PLATEAU_MM).unwrap_or(f64::NAN);
+    let at = |id: &str| plateau_force(get(id));
     for (k, mesh) in MESHES.iter().enumerate() {
         let mut row = format!("| {mesh} |");
         for s in &SERIES {
@@ -181,7 +186,7 @@ pub fn penalty_section(results: &[(&Case, Outcome)]) -> String {
     let get = |id: &str| super::validate::get(results, id);
     let f4: Vec<f64> = J4D_PENALTY
         .iter()
-        .map(|id| force_at(get(id), PLATEAU_MM).unwrap_or(f64::NAN))
+        .map(|id| plateau_force(get(id)))
         .collect();
     let p7: Vec<f64> = J7D_PENALTY.iter().map(|id| peak(get(id)).0).collect();
     let mut md = String::new();

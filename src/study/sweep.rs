@@ -1,7 +1,7 @@
 //! `fdem sweep`: the speed–accuracy charts of J4D and of the dry-stone wall, written to
 //! docs/speed-accuracy.md.
-use super::cases::{force_at, io, peak, ringing, run_case, Case, Outcome};
-use super::convergence::PLATEAU_MM;
+use super::cases::{io, peak, ringing, run_case, Case, Outcome};
+use super::convergence::{plateau_force, PLATEAU_MM};
 use crate::output::{markers_png, pareto_png, Marker, Trial};
 use crate::Result;
 use std::fmt::Write as _;
@@ -135,7 +135,7 @@ pub fn run(root: &Path, out: &Path, reuse: bool, to_docs: bool) -> Result<()> {
         results.push((c, run_case(root, out, c, reuse, "sweep")?));
     }
     let (reference, _) = peak(&results[0].1);
-    let reference_at = plateau(&results[0].1);
+    let reference_at = plateau_force(&results[0].1);
     let img = page_dir.join("img");
     std::fs::create_dir_all(&img).map_err(io(&img))?;
     let quiet = |o: &Outcome| o.warnings.is_empty();
@@ -149,7 +149,7 @@ pub fn run(root: &Path, out: &Path, reuse: bool, to_docs: bool) -> Result<()> {
         &img.join("speed_accuracy_2mm.png"),
         "J4D: error of the force at 2 mm (on the plateau) against wall time",
         "force at 2 mm",
-        &trials(&results, &plateau, reference_at, &quiet),
+        &trials(&results, &plateau_force, reference_at, &quiet),
     )?;
     // stability map: peak error against Δt/Δt_crit and against the loading rate
     let marker = |id: &str, x: f64| -> Option<Marker> {
@@ -321,7 +321,7 @@ fn dry_section(root: &Path, out: &Path, reuse: bool, img: &Path, md: &mut String
         results.push((c, run_case(root, out, c, reuse, "sweep")?));
     }
     let (reference, _) = peak(&results[0].1);
-    let reference_at = plateau(&results[0].1);
+    let reference_at = plateau_force(&results[0].1);
     // a sliding wall is a driven rigid motion: every run carries the inertia warning, so
     // the chart keeps all completed runs and the table says which warned
     pareto_png(
@@ -334,11 +334,6 @@ fn dry_section(root: &Path, out: &Path, reuse: bool, img: &Path, md: &mut String
     write_table(md, &results, (reference, reference_at), None);
     let _ = writeln!(md);
     Ok(())
-}
-
-/// The force at PLATEAU_MM (kN; NaN if the run stopped before it).
-fn plateau(o: &Outcome) -> f64 {
-    force_at(o, PLATEAU_MM).unwrap_or(f64::NAN)
 }
 
 /// Completed runs that `keep` accepts, as (id, wall time, error of `measure` against
@@ -382,7 +377,7 @@ fn write_table(
         let exp = experiment.map_or(String::new(), |e| {
             format!(" {:+.0} % |", 100.0 * (p / e - 1.0))
         });
-        let f = plateau(o);
+        let f = plateau_force(o);
         let (f_txt, f_err) = if f.is_finite() {
             (
                 format!("{f:.1}"),
