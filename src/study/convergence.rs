@@ -85,8 +85,13 @@ fn converged(half_width: f64, last: f64) -> &'static str {
     }
 }
 
-/// The section: a table over the meshes, the bands, and the J4D curves on every mesh.
-pub fn section(results: &[(&Case, Outcome)], img: &Path) -> Result<String> {
+/// The section: a table over the meshes, the bands, and the J4D curves on every mesh over
+/// the experiment's band, if there is one.
+pub fn section(
+    results: &[(&Case, Outcome)],
+    img: &Path,
+    experiment: Option<&Band>,
+) -> Result<String> {
     let get = |id: &str| super::validate::get(results, id);
     let mut md = String::new();
     let _ = writeln!(md, "## Mesh convergence: the curve to {PLATEAU_MM} mm, and the peak after it\n\nEvery wall on five meshes, with everything else at its default (J4D pushed 6 to 8 mm, J4D on the rig 5 to 8 mm, J7D 4 to 8 mm). F({PLATEAU_MM} mm) is the force at {PLATEAU_MM} mm of top displacement, averaged over ±0.125 mm like the peaks: a point of the curve where J4D is on its plateau, before its force first drops as head joints, interior bed joints and units begin to break. The peak is the page's smoothed peak.\n");
@@ -110,7 +115,6 @@ pub fn section(results: &[(&Case, Outcome)], img: &Path) -> Result<String> {
         }
         let _ = writeln!(md, "{row}");
     }
-    let mut verdicts = vec![];
     let (mut band_row, mut last_row, mut ok_row) = (
         "| band of the five meshes (middle ± half-width) |".to_string(),
         "| last structured refinement, [6, 3] → [8, 4] |".to_string(),
@@ -124,13 +128,8 @@ pub fn section(results: &[(&Case, Outcome)], img: &Path) -> Result<String> {
         let _ = write!(band_row, " {fm:.1} ± {fw:.1} % | {pm:.1} ± {pw:.1} % |");
         let _ = write!(last_row, " {fl:+.1} % | {pl:+.1} % |");
         let _ = write!(ok_row, " {} | {} |", converged(fw, fl), converged(pw, pl));
-        verdicts.push((s.title, fm, fw, pm, pw));
     }
-    let _ = writeln!(md, "{band_row}\n{last_row}\n{ok_row}\n");
-    for (title, fm, fw, pm, pw) in verdicts {
-        let _ = writeln!(md, "- {title}: F({PLATEAU_MM} mm) = {fm:.1} kN ± {fw:.1} %, peak {pm:.1} kN ± {pw:.1} % over the five meshes.");
-    }
-    let experiment: Band = ("experiment, recalled (45–55 kN)".into(), 45.0, 55.0);
+    let _ = writeln!(md, "{band_row}\n{last_row}\n{ok_row}");
     for (s, file, title) in [
         (
             &SERIES[0],
@@ -156,7 +155,7 @@ pub fn section(results: &[(&Case, Outcome)], img: &Path) -> Result<String> {
             &img.join(file),
             title,
             &curves,
-            std::slice::from_ref(&experiment),
+            experiment.map_or(&[][..], std::slice::from_ref),
         )?;
         let _ = writeln!(md, "\n![{title}](img/validation/{file})");
     }

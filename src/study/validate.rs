@@ -328,7 +328,18 @@ fn write_page(
         let _ = writeln!(md, "| K = {k} N/m | {p:.1} | {v:.0} |");
     }
     let _ = writeln!(md, "| none (pre-compression constant) | {pf:.1} | 0 |\n\nJ7D with K = 3e8 N/m: {p7r:.1} kN against {p7:.1} kN rigid ({}): the high pre-compression wall hardly feels the restraint, the low one is governed by it. The J4D experiment (45–55 kN) lies in the range of a rig about as stiff as the wall; the J7D experiment is above every fdem run.\n", err_pct(p7r, p7));
-    md.push_str(&super::convergence::section(results, img)?);
+    let j4d_test: Option<Band> = find("J4D", "experiment").map(|r| {
+        (
+            format!("experiment, recalled ({}–{} kN)", r.low, r.high),
+            r.low,
+            r.high,
+        )
+    });
+    md.push_str(&super::convergence::section(
+        results,
+        img,
+        j4d_test.as_ref(),
+    )?);
     md.push_str(&super::convergence::penalty_section(results));
     let _ = writeln!(md, "## What the J7D peak does not depend on\n\nJ7D is below the test and further below the paper's FDEM. These runs change one numerical or modelling choice each:\n\n| change | J7D peak (kN) | against the default run |\n|---|---|---|\n| default: 100 mm/s, mass damping 20 1/s, mass scaling 2, joint penalty 10 E | {p7:.1} | – |");
     let numerical = ["j7d_slow", "j7d_mass1", "j7d_damped", "j7d_p20", "j7d_p40"];
