@@ -39,8 +39,8 @@ const CASES: &[Case] = &[
     case!("safety_0.5", "dt_safety 0.5", "numerics" => "#{ dt_safety: 0.5 }"),
     case!("safety_1.0", "dt_safety 1.0", "numerics" => "#{ dt_safety: 1.0 }"),
     // their Δt is set when the sweep reaches them, from the default run's Δt_crit (FORCED_DT)
-    case!("dt_2x", "Δt = 2 × Δt_crit (forced)",),
-    case!("dt_4x", "Δt = 4 × Δt_crit (forced)",),
+    case!("dt_2x", "Δt forced (label set from FORCED_DT)",),
+    case!("dt_4x", "Δt forced (label set from FORCED_DT)",),
     case!("rate_800", "loading rate 800 mm/s", "rate" => "800*mm_s"),
     case!("penalty_5", "joint penalty 5 E", "numerics" => "#{ penalty: 5.0 }"),
     case!("penalty_20", "joint penalty 20 E", "numerics" => "#{ penalty: 20.0 }"),
@@ -100,7 +100,8 @@ const FORCED_DT: &[(&str, f64)] = &[("dt_2x", 2.0), ("dt_4x", 4.0)];
 fn forced(c: &Case, k: f64, dt_crit: f64) -> &'static Case {
     let numerics: &'static str = Box::leak(format!("#{{ dt: {:e} }}", k * dt_crit).into());
     let sets: &'static [(&str, &str)] = Box::leak(vec![PUSH, ("numerics", numerics)].into());
-    Box::leak(Box::new(Case { sets, ..*c }))
+    let label: &'static str = Box::leak(format!("Δt = {k} × Δt_crit (forced)").into());
+    Box::leak(Box::new(Case { sets, label, ..*c }))
 }
 
 /// Experimental J4D peak (kN), tests/data/validation_peaks.csv.
