@@ -67,8 +67,12 @@ const SERIES: [Series; 3] = [
     },
 ];
 
-/// Middle of the band that `values` span and its half-width relative to the middle (%).
+/// Middle of the band that `values` span and its half-width relative to the middle (%);
+/// both NaN if any value is (a run that stopped short), so that no band is claimed.
 pub fn band(values: &[f64]) -> (f64, f64) {
+    if values.iter().any(|v| v.is_nan()) {
+        return (f64::NAN, f64::NAN);
+    }
     let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let mid = 0.5 * (lo + hi);
@@ -246,5 +250,8 @@ mod tests {
         assert_eq!(converged(2.9, -3.0), "yes");
         assert_eq!(converged(3.1, 0.0), "**no**");
         assert_eq!(converged(1.0, 3.5), "**no**");
+        let (m, w) = band(&[60.0, f64::NAN]);
+        assert!(m.is_nan() && w.is_nan());
+        assert_eq!(converged(w, 0.0), "**no**");
     }
 }
