@@ -239,7 +239,7 @@ fn write_page(
         );
     }
     let f4 = super::convergence::plateau_force(get(results, "j4d"));
-    let _ = writeln!(md, "\nHow much the J4D peak and the curve before it depend on the mesh is in the section \"Mesh convergence\" below. The force at {} mm, on J4D's plateau, is {f4:.1} kN on the default mesh ({} against 50 kN), and with it in place of the J4D peak the J7D/J4D ratio is {:.2} (the J7D peak is converged).", super::convergence::PLATEAU_MM, err_pct(f4, 50.0), pk("j7d") / f4);
+    let _ = writeln!(md, "\nHow much the J4D peak and the curve before it depend on the mesh is in the section \"Mesh convergence\" below. The force at {} mm, on J4D's plateau, is {f4:.1} kN on the default mesh ({} against 50 kN), and with it in place of the J4D peak the J7D/J4D ratio is {:.2} (the J7D peak is converged in the mesh).", super::convergence::PLATEAU_MM, err_pct(f4, 50.0), pk("j7d") / f4);
     let _ = writeln!(md, "\nPeaks are of the force averaged over a window of ±{SMOOTH_MM} mm of top displacement, so that the short dynamic spikes at crack events are not counted; the single largest values are in the run table at the end.\n\nJ4D and J5D are nominally the same wall (same geometry, pre-compression and Table 1 values); J5D is run from its own script, `scripts/j5d.rhai`, so a difference between the two rows is numerical (the push length and the order in which cracks open), not physical.\n");
     // charts
     for (wall, ids, file, title) in [
