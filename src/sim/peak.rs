@@ -46,12 +46,7 @@ pub fn moving_magnitude_at(f: &[f64], x: &[f64], half_window: f64, at: f64) -> O
         return None;
     }
     let k = (0..n).min_by(|&a, &b| (x[a] - at).abs().total_cmp(&(x[b] - at).abs()))?;
-    let (lo, hi) = (x[k] - half_window, x[k] + half_window);
-    let window: Vec<f64> = (0..n)
-        .filter(|&j| x[j] >= lo && x[j] <= hi)
-        .map(|j| f[j].abs())
-        .collect();
-    Some(window.iter().sum::<f64>() / window.len() as f64)
+    moving_magnitude(&f[..n], &x[..n], half_window).get(k).copied()
 }
 
 #[cfg(test)]
