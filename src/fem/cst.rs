@@ -31,6 +31,8 @@ pub struct CstOutput {
     pub forces: [f64; 6],
     /// Elastic (Biot) stress in the material frame `[σx, σy, τxy]` (Pa).
     pub stress: [f64; 3],
+    /// `(cos, sin)` of the rotation `R` from the material frame to the current one.
+    pub rotation: [f64; 2],
     /// Power dissipated by the viscous stress (W).
     pub damping_power: f64,
     /// Stored elastic energy `½ T:(ε − ε_p) A0 t` (J).
@@ -163,10 +165,24 @@ pub fn cst_forces(
             f2[1],
         ],
         stress: t,
+        rotation: [c, s],
         damping_power,
         strain_energy,
         plastic: state,
     }
+}
+
+/// The stress `R T Rᵀ` in global axes of a Biot stress `t = [σx, σy, τxy]` of the
+/// material frame rotated by `rotation = (cos, sin)` (Pa): `[σxx, σyy, σxy]`.
+#[inline(always)]
+pub fn global_stress(t: [f64; 3], rotation: [f64; 2]) -> [f64; 3] {
+    let [c, s] = rotation;
+    let (cc, ss, cs) = (c * c, s * s, c * s);
+    [
+        cc * t[0] - 2.0 * cs * t[2] + ss * t[1],
+        ss * t[0] + 2.0 * cs * t[2] + cc * t[1],
+        cs * (t[0] - t[1]) + (cc - ss) * t[2],
+    ]
 }
 
 #[cfg(test)]

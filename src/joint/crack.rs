@@ -88,6 +88,9 @@ pub struct PointState {
     pub kappa: f64,
     /// Largest opening reached (m).
     pub o_max: f64,
+    /// Opening added to the measured one (m): a crack element inserted where the stress
+    /// had reached `σ` starts at the opening that carries `σ` (0 for the others).
+    pub o_shift: f64,
 }
 
 /// The elastic law of an intact point (`D = 0`, `o ≤ op`, no slip yet), the one definition
@@ -252,6 +255,7 @@ pub fn crack_forces(
     let mut traction = [[0.0; 2]; 3];
     for k in 0..3 {
         let (o, s) = f.opening_sliding(k);
+        let o = o + state[k].o_shift;
         let (sig, tau, new) = crack_point_traction(o, s, h0, state[k], law, pt);
         out.state[k] = new;
         traction[k] = [sig, tau];
@@ -290,7 +294,46 @@ pub fn intact_crack_forces(
 
 /// Whether a point state is still intact in the sense of [`intact_crack_forces`].
 pub fn point_is_intact(st: &PointState, pt: &CrackPoint) -> bool {
-    st.damage == 0.0 && st.kappa == 0.0 && st.slip == 0.0 && st.o_max <= pt.op
+    st.damage == 0.0 && st.kappa == 0.0 && st.slip == 0.0 && st.o_max <= pt.op && st.o_shift == 0.0
+}
+
+/// The state of a crack element inserted into a continuum whose stress on its edge is
+/// `(σ, τ)` (normal along `n`, shear along `ê`, the frame of [`crack_forces`]): every point
+/// carries that traction at zero opening and sliding, `τ` capped at the Mohr–Coulomb limit.
+///
+/// ```text
+/// σ ≥ 0:  o_shift = op (1 − √(1 − min(σ/ft, 1)))     (2 r − r²) ft = σ
+/// σ < 0:  o_shift = σ h / p
+/// s_p = −τ_c h / p,   τ_c = clamp(τ, ±(fs + μ (−σ)⁺))
+/// ```
+pub fn inserted_point_state(sigma: f64, tau: f64, law: &CrackLaw, pt: &CrackPoint) -> PointState {
+    let o_shift = if sigma >= 0.0 {
+        pt.op * (1.0 - (1.0 - (sigma / law.ft).min(1.0)).sqrt())
+    } else {
+        sigma / pt.k
+    };
+    let cap = law.fs + law.mu * (-sigma).max(0.0);
+    PointState {
+        slip: -tau.clamp(-cap, cap) / pt.k,
+        o_max: o_shift.max(0.0),
+        o_shift,
+        ..Default::default()
+    }
+}
+
+/// Whether the stress `(σ, τ)` on an edge has reached its crack law's strength:
+/// `σ ≥ ft` or `|τ| ≥ fs + μ (−σ)⁺`.
+#[inline(always)]
+pub fn strength_reached(sigma: f64, tau: f64, law: &CrackLaw) -> bool {
+    sigma >= law.ft || tau.abs() >= law.fs + law.mu * (-sigma).max(0.0)
+}
+
+/// Edge frame of a crack element from its nodes: unit tangent `ê` and normal `n` (from A
+/// to B), as [`crack_forces`] builds it.
+#[inline(always)]
+pub fn crack_edge_frame(x: [[f64; 2]; 4]) -> ([f64; 2], [f64; 2]) {
+    let f = CrackFrame::of(x);
+    (f.u, f.n)
 }
 
 /// Elastic energy held by the undamaged points of a crack element (J): the compliance
@@ -309,6 +352,7 @@ pub fn crack_stored_energy(
     for (k, st) in state.iter().enumerate() {
         if st.damage == 0.0 {
             let (o, s) = f.opening_sliding(k);
+            let o = o + st.o_shift;
             let (sig, tau, _) = crack_point_traction(o, s, h0, *st, law, pt);
             e += 0.5 * (sig * o + tau * (s - st.slip)) * f.w[k] * thickness;
         }
@@ -535,6 +579,7 @@ mod tests {
             slip: 0.0,
             kappa: 0.0,
             o_max: 0.0,
+            o_shift: 0.0,
         };
         let (_, tau_end, _) = crack_point_traction(o, 1e-3, h, worn, &l, &pt);
         assert!(

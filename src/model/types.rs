@@ -186,6 +186,11 @@ pub struct Numerics {
     pub mass_scaling: f64,
     /// The most triangles a scene may mesh into (estimated before meshing).
     pub max_triangles: f64,
+    /// Insert the crack elements inside units on demand: each unit starts as a continuum
+    /// (the node copies at a mesh vertex move as one), and a crack element takes part only
+    /// once the stress of its two triangles on its edge reaches its strength. Off: every
+    /// crack element is elastic with the penalty from the start (intrinsic).
+    pub insert_unit_cracks: bool,
 }
 
 impl Default for Numerics {
@@ -203,6 +208,7 @@ impl Default for Numerics {
             allow_snap_back: false,
             mass_scaling: 1.0,
             max_triangles: 4e6,
+            insert_unit_cracks: false,
         }
     }
 }

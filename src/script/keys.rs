@@ -173,6 +173,7 @@ pub const NUMERICS: &[Key] = &[
     k("samples", "whole number", "curve rows per phase", "500"),
     k("mass_scaling", "number", "× inertia", "1"),
     k("max_triangles", "number", "triangles", "4e6"),
+    k("insert_cracks", "bool", "", "false"),
 ];
 
 pub const RUN: &[Key] = &[

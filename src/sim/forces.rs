@@ -3,9 +3,12 @@
 //! Each stage is its own parallel loop over fixed-size tasks: running the three as one
 //! region was tried and was slower on two threads (a node's forces then come from the
 //! other core's cache more often).
+use super::ties::{dormant_strength_reached, DORMANT, WAITING};
 use super::Simulation;
 use crate::contact::{pair_forces, ContactLaw};
-use crate::fem::{cst_forces, CstReference, HillCompression, Orthotropic, PlasticState};
+use crate::fem::{
+    cst_forces, global_stress, CstReference, HillCompression, Orthotropic, PlasticState,
+};
 use crate::joint::{
     crack_forces, intact_crack_forces, intact_crack_forces_lanes, point_is_intact, CrackLaw,
     CrackPoint, PointState, LANES,
@@ -43,6 +46,9 @@ struct Inputs<'a> {
     pairs: &'a [[u32; 2]],
     pair_laws: &'a [ContactLaw],
     free_edges: &'a [u8],
+    /// How each crack element takes part, and the triangles' stresses it is checked with.
+    joint_status: &'a [u8],
+    tri_sigma: &'a [[f64; 3]],
     dt: f64,
 }
 
@@ -56,6 +62,7 @@ struct Outputs<'a> {
     joint_intact: &'a mut [bool],
     joint_broken: &'a mut [bool],
     joint_new_break: &'a mut [bool],
+    joint_request: &'a mut [bool],
     pair_f: &'a mut [[f64; 12]],
     slip: &'a mut [f64],
     friction: &'a mut [f64],
@@ -65,6 +72,7 @@ struct Outputs<'a> {
 type JointChunk<'a> = (
     &'a mut [[f64; 8]],
     &'a mut [[PointState; 3]],
+    &'a mut [bool],
     &'a mut [bool],
     &'a mut [bool],
     &'a mut [bool],
@@ -101,6 +109,8 @@ impl Simulation {
             pairs: &c.pairs,
             pair_laws: &c.laws,
             free_edges: &c.free_edges,
+            joint_status: &st.joint_status,
+            tri_sigma: &st.tri_sigma,
             dt: self.dt,
         };
         let outputs = Outputs {
@@ -112,6 +122,7 @@ impl Simulation {
             joint_intact: &mut st.joint_intact,
             joint_broken: &mut st.joint_broken,
             joint_new_break: &mut st.joint_new_break,
+            joint_request: &mut st.joint_request,
             pair_f: &mut c.forces,
             slip: &mut c.slip,
             friction: &mut c.friction,
@@ -120,15 +131,27 @@ impl Simulation {
         (inputs, outputs)
     }
 
-    /// Stage 1: co-rotational CST forces, with viscous damping if `damping`.
+    /// Stage 1: co-rotational CST forces, with viscous damping if `damping`; the global
+    /// stresses too when crack elements are inserted on demand.
     pub(crate) fn triangle_forces(&mut self, damping: bool) {
+        let mut sigma = std::mem::take(&mut self.state.tri_sigma);
         let (inp, out) = self.force_stage_parts(damping);
-        out.tri_f
+        let chunks = out
+            .tri_f
             .par_chunks_mut(TRI_TASK)
             .zip(out.tri_power.par_chunks_mut(TRI_TASK))
-            .zip(out.tri_plastic.par_chunks_mut(TRI_TASK))
-            .enumerate()
-            .for_each(|(c, ((f, p), h))| inp.triangles(c * TRI_TASK, f, p, h));
+            .zip(out.tri_plastic.par_chunks_mut(TRI_TASK));
+        if sigma.is_empty() {
+            chunks
+                .enumerate()
+                .for_each(|(c, ((f, p), h))| inp.triangles(c * TRI_TASK, f, p, h, None));
+        } else {
+            chunks
+                .zip(sigma.par_chunks_mut(TRI_TASK))
+                .enumerate()
+                .for_each(|(c, (((f, p), h), s))| inp.triangles(c * TRI_TASK, f, p, h, Some(s)));
+        }
+        self.state.tri_sigma = sigma;
     }
 
     /// Stage 2, then the faces of elements that broke become contact candidates.
@@ -142,9 +165,13 @@ impl Simulation {
     fn crack_stage(&mut self) {
         let (inp, out) = self.force_stage_parts(true);
         joint_chunks(out.joint_f, out.joint_state, out.joint_intact)
-            .zip(joint_flags(out.joint_broken, out.joint_new_break))
+            .zip(joint_flags(
+                out.joint_broken,
+                out.joint_new_break,
+                out.joint_request,
+            ))
             .enumerate()
-            .for_each(|(c, ((f, d, i), (b, n)))| inp.cracks(c * JOINT_TASK, (f, d, i, b, n)));
+            .for_each(|(c, ((f, d, i), (b, n, r)))| inp.cracks(c * JOINT_TASK, (f, d, i, b, n, r)));
     }
 
     /// Stage 3: potential contact forces with friction for every pair.
@@ -176,10 +203,13 @@ fn joint_chunks<'a>(
 fn joint_flags<'a>(
     broken: &'a mut [bool],
     fresh: &'a mut [bool],
-) -> impl IndexedParallelIterator<Item = (&'a mut [bool], &'a mut [bool])> {
+    request: &'a mut [bool],
+) -> impl IndexedParallelIterator<Item = (&'a mut [bool], &'a mut [bool], &'a mut [bool])> {
     broken
         .par_chunks_mut(JOINT_TASK)
         .zip(fresh.par_chunks_mut(JOINT_TASK))
+        .zip(request.par_chunks_mut(JOINT_TASK))
+        .map(|((b, f), r)| (b, f, r))
 }
 
 fn pair_chunks<'a>(
@@ -197,7 +227,14 @@ fn pair_chunks<'a>(
 
 impl Inputs<'_> {
     /// Triangles `first..`: forces, viscous power and plastic state.
-    fn triangles(&self, first: usize, f: &mut [[f64; 6]], pw: &mut [f64], h: &mut [PlasticState]) {
+    fn triangles(
+        &self,
+        first: usize,
+        f: &mut [[f64; 6]],
+        pw: &mut [f64],
+        h: &mut [PlasticState],
+        mut sigma: Option<&mut [[f64; 3]]>,
+    ) {
         for (k, ((f, pw), hist)) in f.iter_mut().zip(pw).zip(h).enumerate() {
             let i = first + k;
             if self.tri_rigid[i] {
@@ -227,6 +264,9 @@ impl Inputs<'_> {
             );
             *f = o.forces;
             *pw = o.damping_power;
+            if let Some(sig) = sigma.as_deref_mut() {
+                sig[k] = global_stress(o.stress, o.rotation);
+            }
             // a non-finite result keeps the state it came from, for the report of the step
             if hill.is_some() && o.plastic.kappa.is_finite() {
                 *hist = o.plastic;
@@ -236,7 +276,7 @@ impl Inputs<'_> {
 
     /// Crack elements `first..`: intact ones [`LANES`] at a time with no state read or
     /// written; the others, and those that leave the elastic limits, one by one.
-    fn cracks(&self, first: usize, (f, d, intact, broken, fresh): JointChunk<'_>) {
+    fn cracks(&self, first: usize, (f, d, intact, broken, fresh, request): JointChunk<'_>) {
         let nodes_of = |i: usize| self.joints[i].nodes.map(|n| self.x[n as usize]);
         for g in (0..f.len()).step_by(LANES) {
             let mut done = [false; LANES];
@@ -264,6 +304,16 @@ impl Inputs<'_> {
                     continue;
                 }
                 let (j, xs) = (&self.joints[i], nodes_of(i));
+                match self.joint_status[i] {
+                    DORMANT => {
+                        let [a, b] = j.tris.map(|t| self.tri_sigma[t as usize]);
+                        let law = &self.crack_laws[j.solid as usize];
+                        request[k] = dormant_strength_reached(xs, a, b, law);
+                        continue;
+                    }
+                    WAITING => continue,
+                    _ => {}
+                }
                 let (pt, law, t) = (
                     &self.joint_points[i],
                     &self.crack_laws[j.solid as usize],

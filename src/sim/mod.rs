@@ -14,6 +14,7 @@ mod simulation;
 mod sink;
 mod state;
 mod step;
+mod ties;
 mod timestep;
 mod warm;
 

@@ -46,7 +46,9 @@ pub fn moving_magnitude_at(f: &[f64], x: &[f64], half_window: f64, at: f64) -> O
         return None;
     }
     let k = (0..n).min_by(|&a, &b| (x[a] - at).abs().total_cmp(&(x[b] - at).abs()))?;
-    moving_magnitude(&f[..n], &x[..n], half_window).get(k).copied()
+    moving_magnitude(&f[..n], &x[..n], half_window)
+        .get(k)
+        .copied()
 }
 
 #[cfg(test)]

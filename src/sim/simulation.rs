@@ -53,6 +53,8 @@ pub struct Simulation {
     pub limit: StepLimit,
     /// Per-stage wall time, off unless [`Simulation::time_stages`] turned it on.
     pub(crate) clock: Option<StageClock>,
+    /// Tied node groups of the crack elements inserted on demand.
+    pub(crate) ties: super::ties::Ties,
 }
 
 impl Simulation {
@@ -61,8 +63,11 @@ impl Simulation {
         let m = &*model;
         let arrays = Arrays::new(m)?;
         let h_min = arrays.h_node.iter().copied().fold(f64::INFINITY, f64::min);
+        let mut state = State::at_rest(m, arrays.keeps_previous());
+        let ties = super::ties::Ties::new(m, &arrays, &mut state);
         let mut sim = Simulation {
-            state: State::at_rest(m, arrays.keeps_previous()),
+            state,
+            ties,
             loading: Loading::new(m),
             contacts: Contacts::new(m, h_min),
             ledger: Ledger::new(
@@ -156,6 +161,10 @@ impl Simulation {
 
     /// Sets a prescribed velocity on one degree of freedom, or frees it.
     pub fn set_dof(&mut self, node: u32, dir: usize, dof: crate::model::Dof) {
+        if dof != crate::model::Dof::Free {
+            self.ties
+                .release_node(&self.model, &self.arrays, &mut self.state, node);
+        }
         self.loading
             .set_dof(&mut self.state.reaction, node, dir, dof);
     }

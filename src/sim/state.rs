@@ -28,6 +28,13 @@ pub struct State {
     pub joint_broken: Vec<bool>,
     /// Broken in the last step: their faces become contact candidates.
     pub(crate) joint_new_break: Vec<bool>,
+    /// How each crack element takes part: intrinsic, dormant, waiting or live (`ties`).
+    pub(crate) joint_status: Vec<u8>,
+    /// Dormant elements whose strength the last crack stage found reached.
+    pub(crate) joint_request: Vec<bool>,
+    /// Global stress `[σxx, σyy, σxy]` of every triangle from the last triangle stage (Pa),
+    /// kept only when crack elements are inserted on demand.
+    pub(crate) tri_sigma: Vec<[f64; 3]>,
     pub time: f64,
     pub step: u64,
     /// Fastest node speed of the last step (m/s).
@@ -54,6 +61,9 @@ impl State {
             joint_intact: vec![true; nj],
             joint_broken: vec![false; nj],
             joint_new_break: vec![false; nj],
+            joint_status: vec![0; nj],
+            joint_request: vec![false; nj],
+            tri_sigma: vec![[0.0; 3]; if m.numerics.insert_unit_cracks { nt } else { 0 }],
             time: 0.0,
             step: 0,
             vmax: 0.0,

@@ -18,6 +18,7 @@ impl Simulation {
         self.triangle_forces(true);
         self.lap(1);
         self.joint_forces();
+        self.insert_cracks();
         self.lap(2);
         self.contact_forces();
         self.lap(3);
@@ -49,18 +50,21 @@ impl Simulation {
     /// velocities and positions, and sums the works of the step per fixed-size chunk.
     pub(crate) fn integrate(&mut self) {
         let dt = self.dt;
-        let load = &self.loading;
-        let (alpha, vf) = (load.mass_damping, load.velocity_factor);
         // the nodal masses are inertial (scaled); gravity acts on the real mass
         let s = self.model.numerics.mass_scaling;
-        let g = [load.gravity[0] / s, load.gravity[1] / s];
+        let g = [self.loading.gravity[0] / s, self.loading.gravity[1] / s];
+        if self.ties.on {
+            self.gather_for_ties(g);
+        }
+        let load = &self.loading;
+        let (alpha, vf) = (load.mass_damping, load.velocity_factor);
         // v' = c_v v + c_f f/m, the central difference with mass damping α solved for v'
         let (c_v, c_f) = (
             (1.0 - 0.5 * alpha * dt) / (1.0 + 0.5 * alpha * dt),
             dt / (1.0 + 0.5 * alpha * dt),
         );
         let inv_dt = 1.0 / dt;
-        let (a, c) = (&self.arrays, &self.contacts);
+        let (a, c, ties) = (&self.arrays, &self.contacts, &self.ties);
         let super::State {
             x,
             v,
@@ -77,7 +81,9 @@ impl Simulation {
             &a.joint_slot_start,
             &a.joint_slots,
         );
-        let (mass, inv_mass, hi2, chunk_hi2) = (&a.mass, &a.inv_mass, &a.h_inv2, &a.chunk_h_inv2);
+        let (mass, hi2, chunk_hi2) = (&a.mass, &a.h_inv2, &a.chunk_h_inv2);
+        // a tied node moves with its group: the group's force over the group's mass
+        let inv_mass = if ties.on { &ties.inv_mass } else { &a.inv_mass };
         let (fext, pres, tv) = (&load.f_ext, &load.prescribed, &load.target_v);
         let (pair_f, pair_slot_start, pair_slots) = (&c.forces, &c.slot_start, &c.slots);
         x.par_chunks_mut(CHUNK)
@@ -89,12 +95,22 @@ impl Simulation {
                 let mut p = Partial::default();
                 for k in 0..xc.len() {
                     let i = c * CHUNK + k;
-                    let ft = gather(tri_slot_start, tri_slots, tri_f, i);
-                    let fj = gather(joint_slot_start, joint_slots, joint_f, i);
-                    let fc = gather(pair_slot_start, pair_slots, pair_f, i);
                     let m = mass[i];
                     let fe = [fext[i][0] + m * g[0], fext[i][1] + m * g[1]];
-                    let f = [ft[0] + fj[0] + fc[0] + fe[0], ft[1] + fj[1] + fc[1] + fe[1]];
+                    let (f, fj, fc) = if ties.on {
+                        let f = if ties.is_tied(i) {
+                            ties.group_force(i)
+                        } else {
+                            ties.f[i]
+                        };
+                        (f, ties.f_joint[i], ties.f_contact[i])
+                    } else {
+                        let ft = gather(tri_slot_start, tri_slots, tri_f, i);
+                        let fj = gather(joint_slot_start, joint_slots, joint_f, i);
+                        let fc = gather(pair_slot_start, pair_slots, pair_f, i);
+                        let f = [ft[0] + fj[0] + fc[0] + fe[0], ft[1] + fj[1] + fc[1] + fe[1]];
+                        (f, fj, fc)
+                    };
                     let v0 = vc[k];
                     let vn = if pres[i] == [false; 2] {
                         // the common case, without branches per direction
@@ -139,6 +155,40 @@ impl Simulation {
                     (p.worst, p.worst_node) = fastest_over_size(vc, &hi2[c * CHUNK..], c * CHUNK);
                 }
                 *part = p;
+            });
+    }
+
+    /// Crack elements inserted on demand: those whose strength the crack stage found
+    /// reached are inserted before the nodes move.
+    fn insert_cracks(&mut self) {
+        if self.ties.on {
+            self.ties
+                .insert_requested(&self.model, &self.arrays, &mut self.state);
+        }
+    }
+
+    /// With tied nodes, every node's forces are gathered first (a group may span
+    /// chunks): total with the external force and gravity `g`, crack elements, contact.
+    fn gather_for_ties(&mut self, g: [f64; 2]) {
+        let (a, c, st, load) = (&self.arrays, &self.contacts, &self.state, &self.loading);
+        let t = &mut self.ties;
+        t.f.par_chunks_mut(CHUNK)
+            .zip(t.f_joint.par_chunks_mut(CHUNK))
+            .zip(t.f_contact.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(|(ch, ((f, fj), fc))| {
+                for k in 0..f.len() {
+                    let i = ch * CHUNK + k;
+                    let ft = gather(&a.tri_slot_start, &a.tri_slots, &st.tri_f, i);
+                    fj[k] = gather(&a.joint_slot_start, &a.joint_slots, &st.joint_f, i);
+                    fc[k] = gather(&c.slot_start, &c.slots, &c.forces, i);
+                    let m = a.mass[i];
+                    let fe = [load.f_ext[i][0] + m * g[0], load.f_ext[i][1] + m * g[1]];
+                    f[k] = [
+                        ft[0] + fj[k][0] + fc[k][0] + fe[0],
+                        ft[1] + fj[k][1] + fc[k][1] + fe[1],
+                    ];
+                }
             });
     }
 

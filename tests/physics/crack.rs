@@ -287,7 +287,11 @@ fn bonded_interface_in_tension_absorbs_gf1() {
 
 /// A fracturable bar 0.2 × 0.05 m (20 × 5 grid) pulled apart along x at `speed` (m/s),
 /// cracking everywhere or only on `lines`; returns the simulation after the run.
-fn pulled_bar(speed: f64, lines: Option<Vec<[[f64; 2]; 2]>>) -> (fdem::Simulation, f64) {
+fn pulled_bar(
+    speed: f64,
+    lines: Option<Vec<[[f64; 2]; 2]>>,
+    insert: bool,
+) -> (fdem::Simulation, f64) {
     let (ft, l) = (2e6, 0.2);
     let mut b = ModelBuilder::new();
     let mut m = solid("unit", 7.5e9, 0.0, 1800.0);
@@ -306,6 +310,7 @@ fn pulled_bar(speed: f64, lines: Option<Vec<[[f64; 2]; 2]>>) -> (fdem::Simulatio
     );
     bar.crack_lines = lines;
     b.block(bar);
+    b.numerics.insert_unit_cracks = insert;
     b.support(MotionSpec {
         nodes: side("bar", Side::Left),
         dof: [Some(Dof::Velocity(0.0)), None],
@@ -337,7 +342,7 @@ fn pulled_bar(speed: f64, lines: Option<Vec<[[f64; 2]; 2]>>) -> (fdem::Simulatio
 /// stay within 20 % of GfI and one column break.
 #[test]
 fn a_unit_split_in_tension_absorbs_about_gf1_when_pulled_slowly() {
-    let (s, peak) = pulled_bar(0.005, None);
+    let (s, peak) = pulled_bar(0.005, None, false);
     let area = 0.05 * 0.1;
     let broken = s.state.joint_broken.iter().filter(|&&b| b).count();
     assert_eq!(broken, 5, "one column of five crack elements breaks");
@@ -357,7 +362,7 @@ fn a_unit_split_in_tension_absorbs_about_gf1_when_pulled_slowly() {
 #[test]
 fn a_bar_with_one_crack_line_absorbs_gf1_at_any_rate() {
     let line = || Some(vec![[[0.1, 0.0], [0.1, 0.05]]]);
-    let (slow, peak) = pulled_bar(0.005, line());
+    let (slow, peak) = pulled_bar(0.005, line(), false);
     let area = 0.05 * 0.1;
     assert!(
         (peak / area / 2e6 - 1.0).abs() < 0.02,
@@ -368,7 +373,7 @@ fn a_bar_with_one_crack_line_absorbs_gf1_at_any_rate() {
         (slow_ratio - 1.0).abs() < 0.03,
         "absorbed {slow_ratio:.4} × GfI at 5 mm/s"
     );
-    let (s, _) = pulled_bar(0.1, line());
+    let (s, _) = pulled_bar(0.1, line(), false);
     let m = &s.model;
     assert_eq!(m.joints.len(), 5);
     // each half a 10 × 5 grid of shared nodes
@@ -381,6 +386,45 @@ fn a_bar_with_one_crack_line_absorbs_gf1_at_any_rate() {
     let ratio = s.ledger.energy.joint / (80.0 * area);
     eprintln!("one crack line: absorbed {slow_ratio:.4} GfI at 5 mm/s, {ratio:.4} GfI at 0.1 m/s");
     assert!((ratio - 1.0).abs() < 0.03, "absorbed {ratio:.4} × GfI");
+}
+
+/// The bar cracking everywhere with its crack elements inserted on demand. Under its
+/// uniform stress most edges of the vertical columns reach ft within a few steps and are
+/// inserted at the peak of their curve; one column breaks, and the others unload, giving
+/// back the pre-peak elastic energy ⅔ ft op that an inserted element never stored
+/// (0.9 % of GfI each here). Measured: 0.956 GfI at 5 mm/s and 1.66 GfI at 0.1 m/s,
+/// against 1.15 and 1.84 with every crack element elastic from the start.
+#[test]
+fn an_inserted_unit_split_breaks_one_column_and_absorbs_about_gf1() {
+    let area = 0.05 * 0.1;
+    for (speed, low, high) in [(0.005, 0.93, 1.03), (0.1, 1.0, 1.75)] {
+        let (s, peak) = pulled_bar(speed, None, true);
+        let broken = s.state.joint_broken.iter().filter(|&&b| b).count();
+        let ratio = s.ledger.energy.joint / (80.0 * area);
+        let inserted = (s.state.joint_state.iter())
+            .filter(|p| p[1].o_shift != 0.0 || p[1].slip != 0.0)
+            .count();
+        eprintln!(
+            "inserted split at {speed} m/s: absorbed {ratio:.4} GfI, {broken} broken, {inserted} inserted, peak {:.4} ft",
+            peak / area / 2e6
+        );
+        assert_eq!(
+            broken, 5,
+            "one column of five crack elements breaks at {speed} m/s"
+        );
+        assert!(
+            ratio > low && ratio < high,
+            "absorbed {ratio:.4} × GfI at {speed} m/s"
+        );
+        assert!(
+            (peak / area / 2e6 - 1.0).abs() < 0.03,
+            "peak {peak:.4e} N vs ft"
+        );
+        assert!(
+            s.ledger.energy.balance_error().abs() < 0.01,
+            "energy balance"
+        );
+    }
 }
 
 /// A crack line off every mesh edge is refused with the block's name.

@@ -100,7 +100,7 @@ fn rigid_rotation_is_stress_free() {
     }
 }
 
-fn bar_period(fidelity: Fidelity, penalty: f64) -> (f64, f64) {
+fn bar_period(fidelity: Fidelity, penalty: f64, insert: bool) -> (f64, f64) {
     let (l, e, rho) = (1.0, 1e9, 1000.0);
     let mut b = ModelBuilder::new();
     b.solid(solid("s", e, 0.0, rho));
@@ -114,6 +114,7 @@ fn bar_period(fidelity: Fidelity, penalty: f64) -> (f64, f64) {
     b.support(hold(side("bar", Side::Left)));
     b.phase(fdem::model::builder::PhaseSpec::new("free", 1.0));
     b.numerics.penalty_factor = penalty;
+    b.numerics.insert_unit_cracks = insert;
     b.numerics.dt_safety = 0.5;
     let mut s = sim(&b);
     s.begin_phase(0);
@@ -146,7 +147,7 @@ fn bar_period(fidelity: Fidelity, penalty: f64) -> (f64, f64) {
 /// Fixed–free bar: first axial period 4L/c, c = sqrt(E/ρ) (ν = 0).
 #[test]
 fn bar_first_mode_period_matches_4l_over_c() {
-    let (t, expect) = bar_period(Fidelity::Elastic, 10.0);
+    let (t, expect) = bar_period(Fidelity::Elastic, 10.0, false);
     assert!(
         (t / expect - 1.0).abs() < 0.01,
         "period {t:.6e} s, expected {expect:.6e} s"
@@ -157,10 +158,36 @@ fn bar_first_mode_period_matches_4l_over_c() {
 /// with p = 1000 E the period stays within 1 %.
 #[test]
 fn fracturable_bar_period_with_stiff_penalty() {
-    let (t, expect) = bar_period(Fidelity::Fracturable, 1000.0);
+    let (t, expect) = bar_period(Fidelity::Fracturable, 1000.0, false);
     assert!(
         (t / expect - 1.0).abs() < 0.01,
         "period {t:.6e} s, expected {expect:.6e} s"
+    );
+}
+
+/// With crack elements inserted on demand the fracturable bar below its strength is the
+/// continuum: at the default penalty p = 10 E its period is the elastic bar's within
+/// 0.3 % (measured +0.18 %: the crack elements at the held end stay intrinsic), while
+/// crack elements elastic from the start lengthen it by 9.4 %.
+#[test]
+fn inserted_cracks_leave_a_bar_as_stiff_as_the_continuum() {
+    let (elastic, expect) = bar_period(Fidelity::Elastic, 10.0, false);
+    let (inserted, _) = bar_period(Fidelity::Fracturable, 10.0, true);
+    let (intrinsic, _) = bar_period(Fidelity::Fracturable, 10.0, false);
+    eprintln!(
+        "bar periods over 4L/c: elastic {:.5}, inserted {:.5}, intrinsic {:.5}",
+        elastic / expect,
+        inserted / expect,
+        intrinsic / expect
+    );
+    // the column of crack elements at the held end stays intrinsic (its nodes are held)
+    assert!(
+        (inserted / elastic - 1.0).abs() < 3e-3,
+        "inserted {inserted:.6e} s vs elastic {elastic:.6e} s"
+    );
+    assert!(
+        intrinsic / elastic - 1.0 > 5e-3,
+        "intrinsic {intrinsic:.6e} s vs elastic {elastic:.6e} s"
     );
 }
 

@@ -1,0 +1,295 @@
+//! Crack elements inserted on demand: a unit's node copies move as one until the stress
+//! on an edge reaches its strength.
+//!
+//! Every crack element inside a unit starts *dormant*: the two node pairs it joins are
+//! *tied* (one velocity, the sum of their forces over the sum of their masses), so the
+//! unit is a continuum without the penalty's compliance. Nodes are tied through dormant
+//! elements only, so a node copy stays tied to its neighbours until cracks cut it off
+//! from them: one crack ending at an interior vertex leaves it whole (a crack tip), two
+//! split it. When the stress of the two triangles on a dormant edge reaches the crack
+//! law's strength ([`strength_reached`]), the element is *inserted*; once one of its node
+//! pairs is cut loose it takes part with the traction the continuum had there
+//! ([`inserted_point_state`]), and from then on it is an ordinary crack element.
+use super::{Arrays, State};
+use crate::joint::{
+    crack_edge_frame, crack_forces, inserted_point_state, strength_reached, CrackLaw,
+};
+use crate::model::Model;
+
+/// Evaluated every step from the start (mortar joints, or insertion off).
+pub(crate) const INTRINSIC: u8 = 0;
+/// Its node pairs are tied; the crack stage checks its strength.
+pub(crate) const DORMANT: u8 = 1;
+/// Strength reached, both node pairs still tied to each other: it carries nothing.
+pub(crate) const WAITING: u8 = 2;
+/// Inserted and cut loose at one end at least: evaluated like an intrinsic element.
+pub(crate) const LIVE: u8 = 3;
+
+/// The groups of tied nodes and the per-node force sums of the integration.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Ties {
+    /// Whether any element was ever dormant (otherwise every other field is empty).
+    pub on: bool,
+    /// Smallest node of each node's group (itself when it is not tied).
+    pub root: Vec<u32>,
+    /// Next node of the group: a cycle that starts at the root, in ascending order.
+    pub next: Vec<u32>,
+    /// `1 / Σ m` over each node's group (1/kg).
+    pub inv_mass: Vec<f64>,
+    /// Total, crack-element and contact force on every node in this step (N).
+    pub f: Vec<[f64; 2]>,
+    pub f_joint: Vec<[f64; 2]>,
+    pub f_contact: Vec<[f64; 2]>,
+    /// Crack elements inserted so far.
+    pub inserted: usize,
+    scratch: Vec<u32>,
+    queue: Vec<u32>,
+}
+
+impl Ties {
+    /// Ties every unit's node copies when `m.numerics.insert_unit_cracks` is on. Crack
+    /// elements between blocks, and those at a node that a phase prescribes or that
+    /// belongs to a rigid body, stay intrinsic. Sets `st.joint_status`.
+    pub fn new(m: &Model, a: &Arrays, st: &mut State) -> Self {
+        if !m.numerics.insert_unit_cracks {
+            return Self::default();
+        }
+        let nn = m.nodes.len();
+        let mut excluded = vec![false; nn];
+        for p in &m.phases {
+            for mo in &p.motions {
+                for &n in &mo.nodes {
+                    excluded[n as usize] = true;
+                }
+            }
+        }
+        for (t, tri) in m.tris.iter().enumerate() {
+            if a.tri_rigid[t] {
+                for &n in tri {
+                    excluded[n as usize] = true;
+                }
+            }
+        }
+        for (j, e) in m.joints.iter().enumerate() {
+            if !m.joint_between_blocks(j) && !e.nodes.iter().any(|&n| excluded[n as usize]) {
+                st.joint_status[j] = DORMANT;
+                st.joint_intact[j] = false;
+            }
+        }
+        let mut t = Ties {
+            on: st.joint_status.iter().any(|&s| s == DORMANT),
+            root: (0..nn as u32).collect(),
+            next: (0..nn as u32).collect(),
+            inv_mass: a.inv_mass.clone(),
+            f: vec![[0.0; 2]; nn],
+            f_joint: vec![[0.0; 2]; nn],
+            f_contact: vec![[0.0; 2]; nn],
+            ..Default::default()
+        };
+        if !t.on {
+            return Self::default();
+        }
+        let seeds: Vec<u32> = (0..nn as u32).collect();
+        t.regroup(m, a, &st.joint_status, &seeds);
+        t
+    }
+
+    /// Whether node `i` moves with others.
+    #[inline(always)]
+    pub fn is_tied(&self, i: usize) -> bool {
+        self.next[i] as usize != i
+    }
+
+    /// Sum of `f` over node `i`'s group, from its root along the cycle (the same order
+    /// for every member, so all of them get the same velocity bit for bit).
+    #[inline(always)]
+    pub fn group_force(&self, i: usize) -> [f64; 2] {
+        let r = self.root[i];
+        let mut s = self.f[r as usize];
+        let mut n = self.next[r as usize];
+        while n != r {
+            s[0] += self.f[n as usize][0];
+            s[1] += self.f[n as usize][1];
+            n = self.next[n as usize];
+        }
+        s
+    }
+
+    /// Rebuilds the groups of the nodes that share a group with one of `seeds`: the
+    /// connected components of the links that dormant crack elements make between the
+    /// node pairs they join (nodes 0–3 and 1–2).
+    fn regroup(&mut self, m: &Model, a: &Arrays, status: &[u8], seeds: &[u32]) {
+        let mut members = std::mem::take(&mut self.scratch);
+        members.clear();
+        for &s in seeds {
+            let mut n = s;
+            loop {
+                members.push(n);
+                n = self.next[n as usize];
+                if n == s {
+                    break;
+                }
+            }
+        }
+        // every member starts alone; a component takes the smallest node as its root
+        for &n in &members {
+            self.root[n as usize] = u32::MAX;
+        }
+        let mut queue = std::mem::take(&mut self.queue);
+        members.sort_unstable();
+        members.dedup();
+        for &start in &members {
+            if self.root[start as usize] != u32::MAX {
+                continue;
+            }
+            queue.clear();
+            queue.push(start);
+            self.root[start as usize] = start;
+            let mut k = 0;
+            while k < queue.len() {
+                let n = queue[k] as usize;
+                k += 1;
+                let slots = a.joint_slot_start[n] as usize..a.joint_slot_start[n + 1] as usize;
+                for &s in &a.joint_slots[slots] {
+                    let (j, local) = (s as usize / 4, s as usize % 4);
+                    if status[j] != DORMANT {
+                        continue;
+                    }
+                    let partner = m.joints[j].nodes[3 - local];
+                    if self.root[partner as usize] == u32::MAX {
+                        self.root[partner as usize] = start;
+                        queue.push(partner);
+                    }
+                }
+            }
+            // members were visited in ascending order, so `start` is the smallest
+            queue.sort_unstable();
+            let mass: f64 = queue.iter().map(|&n| a.mass[n as usize]).sum();
+            for (k, &n) in queue.iter().enumerate() {
+                self.next[n as usize] = queue[(k + 1) % queue.len()];
+                self.inv_mass[n as usize] = 1.0 / mass;
+            }
+        }
+        self.scratch = members;
+        self.queue = queue;
+    }
+
+    /// Inserts the elements the crack stage asked for (in element order), regroups their
+    /// nodes, and brings every element at those nodes that is now cut loose to life with
+    /// the stress its triangles carry. Between steps, serial.
+    pub fn insert_requested(&mut self, m: &Model, a: &Arrays, st: &mut State) {
+        if !st.joint_request.iter().any(|&r| r) {
+            return;
+        }
+        let mut seeds = vec![];
+        for j in 0..st.joint_request.len() {
+            if std::mem::take(&mut st.joint_request[j]) && st.joint_status[j] == DORMANT {
+                st.joint_status[j] = WAITING;
+                self.inserted += 1;
+                let n = m.joints[j].nodes;
+                seeds.extend([n[0], n[1]]);
+            }
+        }
+        self.wake(m, a, st, &seeds);
+    }
+
+    /// Makes the dormant elements at node `n` intrinsic (a support now holds it, so it
+    /// must move on its own) and regroups it.
+    pub fn release_node(&mut self, m: &Model, a: &Arrays, st: &mut State, n: u32) {
+        if !self.on || !self.is_tied(n as usize) {
+            return;
+        }
+        let slots =
+            a.joint_slot_start[n as usize] as usize..a.joint_slot_start[n as usize + 1] as usize;
+        for &s in &a.joint_slots[slots] {
+            let j = s as usize / 4;
+            if st.joint_status[j] == DORMANT {
+                // at rest relative to each other: the intrinsic law starts at zero opening
+                st.joint_status[j] = INTRINSIC;
+                st.joint_intact[j] = true;
+            }
+        }
+        self.wake(m, a, st, &[n]);
+    }
+
+    /// Regroups the groups of `seeds`, then gives every waiting element at their nodes
+    /// whose node pairs were cut apart the traction of the continuum there.
+    fn wake(&mut self, m: &Model, a: &Arrays, st: &mut State, seeds: &[u32]) {
+        // the members before regrouping: every node whose group may change
+        let mut touched = vec![];
+        for &s in seeds {
+            let mut n = s;
+            loop {
+                touched.push(n);
+                n = self.next[n as usize];
+                if n == s {
+                    break;
+                }
+            }
+        }
+        self.regroup(m, a, &st.joint_status, seeds);
+        touched.sort_unstable();
+        touched.dedup();
+        let mut waking = vec![];
+        for &n in &touched {
+            let slots = a.joint_slot_start[n as usize] as usize
+                ..a.joint_slot_start[n as usize + 1] as usize;
+            for &s in &a.joint_slots[slots] {
+                let j = s as usize / 4;
+                if st.joint_status[j] != WAITING {
+                    continue;
+                }
+                let e = m.joints[j].nodes;
+                let r = |k: usize| self.root[e[k] as usize];
+                if r(0) != r(3) || r(1) != r(2) {
+                    waking.push(j);
+                }
+            }
+        }
+        waking.sort_unstable();
+        waking.dedup();
+        for j in waking {
+            let e = &m.joints[j];
+            let [ta, tb] = e.tris.map(|t| st.tri_sigma[t as usize]);
+            let sig = std::array::from_fn::<f64, 3, _>(|k| 0.5 * (ta[k] + tb[k]));
+            let x = e.nodes.map(|n| st.x[n as usize]);
+            let (u, nrm) = crack_edge_frame(x);
+            let (sn, tau) = edge_traction(sig, u, nrm);
+            let (law, pt) = (&a.crack_laws[e.solid as usize], &a.joint_points[j]);
+            let point = inserted_point_state(sn, tau, law, pt);
+            // its forces of this step, so that the nodes just cut loose feel them at once
+            let o = crack_forces(x, [point; 3], e.length, pt, a.joint_thick[j], law);
+            st.joint_f[j] = o.forces;
+            st.joint_state[j] = o.state;
+            st.joint_status[j] = LIVE;
+            st.joint_intact[j] = false;
+        }
+    }
+}
+
+/// Normal and shear stress `(n·σ n, ê·σ n)` on an edge of tangent `ê` and normal `n`
+/// from a global stress `σ = [σxx, σyy, σxy]` (Pa).
+#[inline(always)]
+pub(crate) fn edge_traction(s: [f64; 3], u: [f64; 2], n: [f64; 2]) -> (f64, f64) {
+    let t = [s[0] * n[0] + s[2] * n[1], s[2] * n[0] + s[1] * n[1]];
+    (t[0] * n[0] + t[1] * n[1], t[0] * u[0] + t[1] * u[1])
+}
+
+/// Whether a dormant element on the edge `x` between triangles of stresses `sa`, `sb`
+/// has reached the strength of `law`.
+#[inline(always)]
+pub(crate) fn dormant_strength_reached(
+    x: [[f64; 2]; 4],
+    sa: [f64; 3],
+    sb: [f64; 3],
+    law: &CrackLaw,
+) -> bool {
+    let sig = [
+        0.5 * (sa[0] + sb[0]),
+        0.5 * (sa[1] + sb[1]),
+        0.5 * (sa[2] + sb[2]),
+    ];
+    let (u, n) = crack_edge_frame(x);
+    let (sn, tau) = edge_traction(sig, u, n);
+    strength_reached(sn, tau, law)
+}
