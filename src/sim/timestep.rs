@@ -146,6 +146,13 @@ impl Simulation {
     /// copy of the whole simulation is made.
     fn omega_max(&mut self, with_joints: bool) -> f64 {
         let (state, contacts) = (self.state.clone(), self.contacts.clone());
+        // any dormant crack element may be inserted: the bound counts them as intrinsic
+        let st = &mut self.state;
+        for (s, i) in st.joint_status.iter_mut().zip(&mut st.joint_intact) {
+            if matches!(*s, super::ties::DORMANT | super::ties::WAITING) {
+                (*s, *i) = (super::ties::INTRINSIC, true);
+            }
+        }
         let lambda = self.power_iteration(with_joints);
         (self.state, self.contacts) = (state, contacts);
         lambda

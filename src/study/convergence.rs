@@ -20,7 +20,7 @@ pub fn plateau_force(o: &Outcome) -> f64 {
 const CHART_MM: f64 = 8.0;
 
 /// The meshes of every series, in the order of its runs.
-const MESHES: [&str; 5] = [
+pub(super) const MESHES: [&str; 5] = [
     "[4, 2] grid per unit (default)",
     "[6, 3] grid per unit",
     "[8, 4] grid per unit",

@@ -20,6 +20,7 @@ const fn variant(
 
 const J4D: &str = "scripts/j4d.rhai";
 const J7D: &str = "scripts/j7d.rhai";
+const INSERT: &str = "#{ insert_cracks: true }";
 
 pub(super) const CASES: &[Case] = &[
     Case {
@@ -304,5 +305,120 @@ pub(super) const CASES: &[Case] = &[
         J7D,
         &[("numerics", "#{ penalty: 80.0 }"), ("push", "3*mm")],
         "joint penalty 80 E",
+    ),
+    // crack elements inserted on demand (src/study/insertion.rs): the same meshes and penalties
+    variant(
+        "j4d_ins",
+        J4D,
+        &[("numerics", INSERT)],
+        "unit cracks inserted on demand",
+    ),
+    variant(
+        "j4d_ins_6x3",
+        J4D,
+        &[("numerics", INSERT), ("mesh", "[6, 3]"), ("push", "6*mm")],
+        "inserted, [6, 3] grid per unit",
+    ),
+    variant(
+        "j4d_ins_8x4",
+        J4D,
+        &[("numerics", INSERT), ("mesh", "[8, 4]"), ("push", "6*mm")],
+        "inserted, [8, 4] grid per unit",
+    ),
+    variant(
+        "j4d_ins_delaunay",
+        J4D,
+        &[("numerics", INSERT), ("mesh", "40*mm"), ("push", "6*mm")],
+        "inserted, Delaunay 40 mm",
+    ),
+    variant(
+        "j4d_ins_delaunay_30",
+        J4D,
+        &[("numerics", INSERT), ("mesh", "30*mm"), ("push", "6*mm")],
+        "inserted, Delaunay 30 mm",
+    ),
+    variant(
+        "j7d_ins",
+        J7D,
+        &[("numerics", INSERT), ("push", "6*mm")],
+        "unit cracks inserted on demand",
+    ),
+    variant(
+        "j7d_ins_6x3",
+        J7D,
+        &[("numerics", INSERT), ("mesh", "[6, 3]"), ("push", "4*mm")],
+        "inserted, [6, 3] grid per unit",
+    ),
+    variant(
+        "j7d_ins_8x4",
+        J7D,
+        &[("numerics", INSERT), ("mesh", "[8, 4]"), ("push", "4*mm")],
+        "inserted, [8, 4] grid per unit",
+    ),
+    variant(
+        "j7d_ins_delaunay",
+        J7D,
+        &[("numerics", INSERT), ("mesh", "40*mm"), ("push", "4*mm")],
+        "inserted, Delaunay 40 mm",
+    ),
+    variant(
+        "j7d_ins_delaunay_30",
+        J7D,
+        &[("numerics", INSERT), ("mesh", "30*mm"), ("push", "4*mm")],
+        "inserted, Delaunay 30 mm",
+    ),
+    variant(
+        "j4d_ins_p5",
+        J4D,
+        &[
+            ("numerics", "#{ insert_cracks: true, penalty: 5.0 }"),
+            ("push", "2.5*mm"),
+        ],
+        "inserted, joint penalty 5 E",
+    ),
+    variant(
+        "j4d_ins_p20",
+        J4D,
+        &[
+            ("numerics", "#{ insert_cracks: true, penalty: 20.0 }"),
+            ("push", "2.5*mm"),
+        ],
+        "inserted, joint penalty 20 E",
+    ),
+    variant(
+        "j4d_ins_p40",
+        J4D,
+        &[
+            ("numerics", "#{ insert_cracks: true, penalty: 40.0 }"),
+            ("push", "2.5*mm"),
+        ],
+        "inserted, joint penalty 40 E",
+    ),
+    variant(
+        "j7d_ins_p5",
+        J7D,
+        &[
+            ("numerics", "#{ insert_cracks: true, penalty: 5.0 }"),
+            ("push", "2.5*mm"),
+        ],
+        "inserted, joint penalty 5 E",
+    ),
+    variant(
+        "j7d_ins_p20",
+        J7D,
+        &[
+            ("numerics", "#{ insert_cracks: true, penalty: 20.0 }"),
+            ("push", "2.5*mm"),
+        ],
+        "inserted, joint penalty 20 E",
+    ),
+    variant(
+        "j7d_ins_p40",
+        J7D,
+        &[
+            ("numerics", "#{ insert_cracks: true, penalty: 40.0 }"),
+            ("push", "2.5*mm"),
+        ],
+        "inserted, joint penalty 40 E",
     ),
 ];
