@@ -217,6 +217,21 @@ mod tests {
         }
     }
 
+    /// `R T Rᵀ` against the matrix product, and a quarter turn swaps σx and σy.
+    #[test]
+    fn global_stress_rotates_the_material_stress() {
+        let t = [3.0, -1.0, 0.5];
+        assert_eq!(global_stress(t, [0.0, 1.0]), [-1.0, 3.0, -0.5]);
+        let a = 0.7_f64;
+        let r = nalgebra::Matrix2::new(a.cos(), -a.sin(), a.sin(), a.cos());
+        let m = nalgebra::Matrix2::new(t[0], t[2], t[2], t[1]);
+        let g = r * m * r.transpose();
+        let s = global_stress(t, [a.cos(), a.sin()]);
+        for (x, y) in [(s[0], g[(0, 0)]), (s[1], g[(1, 1)]), (s[2], g[(0, 1)])] {
+            assert!((x - y).abs() < 1e-12, "{x} vs {y}");
+        }
+    }
+
     #[test]
     fn uniaxial_strain_gives_hooke_stress() {
         let x0 = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];

@@ -444,6 +444,28 @@ mod tests {
         assert!((w - l.gf1).abs() < 0.002 * l.gf1, "{w}");
     }
 
+    /// An element inserted at a stress `(σ, τ)` carries it at zero opening and sliding
+    /// (its shift added to the opening, as `crack_forces` does), the shear capped at the
+    /// Mohr–Coulomb limit.
+    #[test]
+    fn inserted_state_carries_the_stress_it_was_inserted_at() {
+        let (l, h) = (law(), 0.02);
+        let pt = l.point(h);
+        for (sig, tau, expect) in [
+            (0.5e6, 0.3e6, 0.3e6),
+            (2e6, 0.0, 0.0),
+            (-1e6, 1.5e6, 1.5e6),
+            (0.0, -2.8e6, -2.8e6),
+            (-1e6, 5e6, 2.8e6 + 0.75e6),
+        ] {
+            let st = inserted_point_state(sig, tau, &l, &pt);
+            let (s2, t2, _) = crack_point_traction(st.o_shift, 0.0, h, st, &l, &pt);
+            assert!((s2 - sig).abs() < 1e-6 * l.ft, "σ {s2} vs {sig}");
+            assert!((t2 - expect).abs() < 1e-6 * l.fs, "τ {t2} vs {expect}");
+            assert!(!point_is_intact(&st, &pt) || (sig == 0.0 && tau == 0.0));
+        }
+    }
+
     /// Uniform closure `o < 0` of an intact element of length h: `½ (p/h) o² h t`.
     #[test]
     fn stored_energy_of_uniform_closure() {

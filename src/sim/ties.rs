@@ -293,3 +293,116 @@ pub(crate) fn dormant_strength_reached(
     let (sn, tau) = edge_traction(sig, u, n);
     strength_reached(sn, tau, law)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fem::Orthotropic;
+    use crate::geometry::{Mesher, Polygon};
+    use crate::model::builder::{BlockSpec, PhaseSpec};
+    use crate::model::{Fidelity, ModelBuilder, Solid};
+    use crate::sim::Simulation;
+    use std::sync::Arc;
+
+    /// A fracturable 0.1 × 0.1 m unit on a 2 × 2 grid, its crack elements dormant.
+    fn unit() -> Simulation {
+        let mut b = ModelBuilder::new();
+        b.solid(Solid {
+            name: "u".into(),
+            density: 2000.0,
+            elastic: Orthotropic::isotropic(1e9, 0.2),
+            crack: CrackLaw::new(1e6, 1e6, 50.0, 50.0, 0.5),
+            friction: 0.5,
+            damping_ratio: 0.0,
+            compression: None,
+        });
+        b.block(BlockSpec {
+            name: "unit".into(),
+            tag: String::new(),
+            outline: Polygon::rectangle(0.0, 0.0, 0.1, 0.1),
+            solid: "u".into(),
+            fidelity: Fidelity::Fracturable,
+            mesher: Mesher::Grid { nx: 2, ny: 2 },
+            thickness: 0.1,
+            group: None,
+            axes: 0.0,
+            crack_lines: None,
+        });
+        b.phase(PhaseSpec::new("rest", 1e-3));
+        b.numerics.insert_unit_cracks = true;
+        Simulation::new(Arc::new(b.build().unwrap())).unwrap()
+    }
+
+    /// Distinct groups of the node copies at `p`.
+    fn groups_at(s: &Simulation, p: [f64; 2]) -> usize {
+        let mut roots: Vec<u32> = (0..s.model.nodes.len())
+            .filter(|&i| s.model.nodes[i] == p)
+            .map(|i| s.ties.root[i])
+            .collect();
+        roots.sort_unstable();
+        roots.dedup();
+        roots.len()
+    }
+
+    /// The crack elements on the segment `a`–`b` of the mesh.
+    fn joints_on(s: &Simulation, a: [f64; 2], b: [f64; 2]) -> Vec<usize> {
+        (0..s.model.joints.len())
+            .filter(|&j| {
+                let n = s.model.joints[j].nodes;
+                let (p, q) = (s.model.nodes[n[0] as usize], s.model.nodes[n[1] as usize]);
+                (p == a && q == b) || (p == b && q == a)
+            })
+            .collect()
+    }
+
+    fn insert(s: &mut Simulation, joints: &[usize]) {
+        for &j in joints {
+            s.state.joint_request[j] = true;
+        }
+        s.ties.insert_requested(&s.model, &s.arrays, &mut s.state);
+    }
+
+    /// Every vertex starts as one group; a crack from the edge to the centre cuts the edge
+    /// vertex in two and leaves the centre whole (a crack tip, its element still waiting);
+    /// continued across, it cuts the centre too, and both elements take part.
+    #[test]
+    fn a_crack_tip_leaves_a_vertex_whole_and_a_through_crack_cuts_it() {
+        let mut s = unit();
+        let (left, centre, right) = ([0.0, 0.05], [0.05, 0.05], [0.1, 0.05]);
+        assert_eq!(groups_at(&s, left), 1);
+        assert_eq!(groups_at(&s, centre), 1);
+        assert!(s.state.joint_status.iter().all(|&st| st == DORMANT));
+        let first = joints_on(&s, left, centre);
+        assert_eq!(first.len(), 1);
+        insert(&mut s, &first);
+        assert_eq!(groups_at(&s, left), 2, "the edge vertex is cut");
+        assert_eq!(groups_at(&s, centre), 1, "the crack tip stays whole");
+        assert_eq!(
+            s.state.joint_status[first[0]], LIVE,
+            "cut loose at its edge end"
+        );
+        let second = joints_on(&s, centre, right);
+        insert(&mut s, &second);
+        assert_eq!(groups_at(&s, centre), 2);
+        assert_eq!(groups_at(&s, right), 2);
+        assert_eq!(s.state.joint_status[second[0]], LIVE);
+        assert_eq!(s.ties.inserted, 2);
+        // a group's copies all carry its mass: 1/Σm is the same for every member
+        let m: f64 = s.arrays.mass.iter().sum();
+        let total: f64 = (0..s.model.nodes.len())
+            .filter(|&i| s.ties.root[i] as usize == i)
+            .map(|i| 1.0 / s.ties.inv_mass[i])
+            .sum();
+        assert!((total / m - 1.0).abs() < 1e-12, "{total} vs {m}");
+    }
+
+    /// The traction on an edge from a global stress: a pure shear σxy on a horizontal
+    /// edge (normal −y, tangent +x) is a shear −σxy and no normal stress.
+    #[test]
+    fn edge_traction_resolves_the_stress() {
+        let (sn, tau) = edge_traction([0.0, 0.0, 2.0], [1.0, 0.0], [0.0, -1.0]);
+        assert_eq!((sn, tau), (0.0, -2.0));
+        let (sn, _) = edge_traction([3.0, -1.0, 0.0], [0.0, 1.0], [1.0, 0.0]);
+        assert_eq!(sn, 3.0);
+    }
+}
