@@ -77,7 +77,7 @@ impl Ties {
             }
         }
         let mut t = Ties {
-            on: st.joint_status.iter().any(|&s| s == DORMANT),
+            on: st.joint_status.contains(&DORMANT),
             root: (0..nn as u32).collect(),
             next: (0..nn as u32).collect(),
             inv_mass: a.inv_mass.clone(),
@@ -178,7 +178,7 @@ impl Ties {
     /// nodes, and brings every element at those nodes that is now cut loose to life with
     /// the stress its triangles carry. Between steps, serial.
     pub fn insert_requested(&mut self, m: &Model, a: &Arrays, st: &mut State) {
-        if !st.joint_request.iter().any(|&r| r) {
+        if !st.joint_request.contains(&true) {
             return;
         }
         let mut seeds = vec![];
