@@ -115,29 +115,34 @@ impl Ties {
         s
     }
 
-    /// Rebuilds the groups of the nodes that share a group with one of `seeds`: the
-    /// connected components of the links that dormant crack elements make between the
-    /// node pairs they join (nodes 0–3 and 1–2).
-    fn regroup(&mut self, m: &Model, a: &Arrays, status: &[u8], seeds: &[u32]) {
-        let mut members = std::mem::take(&mut self.scratch);
-        members.clear();
+    /// Every node that shares a group with one of `seeds`, ascending, into `out`.
+    fn groups_of(&self, seeds: &[u32], out: &mut Vec<u32>) {
+        out.clear();
         for &s in seeds {
             let mut n = s;
             loop {
-                members.push(n);
+                out.push(n);
                 n = self.next[n as usize];
                 if n == s {
                     break;
                 }
             }
         }
+        out.sort_unstable();
+        out.dedup();
+    }
+
+    /// Rebuilds the groups of the nodes that share a group with one of `seeds`: the
+    /// connected components of the links that dormant crack elements make between the
+    /// node pairs they join (nodes 0–3 and 1–2).
+    fn regroup(&mut self, m: &Model, a: &Arrays, status: &[u8], seeds: &[u32]) {
+        let mut members = std::mem::take(&mut self.scratch);
+        self.groups_of(seeds, &mut members);
         // every member starts alone; a component takes the smallest node as its root
         for &n in &members {
             self.root[n as usize] = u32::MAX;
         }
         let mut queue = std::mem::take(&mut self.queue);
-        members.sort_unstable();
-        members.dedup();
         for &start in &members {
             if self.root[start as usize] != u32::MAX {
                 continue;
@@ -217,19 +222,8 @@ impl Ties {
     fn wake(&mut self, m: &Model, a: &Arrays, st: &mut State, seeds: &[u32]) {
         // the members before regrouping: every node whose group may change
         let mut touched = vec![];
-        for &s in seeds {
-            let mut n = s;
-            loop {
-                touched.push(n);
-                n = self.next[n as usize];
-                if n == s {
-                    break;
-                }
-            }
-        }
+        self.groups_of(seeds, &mut touched);
         self.regroup(m, a, &st.joint_status, seeds);
-        touched.sort_unstable();
-        touched.dedup();
         let mut waking = vec![];
         for &n in &touched {
             let slots = a.joint_slot_start[n as usize] as usize
