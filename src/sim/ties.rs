@@ -40,8 +40,6 @@ pub(crate) struct Ties {
     pub f: Vec<[f64; 2]>,
     pub f_joint: Vec<[f64; 2]>,
     pub f_contact: Vec<[f64; 2]>,
-    /// Crack elements inserted so far.
-    pub inserted: usize,
     scratch: Vec<u32>,
     queue: Vec<u32>,
 }
@@ -190,7 +188,6 @@ impl Ties {
         for j in 0..st.joint_request.len() {
             if std::mem::take(&mut st.joint_request[j]) && st.joint_status[j] == DORMANT {
                 st.joint_status[j] = WAITING;
-                self.inserted += 1;
                 let n = m.joints[j].nodes;
                 seeds.extend([n[0], n[1]]);
             }
@@ -380,7 +377,13 @@ mod tests {
         assert_eq!(groups_at(&s, centre), 2);
         assert_eq!(groups_at(&s, right), 2);
         assert_eq!(s.state.joint_status[second[0]], LIVE);
-        assert_eq!(s.ties.inserted, 2);
+        let inserted = s
+            .state
+            .joint_status
+            .iter()
+            .filter(|&&st| st != DORMANT)
+            .count();
+        assert_eq!(inserted, 2);
         // a group's copies all carry its mass: 1/Σm is the same for every member
         let m: f64 = s.arrays.mass.iter().sum();
         let total: f64 = (0..s.model.nodes.len())
