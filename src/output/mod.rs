@@ -73,6 +73,7 @@ pub fn summary(r: &RunResult) -> serde_json::Value {
         "mortar_joints": r.joint_counts.1,
         "interface_elements": r.joint_counts.1,
         "broken_crack_elements": r.broken,
+        "inserted_crack_elements": r.inserted,
         "contact_pairs": r.contact_pairs,
         "contact_detections": r.detections,
         "steps": r.steps,

@@ -52,6 +52,9 @@ pub struct RunResult {
     pub joint_counts: (usize, usize),
     /// Crack elements broken by the end of the run.
     pub broken: usize,
+    /// Crack elements inside units inserted by the end of the run (0 unless
+    /// `numerics.insert_unit_cracks`; those still dormant never took part).
+    pub inserted: usize,
     /// Contact pairs in the last broad-phase list, and how many detections ran.
     pub contact_pairs: usize,
     pub detections: u64,

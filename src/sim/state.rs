@@ -74,4 +74,12 @@ impl State {
     pub fn broken_count(&self) -> usize {
         self.joint_broken.iter().filter(|&&b| b).count()
     }
+
+    /// Crack elements inserted on demand so far (waiting or taking part).
+    pub fn inserted_count(&self) -> usize {
+        use super::ties::{LIVE, WAITING};
+        (self.joint_status.iter())
+            .filter(|&&s| s == WAITING || s == LIVE)
+            .count()
+    }
 }

@@ -413,6 +413,10 @@ fn an_inserted_unit_split_breaks_one_column_and_absorbs_about_gf1() {
             "one column of five crack elements breaks at {speed} m/s"
         );
         assert!(
+            s.state.inserted_count() >= inserted,
+            "every element taking part was inserted"
+        );
+        assert!(
             ratio > low && ratio < high,
             "absorbed {ratio:.4} × GfI at {speed} m/s"
         );
