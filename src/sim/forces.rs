@@ -3,7 +3,7 @@
 //! Each stage is its own parallel loop over fixed-size tasks: running the three as one
 //! region was tried and was slower on two threads (a node's forces then come from the
 //! other core's cache more often).
-use super::ties::{dormant_strength_reached, DORMANT, WAITING};
+use super::ties::{dormant_strength_reached, may_reach_strength, DORMANT, WAITING};
 use super::Simulation;
 use crate::contact::{pair_forces, ContactLaw};
 use crate::fem::{
@@ -303,17 +303,19 @@ impl Inputs<'_> {
                     f[k] = [0.0; 8];
                     continue;
                 }
-                let (j, xs) = (&self.joints[i], nodes_of(i));
+                let j = &self.joints[i];
                 match self.joint_status[i] {
                     DORMANT => {
                         let [a, b] = j.tris.map(|t| self.tri_sigma[t as usize]);
                         let law = &self.crack_laws[j.solid as usize];
-                        request[k] = dormant_strength_reached(xs, a, b, law);
+                        request[k] = may_reach_strength(a, b, law)
+                            && dormant_strength_reached(nodes_of(i), a, b, law);
                         continue;
                     }
                     WAITING => continue,
                     _ => {}
                 }
+                let xs = nodes_of(i);
                 let (pt, law, t) = (
                     &self.joint_points[i],
                     &self.crack_laws[j.solid as usize],
