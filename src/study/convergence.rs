@@ -184,6 +184,15 @@ pub fn extrapolated([v1, v2, v3]: [f64; 3]) -> Option<(f64, f64)> {
     })
 }
 
+/// A bullet with the Aitken limit of the last three values `v` of a penalty series (taken
+/// at `over`) and how far the default's `value` lies below it, or why there is none.
+pub(super) fn limit_line(what: &str, v: [f64; 3], over: &str, value: f64) -> String {
+    match extrapolated(v) {
+        Some((lim, u)) => format!("- {what} tends to {lim:.1} kN ± {u:.1} kN as α grows (Aitken's extrapolation over {over}); the default 10 E lies {:.1} % below that limit.", 100.0 * (1.0 - value / lim)),
+        None => format!("- {what}: the changes over {over} do not shrink steadily, so no limit is extrapolated."),
+    }
+}
+
 /// The section on the joint penalty: J4D's F(PLATEAU_MM) and J7D's peak from 5 to 80 E.
 pub fn penalty_section(results: &[(&Case, Outcome)]) -> String {
     let get = |id: &str| super::validate::get(results, id);
@@ -220,11 +229,11 @@ Every crack element, in the mortar joints and inside the units, is elastic with 
         (format!("J4D F({PLATEAU_MM} mm)"), &f4),
         ("The J7D peak".to_string(), &p7),
     ] {
-        let line = match extrapolated([v[2], v[3], v[4]]) {
-            Some((lim, u)) => format!("- {what} tends to {lim:.1} kN ± {u:.1} kN as α grows (Aitken's extrapolation over 20, 40 and 80 E); the default 10 E lies {:.1} % below that limit.", 100.0 * (1.0 - v[1] / lim)),
-            None => format!("- {what}: the changes over 20, 40 and 80 E do not shrink steadily, so no limit is extrapolated."),
-        };
-        let _ = writeln!(md, "{line}");
+        let _ = writeln!(
+            md,
+            "{}",
+            limit_line(&what, [v[2], v[3], v[4]], "20, 40 and 80 E", v[1])
+        );
     }
     md.push('\n');
     md
