@@ -3,6 +3,7 @@
 //! Each stage is its own parallel loop over fixed-size tasks: running the three as one
 //! region was tried and was slower on two threads (a node's forces then come from the
 //! other core's cache more often).
+use super::team::{for_each_chunk, Chunks};
 use super::ties::{dormant_strength_reached, may_reach_strength, DORMANT, WAITING};
 use super::Simulation;
 use crate::contact::{pair_forces, ContactLaw};
@@ -14,10 +15,9 @@ use crate::joint::{
     CrackPoint, PointState, LANES,
 };
 use crate::model::Joint;
-use rayon::prelude::*;
 
-/// Triangles per chunk. Rayon splits the chunks between threads as they steal; small
-/// chunks let J4D's 1,224 triangles split evenly over two threads.
+/// Triangles per chunk: small chunks let J4D's 1,224 triangles split evenly over two
+/// threads.
 const TRI_TASK: usize = 64;
 /// Crack elements per chunk (whole groups of [`LANES`]).
 const JOINT_TASK: usize = 8 * LANES;
@@ -136,20 +136,21 @@ impl Simulation {
     pub(crate) fn triangle_forces(&mut self, damping: bool) {
         let mut sigma = std::mem::take(&mut self.state.tri_sigma);
         let (inp, out) = self.force_stage_parts(damping);
-        let chunks = out
-            .tri_f
-            .par_chunks_mut(TRI_TASK)
-            .zip(out.tri_power.par_chunks_mut(TRI_TASK))
-            .zip(out.tri_plastic.par_chunks_mut(TRI_TASK));
+        let chunks = (
+            Chunks::new(out.tri_f, TRI_TASK),
+            Chunks::new(out.tri_power, TRI_TASK),
+            Chunks::new(out.tri_plastic, TRI_TASK),
+        );
         if sigma.is_empty() {
-            chunks
-                .enumerate()
-                .for_each(|(c, ((f, p), h))| inp.triangles(c * TRI_TASK, f, p, h, None));
+            for_each_chunk(chunks, |c, (f, p, h)| {
+                inp.triangles(c * TRI_TASK, f, p, h, None)
+            });
         } else {
-            chunks
-                .zip(sigma.par_chunks_mut(TRI_TASK))
-                .enumerate()
-                .for_each(|(c, (((f, p), h), s))| inp.triangles(c * TRI_TASK, f, p, h, Some(s)));
+            let (f, p, h) = chunks;
+            for_each_chunk(
+                (f, p, h, Chunks::new(&mut sigma, TRI_TASK)),
+                |c, (f, p, h, s)| inp.triangles(c * TRI_TASK, f, p, h, Some(s)),
+            );
         }
         self.state.tri_sigma = sigma;
     }
@@ -164,65 +165,28 @@ impl Simulation {
     /// Crack elements, with irreversible damage and breakage.
     fn crack_stage(&mut self) {
         let (inp, out) = self.force_stage_parts(true);
-        joint_chunks(out.joint_f, out.joint_state, out.joint_intact)
-            .zip(joint_flags(
-                out.joint_broken,
-                out.joint_new_break,
-                out.joint_request,
-            ))
-            .enumerate()
-            .for_each(|(c, ((f, d, i), (b, n, r)))| inp.cracks(c * JOINT_TASK, (f, d, i, b, n, r)));
+        let chunks = (
+            Chunks::new(out.joint_f, JOINT_TASK),
+            Chunks::new(out.joint_state, JOINT_TASK),
+            Chunks::new(out.joint_intact, JOINT_TASK),
+            Chunks::new(out.joint_broken, JOINT_TASK),
+            Chunks::new(out.joint_new_break, JOINT_TASK),
+            Chunks::new(out.joint_request, JOINT_TASK),
+        );
+        for_each_chunk(chunks, |c, chunk| inp.cracks(c * JOINT_TASK, chunk));
     }
 
     /// Stage 3: potential contact forces with friction for every pair.
     pub(crate) fn contact_forces(&mut self) {
         let (inp, out) = self.force_stage_parts(true);
-        pair_chunks(out.pair_f, out.slip, out.friction, out.normal)
-            .enumerate()
-            .for_each(|(c, chunk)| inp.pairs(c * PAIR_TASK, chunk));
+        let chunks = (
+            Chunks::new(out.pair_f, PAIR_TASK),
+            Chunks::new(out.slip, PAIR_TASK),
+            Chunks::new(out.friction, PAIR_TASK),
+            Chunks::new(out.normal, PAIR_TASK),
+        );
+        for_each_chunk(chunks, |c, chunk| inp.pairs(c * PAIR_TASK, chunk));
     }
-}
-
-fn joint_chunks<'a>(
-    f: &'a mut [[f64; 8]],
-    d: &'a mut [[PointState; 3]],
-    intact: &'a mut [bool],
-) -> impl IndexedParallelIterator<
-    Item = (
-        &'a mut [[f64; 8]],
-        &'a mut [[PointState; 3]],
-        &'a mut [bool],
-    ),
-> {
-    f.par_chunks_mut(JOINT_TASK)
-        .zip(d.par_chunks_mut(JOINT_TASK))
-        .zip(intact.par_chunks_mut(JOINT_TASK))
-        .map(|((f, d), i)| (f, d, i))
-}
-
-fn joint_flags<'a>(
-    broken: &'a mut [bool],
-    fresh: &'a mut [bool],
-    request: &'a mut [bool],
-) -> impl IndexedParallelIterator<Item = (&'a mut [bool], &'a mut [bool], &'a mut [bool])> {
-    broken
-        .par_chunks_mut(JOINT_TASK)
-        .zip(fresh.par_chunks_mut(JOINT_TASK))
-        .zip(request.par_chunks_mut(JOINT_TASK))
-        .map(|((b, f), r)| (b, f, r))
-}
-
-fn pair_chunks<'a>(
-    f: &'a mut [[f64; 12]],
-    slip: &'a mut [f64],
-    friction: &'a mut [f64],
-    normal: &'a mut [f64],
-) -> impl IndexedParallelIterator<Item = PairChunk<'a>> {
-    f.par_chunks_mut(PAIR_TASK)
-        .zip(slip.par_chunks_mut(PAIR_TASK))
-        .zip(friction.par_chunks_mut(PAIR_TASK))
-        .zip(normal.par_chunks_mut(PAIR_TASK))
-        .map(|(((f, s), w), n)| (f, s, w, n))
 }
 
 impl Inputs<'_> {

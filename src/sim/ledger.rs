@@ -127,7 +127,6 @@ impl super::Simulation {
     /// Adds the step's work of every tracked crack element, `−Δt Σ_k f_k · (v_k⁻ + v_k⁺)/2`
     /// over its four nodes: the ledger's joint work (booked per node), element by element.
     pub(crate) fn book_joint_work(&mut self) {
-        use rayon::prelude::*;
         let (ids, st, dt) = (&self.arrays.work_joints, &self.state, self.dt);
         if ids.is_empty() {
             return;
@@ -148,11 +147,9 @@ impl super::Simulation {
         if ids.len() < SEQUENTIAL_WORK_BOOKING {
             book(&mut self.ledger.joint_work, ids);
         } else {
-            self.ledger
-                .joint_work
-                .par_chunks_mut(super::arrays::CHUNK)
-                .zip(ids.par_chunks(super::arrays::CHUNK))
-                .for_each(|(work, ids)| book(work, ids));
+            let size = super::arrays::CHUNK;
+            let work = super::team::Chunks::new(&mut self.ledger.joint_work, size);
+            super::team::for_each_chunk((work,), |c, (work,)| book(work, &ids[c * size..]));
         }
     }
 

@@ -14,9 +14,9 @@ mod simulation;
 mod sink;
 mod state;
 mod step;
+mod team;
 mod ties;
 mod timestep;
-mod warm;
 
 pub use arrays::Arrays;
 pub use checks::INERTIA_RATIO;

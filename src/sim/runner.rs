@@ -45,7 +45,7 @@ impl Simulation {
             rows_total: 0,
             last_frame: self.state.time,
         };
-        let mut result = super::warm::with_warm_pool(|| runner.run_phases(self));
+        let mut result = super::team::with_team(|| runner.run_phases(self));
         if let (true, Some(c)) = (timed, &self.clock) {
             eprint!("stage times (FDEM_STAGE_TIMES):\n{}", c.report());
         }

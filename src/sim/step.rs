@@ -1,8 +1,8 @@
 //! One explicit step: every stage is one call.
 use super::arrays::{gather, CHUNK};
 use super::ledger::Partial;
+use super::team::{for_each_chunk, Chunks};
 use super::Simulation;
-use rayon::prelude::*;
 
 /// Largest fraction of its element size a node may move in one step before the run
 /// is declared unstable.
@@ -34,6 +34,12 @@ impl Simulation {
         let r = self.account_step();
         self.lap(5);
         r
+    }
+
+    /// Advances `n` steps with the pool's other workers kept as a team between them (as a
+    /// run does); stops at the first unstable step.
+    pub fn steps(&mut self, n: u64) -> Result<(), String> {
+        super::team::with_team(|| (0..n).try_for_each(|_| self.step()))
     }
 
     /// Adds the time since the last lap to stage `k` when stage timing is on.
@@ -86,76 +92,77 @@ impl Simulation {
         let inv_mass = if ties.on { &ties.inv_mass } else { &a.inv_mass };
         let (fext, pres, tv) = (&load.f_ext, &load.prescribed, &load.target_v);
         let (pair_f, pair_slot_start, pair_slots) = (&c.forces, &c.slot_start, &c.slots);
-        x.par_chunks_mut(CHUNK)
-            .zip(v.par_chunks_mut(CHUNK))
-            .zip(reaction.par_chunks_mut(CHUNK))
-            .zip(partials.par_iter_mut())
-            .enumerate()
-            .for_each(|(c, (((xc, vc), rc), part))| {
-                let mut p = Partial::default();
-                for k in 0..xc.len() {
-                    let i = c * CHUNK + k;
-                    let m = mass[i];
-                    let fe = [fext[i][0] + m * g[0], fext[i][1] + m * g[1]];
-                    let (f, fj, fc) = if ties.on {
-                        let f = if ties.is_tied(i) {
-                            ties.group_force(i)
+        let chunks = (
+            Chunks::new(x, CHUNK),
+            Chunks::new(v, CHUNK),
+            Chunks::new(reaction, CHUNK),
+            Chunks::new(partials, 1),
+        );
+        for_each_chunk(chunks, |c, (xc, vc, rc, part)| {
+            let mut p = Partial::default();
+            for k in 0..xc.len() {
+                let i = c * CHUNK + k;
+                let m = mass[i];
+                let fe = [fext[i][0] + m * g[0], fext[i][1] + m * g[1]];
+                let (f, fj, fc) = if ties.on {
+                    let f = if ties.is_tied(i) {
+                        ties.group_force(i)
+                    } else {
+                        ties.f[i]
+                    };
+                    (f, ties.f_joint[i], ties.f_contact[i])
+                } else {
+                    let ft = gather(tri_slot_start, tri_slots, tri_f, i);
+                    let fj = gather(joint_slot_start, joint_slots, joint_f, i);
+                    let fc = gather(pair_slot_start, pair_slots, pair_f, i);
+                    let f = [ft[0] + fj[0] + fc[0] + fe[0], ft[1] + fj[1] + fc[1] + fe[1]];
+                    (f, fj, fc)
+                };
+                let v0 = vc[k];
+                let vn = if pres[i] == [false; 2] {
+                    // the common case, without branches per direction
+                    let im = inv_mass[i];
+                    [c_v * v0[0] + c_f * f[0] * im, c_v * v0[1] + c_f * f[1] * im]
+                } else {
+                    std::array::from_fn(|d| {
+                        if pres[i][d] {
+                            let vn = tv[i][d] * vf;
+                            rc[k][d] = m * (vn - v0[d]) * inv_dt - f[d];
+                            p.w_sup += rc[k][d] * (0.5 * (v0[d] + vn));
+                            vn
                         } else {
-                            ties.f[i]
-                        };
-                        (f, ties.f_joint[i], ties.f_contact[i])
-                    } else {
-                        let ft = gather(tri_slot_start, tri_slots, tri_f, i);
-                        let fj = gather(joint_slot_start, joint_slots, joint_f, i);
-                        let fc = gather(pair_slot_start, pair_slots, pair_f, i);
-                        let f = [ft[0] + fj[0] + fc[0] + fe[0], ft[1] + fj[1] + fc[1] + fe[1]];
-                        (f, fj, fc)
-                    };
-                    let v0 = vc[k];
-                    let vn = if pres[i] == [false; 2] {
-                        // the common case, without branches per direction
-                        let im = inv_mass[i];
-                        [c_v * v0[0] + c_f * f[0] * im, c_v * v0[1] + c_f * f[1] * im]
-                    } else {
-                        std::array::from_fn(|d| {
-                            if pres[i][d] {
-                                let vn = tv[i][d] * vf;
-                                rc[k][d] = m * (vn - v0[d]) * inv_dt - f[d];
-                                p.w_sup += rc[k][d] * (0.5 * (v0[d] + vn));
-                                vn
-                            } else {
-                                c_v * v0[d] + c_f * f[d] * inv_mass[i]
-                            }
-                        })
-                    };
-                    let avg = [0.5 * (v0[0] + vn[0]), 0.5 * (v0[1] + vn[1])];
-                    if alpha > 0.0 {
-                        for d in 0..2 {
-                            if !pres[i][d] {
-                                p.w_mass += alpha * m * avg[d] * avg[d];
-                            }
+                            c_v * v0[d] + c_f * f[d] * inv_mass[i]
+                        }
+                    })
+                };
+                let avg = [0.5 * (v0[0] + vn[0]), 0.5 * (v0[1] + vn[1])];
+                if alpha > 0.0 {
+                    for d in 0..2 {
+                        if !pres[i][d] {
+                            p.w_mass += alpha * m * avg[d] * avg[d];
                         }
                     }
-                    xc[k] = [xc[k][0] + dt * vn[0], xc[k][1] + dt * vn[1]];
-                    vc[k] = vn;
-                    let speed2 = vn[0] * vn[0] + vn[1] * vn[1];
-                    // works as powers (W); the step's dt multiplies the chunk sums
-                    let power = |f: [f64; 2]| f[0] * avg[0] + f[1] * avg[1];
-                    p.w_joint += power(fj);
-                    p.w_contact += power(fc);
-                    p.w_ext += power(fe);
-                    p.kinetic += 0.5 * m * speed2;
-                    p.vmax = p.vmax.max(speed2);
                 }
-                // motion per step over element size, squared: bounded for the chunk by its
-                // fastest node and smallest element, node by node only when that bound fails
-                p.worst = p.vmax * chunk_hi2[c];
-                let limit2 = (MAX_STEP_MOTION * inv_dt) * (MAX_STEP_MOTION * inv_dt);
-                if !(p.worst <= limit2 && p.kinetic.is_finite()) {
-                    (p.worst, p.worst_node) = fastest_over_size(vc, &hi2[c * CHUNK..], c * CHUNK);
-                }
-                *part = p;
-            });
+                xc[k] = [xc[k][0] + dt * vn[0], xc[k][1] + dt * vn[1]];
+                vc[k] = vn;
+                let speed2 = vn[0] * vn[0] + vn[1] * vn[1];
+                // works as powers (W); the step's dt multiplies the chunk sums
+                let power = |f: [f64; 2]| f[0] * avg[0] + f[1] * avg[1];
+                p.w_joint += power(fj);
+                p.w_contact += power(fc);
+                p.w_ext += power(fe);
+                p.kinetic += 0.5 * m * speed2;
+                p.vmax = p.vmax.max(speed2);
+            }
+            // motion per step over element size, squared: bounded for the chunk by its
+            // fastest node and smallest element, node by node only when that bound fails
+            p.worst = p.vmax * chunk_hi2[c];
+            let limit2 = (MAX_STEP_MOTION * inv_dt) * (MAX_STEP_MOTION * inv_dt);
+            if !(p.worst <= limit2 && p.kinetic.is_finite()) {
+                (p.worst, p.worst_node) = fastest_over_size(vc, &hi2[c * CHUNK..], c * CHUNK);
+            }
+            part[0] = p;
+        });
     }
 
     /// Crack elements inserted on demand: those whose strength the crack stage found
@@ -172,24 +179,25 @@ impl Simulation {
     fn gather_for_ties(&mut self, g: [f64; 2]) {
         let (a, c, st, load) = (&self.arrays, &self.contacts, &self.state, &self.loading);
         let t = &mut self.ties;
-        t.f.par_chunks_mut(CHUNK)
-            .zip(t.f_joint.par_chunks_mut(CHUNK))
-            .zip(t.f_contact.par_chunks_mut(CHUNK))
-            .enumerate()
-            .for_each(|(ch, ((f, fj), fc))| {
-                for k in 0..f.len() {
-                    let i = ch * CHUNK + k;
-                    let ft = gather(&a.tri_slot_start, &a.tri_slots, &st.tri_f, i);
-                    fj[k] = gather(&a.joint_slot_start, &a.joint_slots, &st.joint_f, i);
-                    fc[k] = gather(&c.slot_start, &c.slots, &c.forces, i);
-                    let m = a.mass[i];
-                    let fe = [load.f_ext[i][0] + m * g[0], load.f_ext[i][1] + m * g[1]];
-                    f[k] = [
-                        ft[0] + fj[k][0] + fc[k][0] + fe[0],
-                        ft[1] + fj[k][1] + fc[k][1] + fe[1],
-                    ];
-                }
-            });
+        let chunks = (
+            Chunks::new(&mut t.f, CHUNK),
+            Chunks::new(&mut t.f_joint, CHUNK),
+            Chunks::new(&mut t.f_contact, CHUNK),
+        );
+        for_each_chunk(chunks, |ch, (f, fj, fc)| {
+            for k in 0..f.len() {
+                let i = ch * CHUNK + k;
+                let ft = gather(&a.tri_slot_start, &a.tri_slots, &st.tri_f, i);
+                fj[k] = gather(&a.joint_slot_start, &a.joint_slots, &st.joint_f, i);
+                fc[k] = gather(&c.slot_start, &c.slots, &c.forces, i);
+                let m = a.mass[i];
+                let fe = [load.f_ext[i][0] + m * g[0], load.f_ext[i][1] + m * g[1]];
+                f[k] = [
+                    ft[0] + fj[k][0] + fc[k][0] + fe[0],
+                    ft[1] + fj[k][1] + fc[k][1] + fe[1],
+                ];
+            }
+        });
     }
 
     /// Elastic energy stored in the triangles (J), summed in fixed chunks.

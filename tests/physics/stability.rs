@@ -100,7 +100,9 @@ fn critical_step_is_reported_with_its_limit() {
     );
 }
 
-fn run_with_threads(threads: usize) -> Vec<[f64; 2]> {
+/// The stack's positions after 3000 steps on `threads` threads, the steps taken one by
+/// one (rayon's tasks) or as a run takes them (`team`: the workers kept as a team).
+fn run_with_threads(threads: usize, team: bool) -> Vec<[f64; 2]> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -141,8 +143,12 @@ fn run_with_threads(threads: usize) -> Vec<[f64; 2]> {
         b.phase(PhaseSpec::new("fall", 1.0));
         let mut s = sim(&b);
         s.begin_phase(0);
-        for _ in 0..3000 {
-            s.step().unwrap();
+        if team {
+            s.steps(3000).unwrap();
+        } else {
+            for _ in 0..3000 {
+                s.step().unwrap();
+            }
         }
         s.state.x.clone()
     })
@@ -150,10 +156,13 @@ fn run_with_threads(threads: usize) -> Vec<[f64; 2]> {
 
 #[test]
 fn results_are_bit_identical_for_any_thread_count() {
-    let one = run_with_threads(1);
-    let two = run_with_threads(2);
-    let three = run_with_threads(3);
-    assert!(one == two && two == three);
+    let one = run_with_threads(1, false);
+    for (threads, team) in [(2, false), (3, false), (2, true), (3, true)] {
+        assert!(
+            run_with_threads(threads, team) == one,
+            "{threads} threads, team {team}"
+        );
+    }
 }
 
 /// Two blocks pressed together on a fixed base: contact is the stiffest part.

@@ -1,0 +1,341 @@
+//! A persistent team of threads for the step's stages: each thread keeps its share.
+//!
+//! While a run steps, every other worker of the pool stays in [`with_team`]. A stage
+//! cuts its tasks into one contiguous block per member of the team and publishes them;
+//! each member runs the tasks of its own block, front to back, and then takes what is
+//! left of the others' blocks, so a member that is late (a busy core) is covered. The
+//! caller waits until every task is done: that is the barrier between two stages. Since
+//! a member keeps the same block stage after stage and step after step, the nodes and
+//! elements it works on stay in its core's cache instead of moving between cores, which
+//! is what rayon's stealing did on small models. What a task computes does not depend on
+//! the thread that runs it, so results stay bit-identical for any thread count.
+use std::cell::{Cell, UnsafeCell};
+use std::marker::PhantomData;
+use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// Bits of a block's word for its next task (low) and its end (high).
+const TASK_BITS: u32 = 32;
+const TASK_MASK: u64 = (1 << TASK_BITS) - 1;
+/// Most members a team takes (the pool's workers beyond are left idle).
+const MAX_MEMBERS: usize = 64;
+/// Idle rounds of a helper between two looks at rayon's other work and the OS.
+const SPINS_PER_YIELD: u32 = 256;
+/// How long the caller waits for its helpers to join (other runs may hold the workers).
+const START_WAIT: std::time::Duration = std::time::Duration::from_millis(2);
+/// Set in the member count once the team is formed: a helper arriving later returns.
+const CLOSED: usize = 1 << (usize::BITS - 1);
+
+type Job<'a> = dyn Fn(usize) + Sync + 'a;
+
+/// One member's block of the current stage, `end << 32 | next`, on its own cache line.
+#[repr(align(64))]
+struct Block(AtomicU64);
+
+/// The shared state of one team.
+struct Team {
+    blocks: Vec<Block>,
+    /// Counts the stages published, so that idle helpers watch one word.
+    stage: AtomicUsize,
+    /// Tasks of the current stage finished so far.
+    done: AtomicUsize,
+    /// The current stage's task body; written by the caller only between stages.
+    job: UnsafeCell<Option<&'static Job<'static>>>,
+    /// A panic of a helper's task, raised again on the caller.
+    panic: Mutex<Option<Box<dyn std::any::Any + Send>>>,
+    /// Members so far, the caller included; [`CLOSED`] once the team is formed.
+    members: AtomicUsize,
+    closed: AtomicBool,
+}
+
+// SAFETY: `job` is written by the caller only while no task of the team can run (every
+// task of the previous stage is done, and no block has a task left), and read by a
+// thread only after it claimed a task of the stage that published it.
+unsafe impl Sync for Team {}
+
+thread_local! {
+    /// The team this thread leads, while [`with_team`] runs.
+    static CURRENT: Cell<*const Team> = const { Cell::new(std::ptr::null()) };
+}
+
+/// Runs `f` on a worker of the current pool while the pool's other workers serve the
+/// stages `f` runs through [`for_each_task`].
+pub(crate) fn with_team<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    let wanted = (rayon::current_num_threads() - 1).min(MAX_MEMBERS - 1);
+    let team = Team {
+        blocks: (0..=wanted).map(|_| Block(AtomicU64::new(0))).collect(),
+        stage: AtomicUsize::new(0),
+        done: AtomicUsize::new(0),
+        job: UnsafeCell::new(None),
+        panic: Mutex::new(None),
+        members: AtomicUsize::new(1),
+        closed: AtomicBool::new(false),
+    };
+    let mut out = None;
+    rayon::scope(|s| {
+        for _ in 0..wanted {
+            s.spawn(|_| serve(&team));
+        }
+        // the helpers that have joined within START_WAIT form the team; later ones return
+        let clock = std::time::Instant::now();
+        while team.members.load(Ordering::Acquire) <= wanted && clock.elapsed() < START_WAIT {
+            std::hint::spin_loop();
+        }
+        let _guard = Lead::new(&team);
+        out = Some(f());
+    });
+    out.unwrap()
+}
+
+/// Makes this thread the team's caller, and closes the team however `f` ends.
+struct Lead<'a> {
+    team: &'a Team,
+    outer: *const Team,
+}
+
+impl<'a> Lead<'a> {
+    fn new(team: &'a Team) -> Self {
+        team.members.fetch_or(CLOSED, Ordering::AcqRel);
+        let outer = CURRENT.with(|c| c.replace(team));
+        Lead { team, outer }
+    }
+}
+
+impl Drop for Lead<'_> {
+    fn drop(&mut self) {
+        CURRENT.with(|c| c.set(self.outer));
+        self.team.closed.store(true, Ordering::Release);
+    }
+}
+
+impl Team {
+    /// Members of the formed team, the caller included.
+    fn size(&self) -> usize {
+        (self.members.load(Ordering::Acquire) & !CLOSED).min(self.blocks.len())
+    }
+
+    /// Runs tasks of the current stage, from block `me` first and then from the others;
+    /// returns how many it ran.
+    fn work(&self, me: usize) -> usize {
+        let n = self.size();
+        let mut ran = 0;
+        for k in 0..n {
+            let block = &self.blocks[(me + k) % n].0;
+            while let Some(t) = claim(block) {
+                // SAFETY: the stage that published `job` cannot end before this task is done
+                let job = unsafe { *self.job.get() }.expect("a stage with tasks has a job");
+                if let Err(p) = catch_unwind(AssertUnwindSafe(|| job(t))) {
+                    *self.panic.lock().unwrap_or_else(|e| e.into_inner()) = Some(p);
+                }
+                self.done.fetch_add(1, Ordering::Release);
+                ran += 1;
+            }
+        }
+        ran
+    }
+}
+
+/// Takes the next task of a block, if any is left.
+fn claim(block: &AtomicU64) -> Option<usize> {
+    let mut w = block.load(Ordering::Acquire);
+    loop {
+        let (end, next) = (w >> TASK_BITS, w & TASK_MASK);
+        if next >= end {
+            return None;
+        }
+        match block.compare_exchange_weak(w, w + 1, Ordering::AcqRel, Ordering::Acquire) {
+            Ok(_) => return Some(next as usize),
+            Err(now) => w = now,
+        }
+    }
+}
+
+/// A helper: runs its share of every stage until the team closes.
+fn serve(team: &Team) {
+    let join = |m: usize| (m & CLOSED == 0 && m < team.blocks.len()).then_some(m + 1);
+    let Ok(me) = team
+        .members
+        .fetch_update(Ordering::AcqRel, Ordering::Acquire, join)
+    else {
+        return;
+    };
+    let (mut seen, mut idle) = (0, 0u32);
+    while !team.closed.load(Ordering::Acquire) {
+        let stage = team.stage.load(Ordering::Acquire);
+        if stage != seen {
+            seen = stage;
+            team.work(me);
+            idle = 0;
+            continue;
+        }
+        idle += 1;
+        if idle.is_multiple_of(SPINS_PER_YIELD) {
+            // other parallel work of the caller (frames, studies) may wait in rayon
+            if rayon::yield_now() != Some(rayon::Yield::Executed) {
+                std::thread::yield_now();
+            }
+        } else {
+            std::hint::spin_loop();
+        }
+    }
+}
+
+/// Runs `job(t)` once for every task `t` in `0..tasks`: on the team this thread leads,
+/// or as rayon tasks where it leads none. Returns when every task is done.
+pub(crate) fn for_each_task(tasks: usize, job: &Job<'_>) {
+    let team = CURRENT.with(|c| c.get());
+    // SAFETY: CURRENT points at the team of a running `with_team` on this thread
+    let team = unsafe { team.as_ref() };
+    match team {
+        Some(t) if tasks > 1 && t.size() > 1 => run_stage(t, tasks, job),
+        _ if tasks > 1 && rayon::current_num_threads() > 1 => {
+            use rayon::prelude::*;
+            (0..tasks).into_par_iter().for_each(job)
+        }
+        _ => (0..tasks).for_each(job),
+    }
+}
+
+/// Publishes a stage of `tasks` tasks, runs the caller's share and waits for its end.
+fn run_stage(team: &Team, tasks: usize, job: &Job<'_>) {
+    // SAFETY: the job lives until this function returns, and every task that reads it
+    // is done before then (the wait below); it is cleared before returning
+    let job: &'static Job<'static> =
+        unsafe { std::mem::transmute::<&Job<'_>, &'static Job<'static>>(job) };
+    unsafe { *team.job.get() = Some(job) };
+    team.done.store(0, Ordering::Relaxed);
+    let n = team.size();
+    for (k, b) in team.blocks[..n].iter().enumerate() {
+        let (start, end) = (k * tasks / n, (k + 1) * tasks / n);
+        b.0.store(
+            ((end as u64) << TASK_BITS) | start as u64,
+            Ordering::Release,
+        );
+    }
+    team.stage.fetch_add(1, Ordering::Release);
+    team.work(0);
+    while team.done.load(Ordering::Acquire) < tasks {
+        std::hint::spin_loop();
+    }
+    unsafe { *team.job.get() = None };
+    if let Some(p) = team.panic.lock().unwrap_or_else(|e| e.into_inner()).take() {
+        resume_unwind(p);
+    }
+}
+
+/// A mutable slice cut into chunks of `size` that the tasks of one stage take by index.
+pub(crate) struct Chunks<'a, T> {
+    ptr: *mut T,
+    len: usize,
+    size: usize,
+    _borrow: PhantomData<&'a mut [T]>,
+}
+
+// SAFETY: a chunk is handed to one task only (see `Parts`), so sharing the view between
+// threads shares nothing mutable twice
+unsafe impl<T: Send> Sync for Chunks<'_, T> {}
+
+impl<'a, T> Chunks<'a, T> {
+    pub(crate) fn new(slice: &'a mut [T], size: usize) -> Self {
+        assert!(size > 0, "chunks of zero size");
+        Chunks {
+            ptr: slice.as_mut_ptr(),
+            len: slice.len(),
+            size,
+            _borrow: PhantomData,
+        }
+    }
+
+    fn count(&self) -> usize {
+        self.len.div_ceil(self.size)
+    }
+
+    /// Chunk `c`. SAFETY: no two live results for the same `c`.
+    unsafe fn get(&self, c: usize) -> &'a mut [T] {
+        let start = c * self.size;
+        let n = self.size.min(self.len - start);
+        unsafe { std::slice::from_raw_parts_mut(self.ptr.add(start), n) }
+    }
+}
+
+/// Chunked slices that a stage walks together, like rayon's zipped `par_chunks_mut`.
+pub(crate) trait Parts: Sync {
+    type Item;
+    /// Chunks common to all the slices (the shortest count).
+    fn count(&self) -> usize;
+    /// SAFETY: called at most once per index.
+    unsafe fn get(&self, c: usize) -> Self::Item;
+}
+
+macro_rules! parts_for_tuple {
+    ($($t:ident $i:tt),+) => {
+        impl<'a, $($t: Send),+> Parts for ($(Chunks<'a, $t>,)+) {
+            type Item = ($(&'a mut [$t],)+);
+            fn count(&self) -> usize {
+                [$(self.$i.count()),+].into_iter().min().unwrap_or(0)
+            }
+            unsafe fn get(&self, c: usize) -> Self::Item {
+                unsafe { ($(self.$i.get(c),)+) }
+            }
+        }
+    };
+}
+parts_for_tuple!(A 0);
+parts_for_tuple!(A 0, B 1);
+parts_for_tuple!(A 0, B 1, C 2);
+parts_for_tuple!(A 0, B 1, C 2, D 3);
+parts_for_tuple!(A 0, B 1, C 2, D 3, E 4);
+parts_for_tuple!(A 0, B 1, C 2, D 3, E 4, F 5);
+
+/// Runs `f(c, chunks)` for every chunk index `c` of `parts`, each index once, on the
+/// team (or rayon) through [`for_each_task`].
+pub(crate) fn for_each_chunk<P: Parts>(parts: P, f: impl Fn(usize, P::Item) + Sync) {
+    let n = parts.count();
+    // SAFETY: for_each_task runs every index in 0..n exactly once
+    for_each_task(n, &|c| f(c, unsafe { parts.get(c) }));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_chunk_is_visited_once_on_a_team_and_without_one() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(3)
+            .build()
+            .unwrap();
+        for on_team in [true, false] {
+            let (mut a, mut b) = (vec![0u32; 1000], vec![0u64; 40]);
+            let mut body = || {
+                for _ in 0..50 {
+                    for_each_chunk(
+                        (Chunks::new(&mut a, 25), Chunks::new(&mut b, 1)),
+                        |c, (a, b)| {
+                            a.iter_mut().for_each(|v| *v += 1);
+                            b[0] += c as u64;
+                        },
+                    );
+                }
+            };
+            pool.install(|| if on_team { with_team(body) } else { body() });
+            assert!(a.iter().all(|&v| v == 50));
+            assert!(b.iter().enumerate().all(|(c, &v)| v == 50 * c as u64));
+        }
+    }
+
+    #[test]
+    fn a_panicking_task_panics_the_caller_and_the_team_ends() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let r = pool.install(|| {
+            catch_unwind(AssertUnwindSafe(|| {
+                with_team(|| for_each_task(64, &|t| assert!(t != 40, "task 40")))
+            }))
+        });
+        assert!(r.is_err());
+    }
+}
