@@ -68,11 +68,12 @@ pub(crate) fn gather<const W: usize>(
         return f;
     }
     // slot s is element s / (W/2), node s % (W/2): pair s of the flattened buffer
-    let flat = buf.as_flattened();
-    for &s in &slots[start[node] as usize..start[node + 1] as usize] {
-        let l = 2 * s as usize;
-        f[0] += flat[l];
-        f[1] += flat[l + 1];
+    let (pairs, _) = buf.as_flattened().as_chunks::<2>();
+    let row = &start[node..node + 2];
+    for &s in &slots[row[0] as usize..row[1] as usize] {
+        let p = pairs[s as usize];
+        f[0] += p[0];
+        f[1] += p[1];
     }
     f
 }
