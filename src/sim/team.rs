@@ -33,13 +33,18 @@ type Job<'a> = dyn Fn(usize) + Sync + 'a;
 #[repr(align(64))]
 struct Block(AtomicU64);
 
+/// A counter on its own cache line, so that the threads spinning on one do not slow the
+/// threads writing another.
+#[repr(align(64))]
+struct Padded(AtomicUsize);
+
 /// The shared state of one team.
 struct Team {
     blocks: Vec<Block>,
     /// Counts the stages published, so that idle helpers watch one word.
-    stage: AtomicUsize,
+    stage: Padded,
     /// Tasks of the current stage finished so far.
-    done: AtomicUsize,
+    done: Padded,
     /// The current stage's task body; written by the caller only between stages.
     job: UnsafeCell<Option<&'static Job<'static>>>,
     /// A panic of a helper's task, raised again on the caller.
@@ -65,8 +70,8 @@ pub(crate) fn with_team<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     let wanted = (rayon::current_num_threads() - 1).min(MAX_MEMBERS - 1);
     let team = Team {
         blocks: (0..=wanted).map(|_| Block(AtomicU64::new(0))).collect(),
-        stage: AtomicUsize::new(0),
-        done: AtomicUsize::new(0),
+        stage: Padded(AtomicUsize::new(0)),
+        done: Padded(AtomicUsize::new(0)),
         job: UnsafeCell::new(None),
         panic: Mutex::new(None),
         members: AtomicUsize::new(1),
@@ -128,7 +133,7 @@ impl Team {
                 if let Err(p) = catch_unwind(AssertUnwindSafe(|| job(t))) {
                     *self.panic.lock().unwrap_or_else(|e| e.into_inner()) = Some(p);
                 }
-                self.done.fetch_add(1, Ordering::Release);
+                self.done.0.fetch_add(1, Ordering::Release);
                 ran += 1;
             }
         }
@@ -162,7 +167,7 @@ fn serve(team: &Team) {
     };
     let (mut seen, mut idle) = (0, 0u32);
     while !team.closed.load(Ordering::Acquire) {
-        let stage = team.stage.load(Ordering::Acquire);
+        let stage = team.stage.0.load(Ordering::Acquire);
         if stage != seen {
             seen = stage;
             team.work(me);
@@ -204,7 +209,7 @@ fn run_stage(team: &Team, tasks: usize, job: &Job<'_>) {
     let job: &'static Job<'static> =
         unsafe { std::mem::transmute::<&Job<'_>, &'static Job<'static>>(job) };
     unsafe { *team.job.get() = Some(job) };
-    team.done.store(0, Ordering::Relaxed);
+    team.done.0.store(0, Ordering::Relaxed);
     let n = team.size();
     for (k, b) in team.blocks[..n].iter().enumerate() {
         let (start, end) = (k * tasks / n, (k + 1) * tasks / n);
@@ -213,9 +218,9 @@ fn run_stage(team: &Team, tasks: usize, job: &Job<'_>) {
             Ordering::Release,
         );
     }
-    team.stage.fetch_add(1, Ordering::Release);
+    team.stage.0.fetch_add(1, Ordering::Release);
     team.work(0);
-    while team.done.load(Ordering::Acquire) < tasks {
+    while team.done.0.load(Ordering::Acquire) < tasks {
         std::hint::spin_loop();
     }
     unsafe { *team.job.get() = None };
