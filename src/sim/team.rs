@@ -7,7 +7,8 @@
 //! caller waits until every task is done: that is the barrier between two stages. Since
 //! a member keeps the same block stage after stage and step after step, the nodes and
 //! elements it works on stay in its core's cache instead of moving between cores, which
-//! is what rayon's stealing did on small models. What a task computes does not depend on
+//! is what rayon's stealing did on small models. A helper joins whenever its worker
+//! gets to it; until then the stages run as rayon tasks. What a task computes does not depend on
 //! the thread that runs it, so results stay bit-identical for any thread count.
 use std::cell::{Cell, UnsafeCell};
 use std::marker::PhantomData;
@@ -22,10 +23,6 @@ const TASK_MASK: u64 = (1 << TASK_BITS) - 1;
 const MAX_MEMBERS: usize = 64;
 /// Idle rounds of a helper between two looks at rayon's other work and the OS.
 const SPINS_PER_YIELD: u32 = 256;
-/// How long the caller waits for its helpers to join (other runs may hold the workers).
-const START_WAIT: std::time::Duration = std::time::Duration::from_millis(2);
-/// Set in the member count once the team is formed: a helper arriving later returns.
-const CLOSED: usize = 1 << (usize::BITS - 1);
 
 type Job<'a> = dyn Fn(usize) + Sync + 'a;
 
@@ -49,7 +46,7 @@ struct Team {
     job: UnsafeCell<Option<&'static Job<'static>>>,
     /// A panic of a helper's task, raised again on the caller.
     panic: Mutex<Option<Box<dyn std::any::Any + Send>>>,
-    /// Members so far, the caller included; [`CLOSED`] once the team is formed.
+    /// Members so far, the caller included (a helper may join at any stage).
     members: AtomicUsize,
     closed: AtomicBool,
 }
@@ -79,13 +76,11 @@ pub(crate) fn with_team<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     };
     let mut out = None;
     rayon::scope(|s| {
+        // a helper joins whenever its worker gets to it (a woken worker can take
+        // milliseconds on a busy machine, and a worker busy with another run may never
+        // come): the caller does not wait for it, and stages run on whoever is there
         for _ in 0..wanted {
             s.spawn(|_| serve(&team));
-        }
-        // the helpers that have joined within START_WAIT form the team; later ones return
-        let clock = std::time::Instant::now();
-        while team.members.load(Ordering::Acquire) <= wanted && clock.elapsed() < START_WAIT {
-            std::hint::spin_loop();
         }
         let _guard = Lead::new(&team);
         out = Some(f());
@@ -101,7 +96,6 @@ struct Lead<'a> {
 
 impl<'a> Lead<'a> {
     fn new(team: &'a Team) -> Self {
-        team.members.fetch_or(CLOSED, Ordering::AcqRel);
         let outer = CURRENT.with(|c| c.replace(team));
         Lead { team, outer }
     }
@@ -117,7 +111,7 @@ impl Drop for Lead<'_> {
 impl Team {
     /// Members of the formed team, the caller included.
     fn size(&self) -> usize {
-        (self.members.load(Ordering::Acquire) & !CLOSED).min(self.blocks.len())
+        self.members.load(Ordering::Acquire).min(self.blocks.len())
     }
 
     /// Runs tasks of the current stage, from block `me` first and then from the others;
@@ -158,7 +152,8 @@ fn claim(block: &AtomicU64) -> Option<usize> {
 
 /// A helper: runs its share of every stage until the team closes.
 fn serve(team: &Team) {
-    let join = |m: usize| (m & CLOSED == 0 && m < team.blocks.len()).then_some(m + 1);
+    let open = !team.closed.load(Ordering::Acquire);
+    let join = |m: usize| (open && m < team.blocks.len()).then_some(m + 1);
     let Ok(me) = team
         .members
         .fetch_update(Ordering::AcqRel, Ordering::Acquire, join)
