@@ -136,7 +136,59 @@ enum Command {
         /// Run a shipped script instead (`facade`, `j4d`, … of scripts/), into out/bench/NAME.
         #[arg(long, conflicts_with_all = ["size", "steps", "stages"])]
         case: Option<String>,
+        /// Run N rounds and print every run, then best and median per thread count.
+        #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+        repeat: u32,
+        /// Thread counts to alternate within each round, e.g. 1,2 (default: --threads).
+        #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = clap::value_parser!(u32).range(1..))]
+        thread_counts: Vec<u32>,
     },
+}
+
+/// `fdem bench --repeat N [--thread-counts LIST]`: the reference scene or a case, run
+/// `N` rounds with the thread counts alternating, reported as best and median.
+fn repeated_bench(
+    size: u32,
+    steps: u64,
+    case: Option<&str>,
+    rounds: u32,
+    counts: &[u32],
+) -> ExitCode {
+    let counts: Vec<usize> = if counts.is_empty() {
+        vec![rayon::current_num_threads()]
+    } else {
+        counts.iter().map(|&t| t as usize).collect()
+    };
+    let root = project_root();
+    let result = match case {
+        Some(name) => {
+            fdem::bench::repeat(&format!("case {name}"), rounds as usize, &counts, || {
+                let r = fdem::bench::run_case(&root, name, &PathBuf::from("out/bench").join(name))?;
+                Ok((
+                    r.counts.1 as f64 * r.steps as f64 / r.wall_time,
+                    r.wall_time,
+                ))
+            })
+        }
+        None => {
+            let what = format!("reference scene {size}x{size}, {steps} steps");
+            fdem::bench::repeat(&what, rounds as usize, &counts, || {
+                let r = fdem::bench::run_reference(size as usize, steps, false)?;
+                Ok((r.triangle_steps_per_s(), r.wall_time))
+            })
+        }
+    };
+    match result {
+        Ok(r) => {
+            println!("{r}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            let unstable = matches!(e, fdem::FdemError::Unstable { .. });
+            ExitCode::from(if unstable { 3 } else { 2 })
+        }
+    }
 }
 
 /// What `fdem script` and `fdem check` share: parameters, limits and where modules are found.
@@ -242,7 +294,12 @@ fn main() -> ExitCode {
             bandwidth,
             stages,
             case,
+            repeat,
+            thread_counts,
         } => {
+            if repeat > 1 || !thread_counts.is_empty() {
+                return repeated_bench(size, steps, case.as_deref(), repeat, &thread_counts);
+            }
             if bandwidth {
                 println!(
                     "memory bandwidth (triad, {} threads): {:.1} GB/s",

@@ -1,4 +1,7 @@
 //! The reference benchmark scene (comparable with Y2D) and its throughput.
+mod repeat;
+pub use repeat::{repeat, Repeated};
+
 use crate::fem::Orthotropic;
 use crate::geometry::{Mesher, Polygon};
 use crate::joint::CrackLaw;

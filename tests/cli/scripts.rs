@@ -484,6 +484,42 @@ s.run("again");
     );
 }
 
+/// `fdem bench --repeat` alternates the thread counts and reports best and median of each.
+#[test]
+fn repeated_bench_reports_best_and_median_per_thread_count() {
+    let o = super::run_fdem([
+        "bench",
+        "--size",
+        "6",
+        "--steps",
+        "100",
+        "--repeat",
+        "2",
+        "--thread-counts",
+        "1,2",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let runs: Vec<&str> = text
+        .lines()
+        .filter(|l| l.trim_start().starts_with("run "))
+        .collect();
+    assert_eq!(runs.len(), 4, "{text}");
+    assert!(
+        runs[0].contains("1 threads") && runs[1].contains("2 threads"),
+        "{text}"
+    );
+    assert!(
+        text.contains("1 threads: best") && text.contains("x 1 threads"),
+        "{text}"
+    );
+    let rate: f64 = text.lines().last().unwrap().trim().parse().unwrap();
+    assert!(rate > 0.0, "{text}");
+    // a thread count of zero is refused by the command line
+    let o = super::run_fdem(["bench", "--thread-counts", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
 /// `fdem bench` runs the reference scene and ends with its triangle-steps per second.
 #[test]
 fn bench_prints_its_rate_last() {
