@@ -8,8 +8,8 @@
 //! a member keeps the same block stage after stage and step after step, the nodes and
 //! elements it works on stay in its core's cache instead of moving between cores, which
 //! is what rayon's stealing did on small models. A helper joins whenever its worker
-//! gets to it; until then the stages run as rayon tasks. What a task computes does not depend on
-//! the thread that runs it, so results stay bit-identical for any thread count.
+//! gets to it; until then the stages run as rayon tasks. What a task computes does not
+//! depend on the thread that runs it, so results stay bit-identical for any thread count.
 use std::cell::{Cell, UnsafeCell};
 use std::marker::PhantomData;
 use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
