@@ -178,9 +178,15 @@ fn repeated_bench(
             })
         }
     };
-    match result {
-        Ok(r) => {
-            println!("{r}");
+    bench_exit(result.map(|r| r.to_string()))
+}
+
+/// Prints a benchmark's report, or its error in one line: exit code 3 when the run went
+/// unstable, 2 otherwise.
+fn bench_exit(report: fdem::Result<String>) -> ExitCode {
+    match report {
+        Ok(text) => {
+            println!("{text}");
             ExitCode::SUCCESS
         }
         Err(e) => {
@@ -318,17 +324,7 @@ fn main() -> ExitCode {
                     fdem::bench::run_reference(size as usize, steps, stages).map(|r| r.to_string())
                 }
             };
-            match report {
-                Ok(text) => {
-                    println!("{text}");
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    let unstable = matches!(e, fdem::FdemError::Unstable { .. });
-                    ExitCode::from(if unstable { 3 } else { 2 })
-                }
-            }
+            bench_exit(report)
         }
         Command::Sweep { out, reuse, docs } => exit(
             fdem::study::sweep::run(&project_root(), &out, reuse, docs),
