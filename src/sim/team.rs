@@ -114,11 +114,9 @@ impl Team {
         self.members.load(Ordering::Acquire).min(self.blocks.len())
     }
 
-    /// Runs tasks of the current stage, from block `me` first and then from the others;
-    /// returns how many it ran.
-    fn work(&self, me: usize) -> usize {
+    /// Runs tasks of the current stage, from block `me` first and then from the others.
+    fn work(&self, me: usize) {
         let n = self.size();
-        let mut ran = 0;
         for k in 0..n {
             let block = &self.blocks[(me + k) % n].0;
             while let Some(t) = claim(block) {
@@ -128,10 +126,8 @@ impl Team {
                     *self.panic.lock().unwrap_or_else(|e| e.into_inner()) = Some(p);
                 }
                 self.done.0.fetch_add(1, Ordering::Release);
-                ran += 1;
             }
         }
-        ran
     }
 }
 
