@@ -164,10 +164,7 @@ fn repeated_bench(
         Some(name) => {
             fdem::bench::repeat(&format!("case {name}"), rounds as usize, &counts, || {
                 let r = fdem::bench::run_case(&root, name, &PathBuf::from("out/bench").join(name))?;
-                Ok((
-                    r.counts.1 as f64 * r.steps as f64 / r.wall_time,
-                    r.wall_time,
-                ))
+                Ok((r.triangle_steps_per_s(), r.wall_time))
             })
         }
         None => {

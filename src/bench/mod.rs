@@ -201,6 +201,13 @@ pub struct CaseReport {
     pub peak_memory: Option<u64>,
 }
 
+impl CaseReport {
+    /// Triangle-steps per second of the case's run.
+    pub fn triangle_steps_per_s(&self) -> f64 {
+        self.counts.1 as f64 * self.steps as f64 / self.wall_time
+    }
+}
+
 impl std::fmt::Display for CaseReport {
     /// Like [`BenchReport`]: triangle-steps per second alone on the last line.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -220,7 +227,7 @@ impl std::fmt::Display for CaseReport {
         )?;
         write_memory(f, self.peak_memory, t)?;
         writeln!(f, "triangle-steps/s")?;
-        write!(f, "{:.0}", t as f64 * self.steps as f64 / self.wall_time)
+        write!(f, "{:.0}", self.triangle_steps_per_s())
     }
 }
 
