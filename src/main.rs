@@ -137,10 +137,10 @@ enum Command {
         #[arg(long, conflicts_with_all = ["size", "steps", "stages"])]
         case: Option<String>,
         /// Run N rounds and print every run, then best and median per thread count.
-        #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+        #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..), conflicts_with_all = ["stages", "bandwidth"])]
         repeat: u32,
         /// Thread counts to alternate within each round, e.g. 1,2 (default: --threads).
-        #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = clap::value_parser!(u32).range(1..))]
+        #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = clap::value_parser!(u32).range(1..), conflicts_with_all = ["stages", "bandwidth"])]
         thread_counts: Vec<u32>,
     },
 }

@@ -518,6 +518,9 @@ fn repeated_bench_reports_best_and_median_per_thread_count() {
     // a thread count of zero is refused by the command line
     let o = super::run_fdem(["bench", "--thread-counts", "0"]);
     assert_eq!(o.status.code(), Some(2));
+    // and so are the options a repeated run would ignore
+    let o = super::run_fdem(["bench", "--repeat", "2", "--stages"]);
+    assert_eq!(o.status.code(), Some(2));
 }
 
 /// `fdem bench` runs the reference scene and ends with its triangle-steps per second.
