@@ -81,7 +81,7 @@ enum Command {
         #[arg(long)]
         at: Option<String>,
     },
-    /// Runs the validation walls (about 7 minutes) and writes validation.md into OUT (docs/ with --docs).
+    /// Runs the validation walls (about 15 minutes on 2 cores) and writes validation.md into OUT (docs/ with --docs).
     Validate {
         /// Folder for the runs and their recordings.
         #[arg(long, default_value = "out/validation")]
@@ -93,7 +93,7 @@ enum Command {
         #[arg(long)]
         docs: bool,
     },
-    /// Runs the J4D and dry-stone speed–accuracy sweeps (about 4 minutes) and writes speed-accuracy.md into OUT (docs/ with --docs).
+    /// Runs the J4D and dry-stone speed–accuracy sweeps (about 6 minutes on 2 cores) and writes speed-accuracy.md into OUT (docs/ with --docs).
     Sweep {
         /// Folder for the runs.
         #[arg(long, default_value = "out/sweep")]

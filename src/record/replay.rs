@@ -19,7 +19,7 @@ pub struct RecordedFrame {
     /// Stress `[σx, σy, τxy]` of each triangle, flat (Pa).
     #[serde(default)]
     pub stress_pa: Vec<f32>,
-    /// Largest compressive strain reached by each triangle (either axis).
+    /// Equivalent plastic strain κ of each triangle's compression law (0 until it crushes).
     #[serde(default)]
     pub compression_strain: Vec<f32>,
     /// Nodes that carry a contact force, and that force, flat `[fx, fy, …]` (N).
@@ -73,7 +73,6 @@ impl Topology {
 }
 
 impl RecordedFrame {
-    /// The recorded form of a live frame (single precision).
     /// The compressive principal stress of each of `n` triangles (Pa; 0 where the frame
     /// holds no stress).
     pub fn triangle_compression(&self, n: usize) -> Vec<f64> {
@@ -86,6 +85,7 @@ impl RecordedFrame {
             .collect()
     }
 
+    /// The recorded form of a live frame (single precision).
     pub fn from_frame(f: &super::Frame) -> Self {
         Self {
             step: f.step,

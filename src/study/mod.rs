@@ -2,6 +2,7 @@
 //! `fdem sweep` (the speed–accuracy sweeps), each a list of named script cases.
 pub mod cases;
 mod convergence;
+pub mod corners;
 mod insertion;
 pub mod mechanisms;
 pub mod reference;

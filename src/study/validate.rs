@@ -98,24 +98,9 @@ fn crack_sequence(rec: &Recording) -> Vec<(String, f64)> {
     seen
 }
 
+/// The frame of `rec` nearest to top displacement `mm` (the last one if it has no curve).
 fn frame_near_displacement(rec: &Recording, mm: f64) -> usize {
-    let disp = rec.columns.iter().position(|c| c == "displacement_m");
-    let step_col = rec.columns.iter().position(|c| c == "step");
-    let (Some(d), Some(s)) = (disp, step_col) else {
-        return rec.frames.len().saturating_sub(1);
-    };
-    let row = rec
-        .rows
-        .iter()
-        .min_by(|a, b| (a[d] * 1e3 - mm).abs().total_cmp(&(b[d] * 1e3 - mm).abs()));
-    let step = row.map_or(0.0, |r| r[s]);
-    (0..rec.frames.len())
-        .min_by(|&a, &b| {
-            (rec.frames[a].step as f64 - step)
-                .abs()
-                .total_cmp(&(rec.frames[b].step as f64 - step).abs())
-        })
-        .unwrap_or(0)
+    super::corners::frame_near(rec, mm).map_or(rec.frames.len().saturating_sub(1), |(k, _)| k)
 }
 
 fn err_pct(v: f64, r: f64) -> String {
@@ -391,6 +376,13 @@ The assumption moves neither wall by more than a few per cent, so it does not ex
         .collect();
     let (pdb, _) = peak(get(results, "dry_beam"));
     let _ = writeln!(md, "## Where the work goes at the peak (J4D, J7D)\n\nWork absorbed so far by each mechanism at the row of the smoothed peak (the `*_work_J` columns that `--set works=true` adds to the walls' curve.csv: the crack elements by kind, each the elastic energy they hold plus what they dissipated in fracture and friction; `crushing_J`, `contact_work_J`, `strain_J`, `kinetic_J`), and its share of the work put in by the supports and loads; the shares add up to 100 % less the energy balance's residual (below 1 %) and rounding.\n\n{}\n{}", super::mechanisms::table(&[("J4D", get(results, "j4d")), ("J7D", get(results, "j7d"))]), super::mechanisms::units_share(get(results, "j4d"), get(results, "j7d")));
+    let (rec4, rec7) = (
+        read_recording(&out.join("j4d").join("run.mcap"))?,
+        read_recording(&out.join("j7d").join("run.mcap"))?,
+    );
+    let (d4, d7) = (peak(get(results, "j4d")).1, peak(get(results, "j7d")).1);
+    let fc = 10.5e6; // Table 1: fcx = fcy of the TU Eindhoven brick
+    let _ = writeln!(md, "## Compressive stress at the corners (J4D, J7D)\n\nThe largest principal compression in the units at the wall's two compressed corners, each a square of two courses ({:.0} mm): the toe at the bottom right, and the top left corner under the pushed beam; the largest anywhere in the units; and how many unit triangles are on the crushing surface (κ > 0: past σb = fc/3 of the compression law). From the recordings, at the frame nearest to each displacement; fc = 10.5 MPa (Table 1). The added vertical force is the held beam's reaction on top of the pre-compression.\n\n| wall | at δ (mm) | force (kN) | added vertical force (kN) | toe, bottom right (MPa) | top left corner (MPa) | anywhere in the units (MPa) | unit triangles crushing |\n|---|---|---|---|---|---|---|---|\n{}{}", 1e3 * super::corners::CORNER_SIDE, super::corners::rows("J4D", &rec4, &[("", 1.0), ("", 2.0), ("peak", d4)], fc), super::corners::rows("J7D", &rec7, &[("", 1.0), ("peak", d7)], fc));
     let _ = writeln!(md, "## Dry-stone wall: vertical load and loading\n\nThe beam is pushed at one point (its lower left corner) so that it may rotate and lift, with the vertical load constant. The sliding bound is μ (N + W) with the stones' and the beam's weight W = 6.7 kN.\n\n| vertical load (kN) | peak (kN) | sliding bound μ(N + W) (kN) | peak / bound |\n|---|---|---|---|");
     for (n, p) in &dry_rows {
         let bound = 0.62 * (n + 6.7);
@@ -405,9 +397,8 @@ The assumption moves neither wall by more than a few per cent, so it does not ex
     // crack sequence and pictures
     let _ = writeln!(md, "## Crack sequence\n\nThe paper: horizontal tensile cracks in the bottom and top bed joints first, then a diagonal stepped crack that runs through units and leads to collapse. First broken crack element of each kind, from the recording (`fdem replay out/validation/j4d/run.mcap`):\n");
     let mut beams_first = false;
-    for id in ["j4d", "j7d"] {
-        let rec = read_recording(&out.join(id).join("run.mcap"))?;
-        let seq = crack_sequence(&rec);
+    for (id, rec) in [("j4d", &rec4), ("j7d", &rec7)] {
+        let seq = crack_sequence(rec);
         if id == "j4d" {
             beams_first = seq.len() >= 2
                 && seq[..2]
@@ -425,23 +416,20 @@ The assumption moves neither wall by more than a few per cent, so it does not ex
         );
     }
     let _ = writeln!(md, "\nThe paper's sequence for J4D/J5D, bed joints against both beams before any other crack element: {}.", if beams_first { "yes" } else { "**no**" });
-    let rec = read_recording(&out.join("j4d").join("run.mcap"))?;
-    let (_, dpk) = peak(get(results, "j4d"));
-    let k = frame_near_displacement(&rec, dpk + 0.3);
-    render_frame(&rec, k, &img.join("j4d_breakdown.png"))?;
+    let (rec, dpk) = (&rec4, d4);
+    let k = frame_near_displacement(rec, dpk + 0.3);
+    render_frame(rec, k, &img.join("j4d_breakdown.png"))?;
     let _ = writeln!(md, "\n### J4D crack pattern just after the peak ({:.1} mm)\n\nBroken crack elements red, damaged (D > 0.5) orange, deformation at true scale.\n\n![J4D after the peak](img/validation/j4d_breakdown.png)\n", dpk + 0.3);
     let _ = writeln!(md, "### J4D collapse sequence (the paper's Figure 8)\n");
     for mm in [18.0, 21.0, 24.0] {
-        let k = frame_near_displacement(&rec, mm);
+        let k = frame_near_displacement(rec, mm);
         let file = format!("j4d_{mm:.0}mm.png");
-        render_frame(&rec, k, &img.join(&file))?;
+        render_frame(rec, k, &img.join(&file))?;
         let _ = writeln!(
             md,
             "δ = {mm:.0} mm:\n\n![J4D at {mm:.0} mm](img/validation/{file})\n"
         );
     }
-    let rec7 = read_recording(&out.join("j7d").join("run.mcap"))?;
-    let (_, d7) = peak(get(results, "j7d"));
     render_frame(
         &rec7,
         frame_near_displacement(&rec7, d7 + 0.3),
