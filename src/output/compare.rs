@@ -2,6 +2,7 @@
 use super::plot::{png, Drawn};
 use crate::error::Result;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 /// A curve `(label, points)` in the chart's units.
@@ -165,7 +166,13 @@ pub fn pareto_png(path: &Path, title: &str, quantity: &str, trials: &[Trial]) ->
             let style = ("sans-serif", 13)
                 .into_font()
                 .color(if on { &COLOURS[0] } else { &BLACK });
-            chart.draw_series([Text::new(t.0.clone(), (t.1 * 1.03, y(t.2) * 1.08), style)])?;
+            // labels of the slowest runs go to the left of their point, inside the chart
+            let (x, style) = if t.1 > t1 / 3.0 {
+                (t.1 / 1.03, style.pos(Pos::new(HPos::Right, VPos::Top)))
+            } else {
+                (t.1 * 1.03, style)
+            };
+            chart.draw_series([Text::new(t.0.clone(), (x, y(t.2) * 1.08), style)])?;
         }
         Ok(())
     })
