@@ -11,13 +11,15 @@ pub type Curve = (String, Vec<(f64, f64)>);
 /// A horizontal reference band `(label, low, high)`.
 pub type Band = (String, f64, f64);
 
-const COLOURS: [RGBColor; 6] = [
+const COLOURS: [RGBColor; 8] = [
     RGBColor(200, 30, 40),
     RGBColor(30, 90, 200),
     RGBColor(20, 150, 60),
     RGBColor(160, 60, 190),
     RGBColor(230, 130, 0),
     RGBColor(90, 90, 90),
+    RGBColor(0, 160, 170),
+    RGBColor(140, 90, 40),
 ];
 
 /// The legend box of a chart on linear axes.

@@ -19,19 +19,29 @@ pub fn plateau_force(o: &Outcome) -> f64 {
 /// The charts end here (mm): the default J4D run goes on to collapse at 24 mm.
 const CHART_MM: f64 = 8.0;
 
-/// The meshes of every series, in the order of its runs.
-pub(super) const MESHES: [&str; 5] = [
+/// The meshes of every series, in the order of its runs; the insertion runs use the first
+/// five.
+pub(super) const MESHES: [&str; 7] = [
     "[4, 2] grid per unit (default)",
     "[6, 3] grid per unit",
     "[8, 4] grid per unit",
     "Delaunay, 40 mm",
     "Delaunay, 30 mm",
+    "[12, 6] grid per unit",
+    "[16, 8] grid per unit",
 ];
 
-/// One wall and restraint: its runs on the five meshes.
+/// Indices in [`MESHES`] of the last structured refinement, [12, 6] → [16, 8].
+const LAST_REFINEMENT: (usize, usize) = (5, 6);
+
+/// Indices in [`MESHES`] of the grids that halve the element size twice: [4, 2], [8, 4],
+/// [16, 8].
+const HALVINGS: [usize; 3] = [0, 2, 6];
+
+/// One wall and restraint: its runs on the seven meshes.
 struct Series {
     title: &'static str,
-    ids: [&'static str; 5],
+    ids: [&'static str; 7],
 }
 
 const SERIES: [Series; 3] = [
@@ -43,6 +53,8 @@ const SERIES: [Series; 3] = [
             "j4d_8x4",
             "j4d_delaunay",
             "j4d_delaunay_30",
+            "j4d_12x6",
+            "j4d_16x8",
         ],
     },
     Series {
@@ -53,6 +65,8 @@ const SERIES: [Series; 3] = [
             "j4d_rig_3e8_8x4",
             "j4d_rig_3e8_delaunay",
             "j4d_rig_3e8_delaunay_30",
+            "j4d_rig_3e8_12x6",
+            "j4d_rig_3e8_16x8",
         ],
     },
     Series {
@@ -63,6 +77,8 @@ const SERIES: [Series; 3] = [
             "j7d_8x4",
             "j7d_delaunay",
             "j7d_delaunay_30",
+            "j7d_12x6",
+            "j7d_16x8",
         ],
     },
 ];
@@ -98,7 +114,7 @@ pub fn section(
 ) -> Result<String> {
     let get = |id: &str| super::validate::get(results, id);
     let mut md = String::new();
-    let _ = writeln!(md, "## Mesh convergence: the curve to {PLATEAU_MM} mm, and the peak after it\n\nEvery wall on five meshes, with everything else at its default (J4D pushed 6 to 8 mm, J4D on the rig 5 to 8 mm, J7D 4 to 8 mm). F({PLATEAU_MM} mm) is the force at {PLATEAU_MM} mm of top displacement, averaged over ±0.125 mm like the peaks: a point of the curve where J4D is on its plateau, before its force first drops as head joints, interior bed joints and units begin to break. The peak is the page's smoothed peak.\n");
+    let _ = writeln!(md, "## Mesh convergence: the curve to {PLATEAU_MM} mm, and the peak after it\n\nEvery wall on seven meshes, with everything else at its default (J4D pushed 6 to 8 mm, J4D on the rig 5 to 8 mm, J7D 4 to 8 mm). F({PLATEAU_MM} mm) is the force at {PLATEAU_MM} mm of top displacement, averaged over ±0.125 mm like the peaks: a point of the curve where J4D is on its plateau, before its force first drops as head joints, interior bed joints and units begin to break. The peak is the page's smoothed peak.\n");
     let mut head = String::from("| mesh |");
     let mut rule = String::from("|---|");
     for s in &SERIES {
@@ -119,31 +135,40 @@ pub fn section(
         }
         let _ = writeln!(md, "{row}");
     }
-    let (mut band_row, mut last_row, mut ok_row) = (
-        "| band of the five meshes (middle ± half-width) |".to_string(),
-        "| last structured refinement, [6, 3] → [8, 4] |".to_string(),
+    let (mut band_row, mut last_row, mut ok_row, mut limit_row) = (
+        "| band of the seven meshes (middle ± half-width) |".to_string(),
+        "| last structured refinement, [12, 6] → [16, 8] |".to_string(),
         "| converged (both within ±3 %) |".to_string(),
+        "| limit as the element size halves, [4, 2] → [8, 4] → [16, 8] (Aitken) |".to_string(),
     );
+    let limit = |v: &[f64]| {
+        extrapolated(HALVINGS.map(|k| v[k]))
+            .map_or("none (the changes do not shrink)".to_string(), |(l, u)| {
+                format!("{l:.1} ± {u:.1}")
+            })
+    };
     for s in &SERIES {
         let f: Vec<f64> = s.ids.iter().map(|id| at(id)).collect();
         let p: Vec<f64> = s.ids.iter().map(|id| peak(get(id)).0).collect();
         let ((fm, fw), (pm, pw)) = (band(&f), band(&p));
-        let (fl, pl) = (100.0 * (f[2] / f[1] - 1.0), 100.0 * (p[2] / p[1] - 1.0));
+        let (a, b) = LAST_REFINEMENT;
+        let (fl, pl) = (100.0 * (f[b] / f[a] - 1.0), 100.0 * (p[b] / p[a] - 1.0));
         let _ = write!(band_row, " {fm:.1} ± {fw:.1} % | {pm:.1} ± {pw:.1} % |");
         let _ = write!(last_row, " {fl:+.1} % | {pl:+.1} % |");
         let _ = write!(ok_row, " {} | {} |", converged(fw, fl), converged(pw, pl));
+        let _ = write!(limit_row, " {} | {} |", limit(&f), limit(&p));
     }
-    let _ = writeln!(md, "{band_row}\n{last_row}\n{ok_row}");
+    let _ = writeln!(md, "{band_row}\n{last_row}\n{ok_row}\n{limit_row}");
     for (s, file, title) in [
         (
             &SERIES[0],
             "j4d_meshes.png",
-            "J4D, top beam held: five meshes",
+            "J4D, top beam held: seven meshes",
         ),
         (
             &SERIES[1],
             "j4d_rig_meshes.png",
-            "J4D on a rig of 3e8 N/m: five meshes",
+            "J4D on a rig of 3e8 N/m: seven meshes",
         ),
     ] {
         let curves: Vec<Curve> = s

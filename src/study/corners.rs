@@ -134,19 +134,18 @@ mod tests {
     /// Four unit triangles, one at each corner of a 1 m square, and one beam triangle.
     fn square() -> Topology {
         let mut t = Topology::default();
-        let mut body = 0;
-        for (x, y) in [
+        let corners = [
             (0.0, 0.0),
             (0.95, 0.0),
             (0.0, 0.95),
             (0.95, 0.95),
             (0.4, 1.2),
-        ] {
+        ];
+        for (body, (x, y)) in corners.into_iter().enumerate() {
             let n = t.nodes.len() as u32;
             t.nodes.extend([[x, y], [x + 0.05, y], [x, y + 0.05]]);
             t.triangles.push([n, n + 1, n + 2]);
-            t.tri_body.push(body);
-            body += 1;
+            t.tri_body.push(body as u32);
         }
         t.bodies = (0..5)
             .map(|b| BodyInfo {

@@ -269,6 +269,43 @@ pub(super) const CASES: &[Case] = &[
         &[("mesh", "30*mm"), ("push", "4*mm")],
         "Delaunay mesh, 30 mm elements",
     ),
+    // the two finest structured meshes of the three series
+    variant(
+        "j4d_12x6",
+        J4D,
+        &[("mesh", "[12, 6]"), ("push", "6*mm")],
+        "[12, 6] grid per unit",
+    ),
+    variant(
+        "j4d_rig_3e8_12x6",
+        J4D,
+        &[("vertical", "3e8"), ("mesh", "[12, 6]"), ("push", "5*mm")],
+        "rig 3e8 N/m, [12, 6] grid per unit",
+    ),
+    variant(
+        "j7d_12x6",
+        J7D,
+        &[("mesh", "[12, 6]"), ("push", "4*mm")],
+        "[12, 6] grid per unit",
+    ),
+    variant(
+        "j4d_16x8",
+        J4D,
+        &[("mesh", "[16, 8]"), ("push", "6*mm")],
+        "[16, 8] grid per unit",
+    ),
+    variant(
+        "j4d_rig_3e8_16x8",
+        J4D,
+        &[("vertical", "3e8"), ("mesh", "[16, 8]"), ("push", "5*mm")],
+        "rig 3e8 N/m, [16, 8] grid per unit",
+    ),
+    variant(
+        "j7d_16x8",
+        J7D,
+        &[("mesh", "[16, 8]"), ("push", "4*mm")],
+        "[16, 8] grid per unit",
+    ),
     // joint-penalty convergence (src/study/convergence.rs): every crack element's p = α E
     variant(
         "j4d_p5",
