@@ -46,6 +46,8 @@ pub struct Arrays {
     // gather maps node → slots
     pub(crate) tri_slot_start: Vec<u32>,
     pub(crate) tri_slots: Vec<u32>,
+    /// [`single_slot_shifts`] of the triangle map, per chunk of nodes.
+    pub(crate) tri_chunk_shift: Vec<Option<i64>>,
     pub(crate) joint_slot_start: Vec<u32>,
     pub(crate) joint_slots: Vec<u32>,
     pub(crate) rigid: Vec<RigidBody>,
@@ -76,6 +78,33 @@ pub(crate) fn gather<const W: usize>(
         f[1] += p[1];
     }
     f
+}
+
+/// Per chunk of [`CHUNK`] nodes, `Some(d)` when every node `i` of the chunk has exactly
+/// one slot, `i + d`: a fracturable block numbers its nodes as its triangles' corners, each
+/// in one triangle, so its chunks need no map to gather the triangle forces.
+pub(crate) fn single_slot_shifts(start: &[u32], slots: &[u32]) -> Vec<Option<i64>> {
+    let nn = start.len().saturating_sub(1);
+    let shift = |i: usize| {
+        (start[i + 1] - start[i] == 1).then(|| slots[start[i] as usize] as i64 - i as i64)
+    };
+    (0..nn)
+        .step_by(CHUNK)
+        .map(|c0| {
+            let d = shift(c0)?;
+            (c0..(c0 + CHUNK).min(nn))
+                .all(|i| shift(i) == Some(d))
+                .then_some(d)
+        })
+        .collect()
+}
+
+/// [`gather`] of a node whose one slot is `node + shift`: the same sum, `0 + f`.
+#[inline(always)]
+pub(crate) fn gather_one<const W: usize>(buf: &[[f64; W]], node: usize, shift: i64) -> [f64; 2] {
+    let (pairs, _) = buf.as_flattened().as_chunks::<2>();
+    let p = pairs[(node as i64 + shift) as usize];
+    [0.0 + p[0], 0.0 + p[1]]
 }
 
 /// Compressed rows of `(row, item)` pairs: `start` has `n + 1` offsets into `items`.
@@ -251,6 +280,7 @@ impl Arrays {
                 .map(|j| m.bodies[m.tri_body[j.tris[0] as usize] as usize].thickness)
                 .collect(),
             crack_laws,
+            tri_chunk_shift: single_slot_shifts(&tri_slot_start, &tri_slots),
             tri_slot_start,
             tri_slots,
             joint_slot_start,
@@ -298,4 +328,26 @@ fn refuse_snap_back(m: &Model, crack_laws: &[CrackLaw]) -> crate::Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Chunk 0: nodes with one slot each at `node + 3`; chunk 1: one node has two slots.
+    #[test]
+    fn single_slot_shifts_find_the_chunks_with_one_slot_per_node() {
+        let n = 2 * CHUNK;
+        let mut items: Vec<(u32, u32)> = (0..n as u32).map(|i| (i, i + 3)).collect();
+        items.push((CHUNK as u32 + 5, 0));
+        let (start, slots) = csr(n, items.iter().copied());
+        assert_eq!(single_slot_shifts(&start, &slots), vec![Some(3), None]);
+        let buf: Vec<[f64; 6]> = (0..n)
+            .map(|t| [t as f64, -0.0, 1.0, 2.0, 3.0, 4.0])
+            .collect();
+        for i in 0..CHUNK {
+            let (one, all) = (gather_one(&buf, i, 3), gather(&start, &slots, &buf, i));
+            assert_eq!(one.map(f64::to_bits), all.map(f64::to_bits), "node {i}");
+        }
+    }
 }

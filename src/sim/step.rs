@@ -1,5 +1,5 @@
 //! One explicit step: every stage is one call.
-use super::arrays::{gather, CHUNK};
+use super::arrays::{gather, gather_one, CHUNK};
 use super::ledger::Partial;
 use super::team::{for_each_chunk, Chunks};
 use super::Simulation;
@@ -98,8 +98,10 @@ impl Simulation {
             Chunks::new(reaction, CHUNK),
             Chunks::new(partials, 1),
         );
+        let tri_shift = &a.tri_chunk_shift;
         for_each_chunk(chunks, |c, (xc, vc, rc, part)| {
             let mut p = Partial::default();
+            let shift = tri_shift[c];
             for k in 0..xc.len() {
                 let i = c * CHUNK + k;
                 let m = mass[i];
@@ -112,7 +114,10 @@ impl Simulation {
                     };
                     (f, ties.f_joint[i], ties.f_contact[i])
                 } else {
-                    let ft = gather(tri_slot_start, tri_slots, tri_f, i);
+                    let ft = match shift {
+                        Some(d) => gather_one(tri_f, i, d),
+                        None => gather(tri_slot_start, tri_slots, tri_f, i),
+                    };
                     let fj = gather(joint_slot_start, joint_slots, joint_f, i);
                     let fc = gather(pair_slot_start, pair_slots, pair_f, i);
                     let f = [ft[0] + fj[0] + fc[0] + fe[0], ft[1] + fj[1] + fc[1] + fe[1]];
@@ -185,9 +190,13 @@ impl Simulation {
             Chunks::new(&mut t.f_contact, CHUNK),
         );
         for_each_chunk(chunks, |ch, (f, fj, fc)| {
+            let shift = a.tri_chunk_shift[ch];
             for k in 0..f.len() {
                 let i = ch * CHUNK + k;
-                let ft = gather(&a.tri_slot_start, &a.tri_slots, &st.tri_f, i);
+                let ft = match shift {
+                    Some(d) => gather_one(&st.tri_f, i, d),
+                    None => gather(&a.tri_slot_start, &a.tri_slots, &st.tri_f, i),
+                };
                 fj[k] = gather(&a.joint_slot_start, &a.joint_slots, &st.joint_f, i);
                 fc[k] = gather(&c.slot_start, &c.slots, &c.forces, i);
                 let m = a.mass[i];
