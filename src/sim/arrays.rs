@@ -107,6 +107,12 @@ pub(crate) fn gather_one<const W: usize>(buf: &[[f64; W]], node: usize, shift: i
     [0.0 + p[0], 0.0 + p[1]]
 }
 
+/// Whether any node of `nodes` has a slot in the map `start` (an empty map has none).
+#[inline(always)]
+pub(crate) fn any_slot(start: &[u32], nodes: std::ops::Range<usize>) -> bool {
+    start.len() > nodes.end && start[nodes.start] != start[nodes.end]
+}
+
 /// Compressed rows of `(row, item)` pairs: `start` has `n + 1` offsets into `items`.
 pub(crate) fn csr(
     n: usize,
@@ -349,5 +355,14 @@ mod tests {
             let (one, all) = (gather_one(&buf, i, 3), gather(&start, &slots, &buf, i));
             assert_eq!(one.map(f64::to_bits), all.map(f64::to_bits), "node {i}");
         }
+    }
+
+    #[test]
+    fn any_slot_sees_the_nodes_of_a_range_only() {
+        // node 3 has two slots, node 6 one; 8 nodes
+        let (start, _) = csr(8, [(3u32, 0u32), (3, 1), (6, 2)].into_iter());
+        assert!(any_slot(&start, 0..4) && any_slot(&start, 4..8) && any_slot(&start, 6..7));
+        assert!(!any_slot(&start, 0..3) && !any_slot(&start, 4..6) && !any_slot(&start, 7..8));
+        assert!(!any_slot(&[], 0..8));
     }
 }

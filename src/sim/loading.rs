@@ -1,4 +1,5 @@
 //! Boundary conditions and loads: prescribed directions, histories, load factors, damping.
+use super::arrays::CHUNK;
 use crate::model::{Dof, Load, Model};
 
 /// What drives the model now: set by the phases, read by the integration.
@@ -9,6 +10,9 @@ pub(crate) struct Loading {
     pub target_v: Vec<[f64; 2]>,
     /// Nodal external forces at the current load factors (N).
     pub f_ext: Vec<[f64; 2]>,
+    /// Per chunk of [`CHUNK`] nodes, whether any of them carries an external force: the
+    /// integration reads `f_ext` of those chunks only.
+    pub ext_chunk: Vec<bool>,
     pub load_factor: Vec<f64>,
     /// Gravity at the current load factors (m/s²).
     pub gravity: [f64; 2],
@@ -30,6 +34,7 @@ impl Loading {
             prescribed: vec![[false; 2]; nn],
             target_v: vec![[0.0; 2]; nn],
             f_ext: vec![[0.0; 2]; nn],
+            ext_chunk: vec![false; nn.div_ceil(CHUNK)],
             load_factor: m.initial_factors.clone(),
             gravity: [0.0; 2],
             mass_damping: 0.0,
@@ -60,6 +65,9 @@ impl Loading {
                     }
                 }
             }
+        }
+        for (flag, c) in self.ext_chunk.iter_mut().zip(self.f_ext.chunks(CHUNK)) {
+            *flag = c.iter().any(|f| *f != [0.0; 2]);
         }
     }
 

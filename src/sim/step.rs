@@ -1,5 +1,5 @@
 //! One explicit step: every stage is one call.
-use super::arrays::{gather, gather_one, CHUNK};
+use super::arrays::{any_slot, gather, gather_one, CHUNK};
 use super::ledger::Partial;
 use super::team::{for_each_chunk, Chunks};
 use super::Simulation;
@@ -98,14 +98,22 @@ impl Simulation {
             Chunks::new(reaction, CHUNK),
             Chunks::new(partials, 1),
         );
-        let tri_shift = &a.tri_chunk_shift;
+        let (tri_shift, ext_chunk) = (&a.tri_chunk_shift, &load.ext_chunk);
         for_each_chunk(chunks, |c, (xc, vc, rc, part)| {
             let mut p = Partial::default();
             let shift = tri_shift[c];
+            // chunks without external forces or contacts skip those arrays (a zero force
+            // adds the same bits as the array's zeros would)
+            let nodes = c * CHUNK..c * CHUNK + xc.len();
+            let (loaded, touching) = (ext_chunk[c], any_slot(pair_slot_start, nodes));
             for k in 0..xc.len() {
                 let i = c * CHUNK + k;
                 let m = mass[i];
-                let fe = [fext[i][0] + m * g[0], fext[i][1] + m * g[1]];
+                let fe = if loaded {
+                    [fext[i][0] + m * g[0], fext[i][1] + m * g[1]]
+                } else {
+                    [0.0 + m * g[0], 0.0 + m * g[1]]
+                };
                 let (f, fj, fc) = if ties.on {
                     let f = if ties.is_tied(i) {
                         ties.group_force(i)
@@ -119,7 +127,11 @@ impl Simulation {
                         None => gather(tri_slot_start, tri_slots, tri_f, i),
                     };
                     let fj = gather(joint_slot_start, joint_slots, joint_f, i);
-                    let fc = gather(pair_slot_start, pair_slots, pair_f, i);
+                    let fc = if touching {
+                        gather(pair_slot_start, pair_slots, pair_f, i)
+                    } else {
+                        [0.0; 2]
+                    };
                     let f = [ft[0] + fj[0] + fc[0] + fe[0], ft[1] + fj[1] + fc[1] + fe[1]];
                     (f, fj, fc)
                 };
