@@ -50,6 +50,8 @@ pub struct Arrays {
     pub(crate) tri_chunk_shift: Vec<Option<i64>>,
     pub(crate) joint_slot_start: Vec<u32>,
     pub(crate) joint_slots: Vec<u32>,
+    /// [`two_slot_table`] of the crack-element map, per chunk of nodes.
+    pub(crate) joint_two: Vec<Option<Vec<[u32; 2]>>>,
     pub(crate) rigid: Vec<RigidBody>,
     /// Crack elements whose work a measure reads (sorted): the ledger books their work
     /// one by one, the others only in the total.
@@ -105,6 +107,41 @@ pub(crate) fn gather_one<const W: usize>(buf: &[[f64; W]], node: usize, shift: i
     let (pairs, _) = buf.as_flattened().as_chunks::<2>();
     let p = pairs[(node as i64 + shift) as usize];
     [0.0 + p[0], 0.0 + p[1]]
+}
+
+/// Per node, its slots in the map `start`/`slots` in two fixed places (`u32::MAX` for
+/// none), in the map's order; `None` for a chunk of [`CHUNK`] nodes where a node has more
+/// than two (a fracturable block's corner has at most two crack elements, one per edge).
+pub(crate) fn two_slot_table(start: &[u32], slots: &[u32]) -> Vec<Option<Vec<[u32; 2]>>> {
+    let nn = start.len().saturating_sub(1);
+    (0..nn)
+        .step_by(CHUNK)
+        .map(|c0| {
+            (c0..(c0 + CHUNK).min(nn))
+                .map(|i| match &slots[start[i] as usize..start[i + 1] as usize] {
+                    [] => Some([u32::MAX; 2]),
+                    [a] => Some([*a, u32::MAX]),
+                    [a, b] => Some([*a, *b]),
+                    _ => None,
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// [`gather`] over at most two slots (`u32::MAX` for none): the same sum in the same order.
+#[inline(always)]
+pub(crate) fn gather_two<const W: usize>(buf: &[[f64; W]], two: [u32; 2]) -> [f64; 2] {
+    let (pairs, _) = buf.as_flattened().as_chunks::<2>();
+    let mut f = [0.0; 2];
+    for s in two {
+        if s != u32::MAX {
+            let p = pairs[s as usize];
+            f[0] += p[0];
+            f[1] += p[1];
+        }
+    }
+    f
 }
 
 /// Whether any node of `nodes` has a slot in the map `start` (an empty map has none).
@@ -289,6 +326,7 @@ impl Arrays {
             tri_chunk_shift: single_slot_shifts(&tri_slot_start, &tri_slots),
             tri_slot_start,
             tri_slots,
+            joint_two: two_slot_table(&joint_slot_start, &joint_slots),
             joint_slot_start,
             joint_slots,
             rigid,
@@ -354,6 +392,33 @@ mod tests {
         for i in 0..CHUNK {
             let (one, all) = (gather_one(&buf, i, 3), gather(&start, &slots, &buf, i));
             assert_eq!(one.map(f64::to_bits), all.map(f64::to_bits), "node {i}");
+        }
+    }
+
+    /// Chunk 0: up to two slots per node; chunk 1: node CHUNK + 1 has three.
+    #[test]
+    fn two_slot_table_keeps_the_order_and_refuses_a_third_slot() {
+        let n = 2 * CHUNK;
+        let mut items: Vec<(u32, u32)> = vec![];
+        for i in 0..n as u32 {
+            items.extend((0..(i % 3).min(2)).map(|k| (i, 2 * i + k)));
+        }
+        items.extend([
+            (CHUNK as u32 + 1, 0),
+            (CHUNK as u32 + 1, 1),
+            (CHUNK as u32 + 1, 3),
+        ]);
+        let (start, slots) = csr(n, items.iter().copied());
+        let table = two_slot_table(&start, &slots);
+        assert!(table[1].is_none());
+        let t = table[0].as_ref().unwrap();
+        assert_eq!((t[0], t[1], t[2]), ([u32::MAX; 2], [2, u32::MAX], [4, 5]));
+        let buf: Vec<[f64; 8]> = (0..n)
+            .map(|e| [0.1 * e as f64, -0.0, 1e-17, 3.0, 1.0, -2.5, 7.0, 0.3])
+            .collect();
+        for (i, &ti) in t.iter().enumerate() {
+            let (two, all) = (gather_two(&buf, ti), gather(&start, &slots, &buf, i));
+            assert_eq!(two.map(f64::to_bits), all.map(f64::to_bits), "node {i}");
         }
     }
 

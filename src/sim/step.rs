@@ -1,5 +1,5 @@
 //! One explicit step: every stage is one call.
-use super::arrays::{any_slot, gather, gather_one, CHUNK};
+use super::arrays::{any_slot, gather, gather_one, gather_two, CHUNK};
 use super::ledger::Partial;
 use super::team::{for_each_chunk, Chunks};
 use super::Simulation;
@@ -102,6 +102,7 @@ impl Simulation {
         for_each_chunk(chunks, |c, (xc, vc, rc, part)| {
             let mut p = Partial::default();
             let shift = tri_shift[c];
+            let two = a.joint_two[c].as_deref();
             // chunks without external forces or contacts skip those arrays (a zero force
             // adds the same bits as the array's zeros would)
             let nodes = c * CHUNK..c * CHUNK + xc.len();
@@ -126,7 +127,10 @@ impl Simulation {
                         Some(d) => gather_one(tri_f, i, d),
                         None => gather(tri_slot_start, tri_slots, tri_f, i),
                     };
-                    let fj = gather(joint_slot_start, joint_slots, joint_f, i);
+                    let fj = match two {
+                        Some(t) => gather_two(joint_f, t[k]),
+                        None => gather(joint_slot_start, joint_slots, joint_f, i),
+                    };
                     let fc = if touching {
                         gather(pair_slot_start, pair_slots, pair_f, i)
                     } else {
@@ -202,14 +206,17 @@ impl Simulation {
             Chunks::new(&mut t.f_contact, CHUNK),
         );
         for_each_chunk(chunks, |ch, (f, fj, fc)| {
-            let shift = a.tri_chunk_shift[ch];
+            let (shift, two) = (a.tri_chunk_shift[ch], a.joint_two[ch].as_deref());
             for k in 0..f.len() {
                 let i = ch * CHUNK + k;
                 let ft = match shift {
                     Some(d) => gather_one(&st.tri_f, i, d),
                     None => gather(&a.tri_slot_start, &a.tri_slots, &st.tri_f, i),
                 };
-                fj[k] = gather(&a.joint_slot_start, &a.joint_slots, &st.joint_f, i);
+                fj[k] = match two {
+                    Some(t) => gather_two(&st.joint_f, t[k]),
+                    None => gather(&a.joint_slot_start, &a.joint_slots, &st.joint_f, i),
+                };
                 fc[k] = gather(&c.slot_start, &c.slots, &c.forces, i);
                 let m = a.mass[i];
                 let fe = [load.f_ext[i][0] + m * g[0], load.f_ext[i][1] + m * g[1]];
