@@ -144,6 +144,46 @@ pub(crate) fn gather_two<const W: usize>(buf: &[[f64; W]], two: [u32; 2]) -> [f6
     f
 }
 
+/// How the nodes of one chunk gather their triangle and crack-element forces: through the
+/// shortcuts where the chunk allows them ([`single_slot_shifts`], [`two_slot_table`]),
+/// through the general maps otherwise; the sums are the same either way.
+#[derive(Clone, Copy)]
+pub(crate) struct ChunkGather<'a> {
+    arrays: &'a Arrays,
+    shift: Option<i64>,
+    two: Option<&'a [[u32; 2]]>,
+}
+
+impl ChunkGather<'_> {
+    /// Triangle force on node `i`.
+    #[inline(always)]
+    pub fn triangles(&self, tri_f: &[[f64; 6]], i: usize) -> [f64; 2] {
+        match self.shift {
+            Some(d) => gather_one(tri_f, i, d),
+            None => gather(
+                &self.arrays.tri_slot_start,
+                &self.arrays.tri_slots,
+                tri_f,
+                i,
+            ),
+        }
+    }
+
+    /// Crack-element force on node `i`, the `k`-th of the chunk.
+    #[inline(always)]
+    pub fn joints(&self, joint_f: &[[f64; 8]], k: usize, i: usize) -> [f64; 2] {
+        match self.two {
+            Some(t) => gather_two(joint_f, t[k]),
+            None => gather(
+                &self.arrays.joint_slot_start,
+                &self.arrays.joint_slots,
+                joint_f,
+                i,
+            ),
+        }
+    }
+}
+
 /// Whether any node of `nodes` has a slot in the map `start` (an empty map has none).
 #[inline(always)]
 pub(crate) fn any_slot(start: &[u32], nodes: std::ops::Range<usize>) -> bool {
@@ -342,6 +382,16 @@ impl Arrays {
                 0.5 * e * 1e-12 * self.tri_ref[i].area * self.tri_thick[i]
             })
             .sum()
+    }
+
+    /// The gather of chunk `c` of [`CHUNK`] nodes.
+    #[inline(always)]
+    pub(crate) fn chunk_gather(&self, c: usize) -> ChunkGather<'_> {
+        ChunkGather {
+            arrays: self,
+            shift: self.tri_chunk_shift[c],
+            two: self.joint_two[c].as_deref(),
+        }
     }
 
     /// Whether the step must keep the positions and velocities it started from.

@@ -1,5 +1,5 @@
 //! One explicit step: every stage is one call.
-use super::arrays::{any_slot, gather, gather_one, gather_two, CHUNK};
+use super::arrays::{any_slot, gather, CHUNK};
 use super::ledger::Partial;
 use super::team::{for_each_chunk, Chunks};
 use super::Simulation;
@@ -81,12 +81,6 @@ impl Simulation {
         } = &mut self.state;
         let (tri_f, joint_f) = (&*tri_f, &*joint_f);
         let partials = &mut self.ledger.partials;
-        let (tri_slot_start, tri_slots, joint_slot_start, joint_slots) = (
-            &a.tri_slot_start,
-            &a.tri_slots,
-            &a.joint_slot_start,
-            &a.joint_slots,
-        );
         let (mass, hi2, chunk_hi2) = (&a.mass, &a.h_inv2, &a.chunk_h_inv2);
         // a tied node moves with its group: the group's force over the group's mass
         let inv_mass = if ties.on { &ties.inv_mass } else { &a.inv_mass };
@@ -98,11 +92,10 @@ impl Simulation {
             Chunks::new(reaction, CHUNK),
             Chunks::new(partials, 1),
         );
-        let (tri_shift, ext_chunk) = (&a.tri_chunk_shift, &load.ext_chunk);
+        let ext_chunk = &load.ext_chunk;
         for_each_chunk(chunks, |c, (xc, vc, rc, part)| {
             let mut p = Partial::default();
-            let shift = tri_shift[c];
-            let two = a.joint_two[c].as_deref();
+            let gather_at = a.chunk_gather(c);
             // chunks without external forces or contacts skip those arrays (a zero force
             // adds the same bits as the array's zeros would)
             let nodes = c * CHUNK..c * CHUNK + xc.len();
@@ -123,14 +116,8 @@ impl Simulation {
                     };
                     (f, ties.f_joint[i], ties.f_contact[i])
                 } else {
-                    let ft = match shift {
-                        Some(d) => gather_one(tri_f, i, d),
-                        None => gather(tri_slot_start, tri_slots, tri_f, i),
-                    };
-                    let fj = match two {
-                        Some(t) => gather_two(joint_f, t[k]),
-                        None => gather(joint_slot_start, joint_slots, joint_f, i),
-                    };
+                    let ft = gather_at.triangles(tri_f, i);
+                    let fj = gather_at.joints(joint_f, k, i);
                     let fc = if touching {
                         gather(pair_slot_start, pair_slots, pair_f, i)
                     } else {
@@ -206,17 +193,11 @@ impl Simulation {
             Chunks::new(&mut t.f_contact, CHUNK),
         );
         for_each_chunk(chunks, |ch, (f, fj, fc)| {
-            let (shift, two) = (a.tri_chunk_shift[ch], a.joint_two[ch].as_deref());
+            let gather_at = a.chunk_gather(ch);
             for k in 0..f.len() {
                 let i = ch * CHUNK + k;
-                let ft = match shift {
-                    Some(d) => gather_one(&st.tri_f, i, d),
-                    None => gather(&a.tri_slot_start, &a.tri_slots, &st.tri_f, i),
-                };
-                fj[k] = match two {
-                    Some(t) => gather_two(&st.joint_f, t[k]),
-                    None => gather(&a.joint_slot_start, &a.joint_slots, &st.joint_f, i),
-                };
+                let ft = gather_at.triangles(&st.tri_f, i);
+                fj[k] = gather_at.joints(&st.joint_f, k, i);
                 fc[k] = gather(&c.slot_start, &c.slots, &c.forces, i);
                 let m = a.mass[i];
                 let fe = [load.f_ext[i][0] + m * g[0], load.f_ext[i][1] + m * g[1]];
