@@ -7,6 +7,7 @@ mod insertion;
 pub mod mechanisms;
 pub mod reference;
 mod shear_bounds;
+mod summary;
 pub mod sweep;
 pub mod validate;
 mod validate_cases;

@@ -1,0 +1,61 @@
+//! The short summary at the top of the validation page, from the runs it reports.
+use super::cases::{peak, Case, Outcome};
+use super::convergence::{extrapolated, plateau_force};
+use super::validate::{added_vertical_at, get};
+
+/// "In short": the three brick-wall targets, what the finest meshes give, and where the
+/// page explains the misses. Every number comes from `results`.
+pub(super) fn in_short(results: &[(&Case, Outcome)]) -> String {
+    let pk = |id: &str| peak(get(results, id)).0;
+    let (j4, j7) = (pk("j4d"), pk("j7d"));
+    let pct = |v: f64, r: f64| format!("{:+.0} %", 100.0 * (v / r - 1.0));
+    let j7_limit = extrapolated(["j7d", "j7d_8x4", "j7d_16x8"].map(pk))
+        .map_or("does not settle".to_string(), |(l, u)| {
+            format!("tends to {l:.1} ± {u:.1} kN")
+        });
+    let rig = [
+        "j4d_rig_3e8_6x3",
+        "j4d_rig_3e8_8x4",
+        "j4d_rig_3e8_12x6",
+        "j4d_rig_3e8_16x8",
+    ]
+    .map(pk);
+    let (rig_lo, rig_hi) = (
+        rig.iter().copied().fold(f64::INFINITY, f64::min),
+        rig.iter().copied().fold(0.0, f64::max),
+    );
+    let held = ["j4d_8x4", "j4d_12x6", "j4d_16x8"].map(pk);
+    let (lin4, lin7) = (pk("j4d_linear") / j4, pk("j7d_linear") / j7);
+    let linear = if (1.15..=1.35).contains(&lin4) && (0.95..=1.05).contains(&lin7) {
+        "lie in"
+    } else {
+        "do not lie in"
+    };
+    let uncracked = pk("j7d_uncracked_units");
+    let below = if uncracked < 145.0 {
+        "still below"
+    } else {
+        "above"
+    };
+    let j4d = get(results, "j4d");
+    format!(
+        "## In short\n\n\
+         - **The peaks miss their targets.** On the default mesh J4D peaks at {j4:.1} kN ({} against the recalled 50 kN) and J7D at {j7:.1} kN ({} against 145 kN), so J7D/J4D is {:.2} against the tests' 2.5–3.3. Linear units raise J4D by {:.2} × and J7D by {:.2} ×, which {linear} the targets drawn from the paper (1.15–1.35 and 0.95–1.05).\n\
+         - **What the mesh does.** J7D {j7_limit} as the element size halves ([4, 2], [8, 4], [16, 8] grids). J4D's force at 2 mm, on its plateau, is {:.1} kN on the finest grid ([16, 8]; {:.1} kN on the default one). J4D's peak with the top beam held does not converge: {:.1}, {:.1} and {:.1} kN on the three finest grids. On a rig of 3e8 N/m it does, to {rig_lo:.1}–{rig_hi:.1} kN on the four finer grids, while the default grid stops at {:.1} kN on the plateau.\n\
+         - **Why J4D is high.** The held beam adds {:.0} kN of compression by J4D's peak, {:.1} times the pre-compression of 29.7 kN, and the peak comes when the toe reaches fc under it (sections \"Stiffness of the vertical restraint\" and \"Compressive stress at the corners\"). The rig's real stiffness is not known here.\n\
+         - **Why J7D is low.** Once the head joints fail, the cracks run on through the units beside them, in vertical shear and then tension. Units that cannot crack carry about {uncracked:.0} kN, {below} the test (section \"What the numbers say\").\n",
+        pct(j4, 50.0),
+        pct(j7, 145.0),
+        j7 / j4,
+        lin4,
+        lin7,
+        plateau_force(get(results, "j4d_16x8")),
+        plateau_force(j4d),
+        held[0],
+        held[1],
+        held[2],
+        pk("j4d_rig_3e8"),
+        added_vertical_at(j4d, peak(j4d).1),
+        added_vertical_at(j4d, peak(j4d).1) / 29.7,
+    )
+}
