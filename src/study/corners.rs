@@ -88,6 +88,12 @@ pub(super) fn frame_near(rec: &Recording, mm: f64) -> Option<(usize, &[f64])> {
     Some((k, row_at(&|r| r[s] - rec.frames[k].step as f64)?))
 }
 
+/// [`corner_stress`] at the frame of `rec` nearest to top displacement `mm`.
+pub fn corner_stress_at(rec: &Recording, mm: f64) -> Option<CornerStress> {
+    let (k, _) = frame_near(rec, mm)?;
+    corner_stress(&rec.topology, &rec.frames[k])
+}
+
 /// Markdown rows `| wall | δ | force | added vertical force | σ_II at the toe | at the top
 /// corner | anywhere | crushing |` of `rec` at each displacement of `at` (`(what, mm)`),
 /// stresses also as fractions of `fc` (Pa).

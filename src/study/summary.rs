@@ -4,8 +4,9 @@ use super::convergence::{extrapolated, plateau_force};
 use super::validate::{added_vertical_at, get};
 
 /// "In short": the three brick-wall targets, what the finest meshes give, and where the
-/// page explains the misses. Every number comes from `results`.
-pub(super) fn in_short(results: &[(&Case, Outcome)]) -> String {
+/// page explains the misses. Every number comes from `results`, and `toe`, J4D's toe
+/// stress at its peak over fc, from its recording.
+pub(super) fn in_short(results: &[(&Case, Outcome)], toe: Option<f64>) -> String {
     let pk = |id: &str| peak(get(results, id)).0;
     let (j4, j7) = (pk("j4d"), pk("j7d"));
     let pct = |v: f64, r: f64| format!("{:+.0} %", 100.0 * (v / r - 1.0));
@@ -38,11 +39,14 @@ pub(super) fn in_short(results: &[(&Case, Outcome)]) -> String {
         "above"
     };
     let j4d = get(results, "j4d");
+    let toe = toe.map_or("the toe stress at it is not recorded".to_string(), |t| {
+        format!("at the peak the toe carries {t:.2} fc under it")
+    });
     format!(
         "## In short\n\n\
          - **The peaks miss their targets.** On the default mesh J4D peaks at {j4:.1} kN ({} against the recalled 50 kN) and J7D at {j7:.1} kN ({} against 145 kN), so J7D/J4D is {:.2} against the tests' 2.5–3.3. Linear units raise J4D by {:.2} × and J7D by {:.2} ×, which {linear} the targets drawn from the paper (1.15–1.35 and 0.95–1.05).\n\
          - **What the mesh does.** J7D {j7_limit} as the element size halves ([4, 2], [8, 4], [16, 8] grids). J4D's force at 2 mm, on its plateau, is {:.1} kN on the finest grid ([16, 8]; {:.1} kN on the default one). J4D's peak with the top beam held does not converge: {:.1}, {:.1} and {:.1} kN on the three finest grids. On a rig of 3e8 N/m it does, to {rig_lo:.1}–{rig_hi:.1} kN on the four finer grids, while the default grid stops at {:.1} kN on the plateau.\n\
-         - **Why J4D is high.** The held beam adds {:.0} kN of compression by J4D's peak, {:.1} times the pre-compression of 29.7 kN, and the peak comes when the toe reaches fc under it (sections \"Stiffness of the vertical restraint\" and \"Compressive stress at the corners\"). The rig's real stiffness is not known here.\n\
+         - **Why J4D is high.** The held beam adds {:.0} kN of compression by J4D's peak, {:.1} times the pre-compression of 29.7 kN, and {toe} (sections \"Stiffness of the vertical restraint\" and \"Compressive stress at the corners\"). The rig's real stiffness is not known here.\n\
          - **Why J7D is low.** Once the head joints fail, the cracks run on through the units beside them, in vertical shear and then tension. Units that cannot crack carry about {uncracked:.0} kN, {below} the test (section \"What the numbers say\").\n",
         pct(j4, 50.0),
         pct(j7, 145.0),
