@@ -103,8 +103,13 @@ pub struct BenchReport {
 impl BenchReport {
     /// Triangle-steps per second, the figure of the benchmark.
     pub fn triangle_steps_per_s(&self) -> f64 {
-        self.counts.1 as f64 * self.steps as f64 / self.wall_time
+        per_second(self.counts.1, self.steps, self.wall_time)
     }
+}
+
+/// Element-steps per second of `count` elements stepped `steps` times in `wall_time` s.
+fn per_second(count: usize, steps: u64, wall_time: f64) -> f64 {
+    count as f64 * steps as f64 / wall_time
 }
 
 impl std::fmt::Display for BenchReport {
@@ -124,14 +129,12 @@ impl std::fmt::Display for BenchReport {
         writeln!(
             f,
             "crack-element-steps/s {:.4e}",
-            j as f64 * self.steps as f64 / self.wall_time
+            per_second(j, self.steps, self.wall_time)
         )?;
         if let Some(c) = &self.stages {
             write!(f, "{}", c.report())?;
         }
-        write_memory(f, self.peak_memory, t)?;
-        writeln!(f, "triangle-steps/s")?;
-        write!(f, "{:.0}", self.triangle_steps_per_s())
+        write_tail(f, self.peak_memory, t, self.triangle_steps_per_s())
     }
 }
 
@@ -173,10 +176,13 @@ pub fn peak_memory() -> Option<u64> {
     Some(kib * 1024)
 }
 
-fn write_memory(
+/// The last lines of a bench report: peak memory, then the triangle-steps per second
+/// alone on the last line.
+fn write_tail(
     f: &mut std::fmt::Formatter<'_>,
     bytes: Option<u64>,
     triangles: usize,
+    rate: f64,
 ) -> std::fmt::Result {
     match bytes {
         Some(b) => writeln!(
@@ -184,9 +190,11 @@ fn write_memory(
             "peak memory {:.0} MiB (resident, whole process), {:.0} bytes per triangle",
             b as f64 / (1 << 20) as f64,
             b as f64 / triangles.max(1) as f64
-        ),
-        None => writeln!(f, "peak memory not reported on this system"),
+        )?,
+        None => writeln!(f, "peak memory not reported on this system")?,
     }
+    writeln!(f, "triangle-steps/s")?;
+    write!(f, "{rate:.0}")
 }
 
 /// A shipped script run as a benchmark (`fdem bench --case NAME`): its first run.
@@ -204,7 +212,7 @@ pub struct CaseReport {
 impl CaseReport {
     /// Triangle-steps per second of the case's run.
     pub fn triangle_steps_per_s(&self) -> f64 {
-        self.counts.1 as f64 * self.steps as f64 / self.wall_time
+        per_second(self.counts.1, self.steps, self.wall_time)
     }
 }
 
@@ -225,9 +233,7 @@ impl std::fmt::Display for CaseReport {
             self.wall_time,
             self.wall_time / 60.0
         )?;
-        write_memory(f, self.peak_memory, t)?;
-        writeln!(f, "triangle-steps/s")?;
-        write!(f, "{:.0}", self.triangle_steps_per_s())
+        write_tail(f, self.peak_memory, t, self.triangle_steps_per_s())
     }
 }
 
