@@ -408,6 +408,17 @@ impl ModelBuilder {
                 n.mass_scaling
             ));
         }
+        if !(n.selective_mass >= 0.0 && n.selective_mass.is_finite()) {
+            return bad(format!(
+                "numerics selective_mass {} must be a finite number ≥ 0",
+                n.selective_mass
+            ));
+        }
+        if n.selective_mass > 0.0 && n.insert_unit_cracks {
+            return bad(
+                "numerics selective_mass and insert_cracks cannot be combined: inserted cracks tie the node copies instead".into(),
+            );
+        }
         if !(n.penalty_factor > 0.0) {
             return bad("penalty factor must be positive".into());
         }

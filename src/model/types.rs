@@ -191,6 +191,11 @@ pub struct Numerics {
     /// once the stress of its two triangles on its edge reaches its strength. Off: every
     /// crack element is elastic with the penalty from the start (intrinsic).
     pub insert_unit_cracks: bool,
+    /// Selective mass scaling β ≥ 0: the relative motion of the node copies that crack
+    /// elements join carries `(1 + β)` times its mass, their motion together none more
+    /// (`src/sim/selective.rs`), so the penalty of the crack elements sets a larger Δt.
+    /// 0 (the default) is the lumped mass.
+    pub selective_mass: f64,
 }
 
 impl Default for Numerics {
@@ -209,6 +214,7 @@ impl Default for Numerics {
             mass_scaling: 1.0,
             max_triangles: 4e6,
             insert_unit_cracks: false,
+            selective_mass: 0.0,
         }
     }
 }

@@ -114,10 +114,11 @@ impl Contacts {
         }
     }
 
-    /// Triangles on both sides of newly broken crack elements become contact candidates.
-    pub fn open_faces_of_new_breaks(&mut self, m: &Model, new_break: &[bool]) {
+    /// Triangles on both sides of newly broken crack elements become contact candidates;
+    /// whether any broke.
+    pub fn open_faces_of_new_breaks(&mut self, m: &Model, new_break: &[bool]) -> bool {
         if !new_break.iter().any(|&b| b) {
-            return;
+            return false;
         }
         for (i, &fresh) in new_break.iter().enumerate() {
             if fresh {
@@ -142,6 +143,7 @@ impl Contacts {
         self.list
             .extend((0..c.len() as u32).filter(|&i| c[i as usize]));
         self.dirty = true;
+        true
     }
 
     /// Stage 0: re-detects contact pairs when a crack opened or nodes may have

@@ -158,8 +158,14 @@ impl Simulation {
     /// Stage 2, then the faces of elements that broke become contact candidates.
     pub(crate) fn joint_forces(&mut self) {
         self.crack_stage();
-        self.contacts
+        let broke = self
+            .contacts
             .open_faces_of_new_breaks(&self.model, &self.state.joint_new_break);
+        if broke && self.selective.on {
+            let st = &self.state;
+            self.selective
+                .regroup(&self.model, &self.arrays.mass, &st.joint_broken);
+        }
     }
 
     /// Crack elements, with irreversible damage and breakage.

@@ -10,6 +10,7 @@ pub mod peak;
 mod rigid;
 mod run;
 mod runner;
+mod selective;
 mod simulation;
 mod sink;
 mod state;

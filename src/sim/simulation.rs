@@ -55,6 +55,8 @@ pub struct Simulation {
     pub(crate) clock: Option<StageClock>,
     /// Tied node groups of the crack elements inserted on demand.
     pub(crate) ties: super::ties::Ties,
+    /// Groups of node copies whose relative motion carries extra mass.
+    pub(crate) selective: super::selective::SelectiveMass,
 }
 
 impl Simulation {
@@ -65,9 +67,11 @@ impl Simulation {
         let h_min = arrays.h_node.iter().copied().fold(f64::INFINITY, f64::min);
         let mut state = State::at_rest(m, arrays.keeps_previous());
         let ties = super::ties::Ties::new(m, &arrays, &mut state);
+        let selective = super::selective::SelectiveMass::new(m, &arrays, &state.joint_broken);
         let mut sim = Simulation {
             state,
             ties,
+            selective,
             loading: Loading::new(m),
             contacts: Contacts::new(m, h_min),
             ledger: Ledger::new(

@@ -62,6 +62,9 @@ impl Simulation {
         if self.ties.on {
             self.gather_for_ties(g);
         }
+        if self.selective.on {
+            self.gather_for_groups(g);
+        }
         let load = &self.loading;
         let (alpha, vf) = (load.mass_damping, load.velocity_factor);
         // v' = c_v v + c_f f/m, the central difference with mass damping α solved for v'
@@ -70,7 +73,8 @@ impl Simulation {
             dt / (1.0 + 0.5 * alpha * dt),
         );
         let inv_dt = 1.0 / dt;
-        let (a, c, ties) = (&self.arrays, &self.contacts, &self.ties);
+        let (a, c, ties, sel) = (&self.arrays, &self.contacts, &self.ties, &self.selective);
+        let beta = sel.beta;
         let super::State {
             x,
             v,
@@ -115,6 +119,8 @@ impl Simulation {
                         ties.f[i]
                     };
                     (f, ties.f_joint[i], ties.f_contact[i])
+                } else if sel.on {
+                    (sel.f[i], sel.f_joint[i], sel.f_contact[i])
                 } else {
                     let ft = gather_at.triangles(tri_f, i);
                     let fj = gather_at.joints(joint_f, k, i);
@@ -127,7 +133,12 @@ impl Simulation {
                     (f, fj, fc)
                 };
                 let v0 = vc[k];
-                let vn = if pres[i] == [false; 2] {
+                let grouped = sel.on && sel.is_grouped(i);
+                let vn = if grouped {
+                    // selective mass: M⁻¹ f of the group; prescribed nodes are never grouped
+                    let acc = sel.acceleration(i, f, inv_mass[i]);
+                    [c_v * v0[0] + c_f * acc[0], c_v * v0[1] + c_f * acc[1]]
+                } else if pres[i] == [false; 2] {
                     // the common case, without branches per direction
                     let im = inv_mass[i];
                     [c_v * v0[0] + c_f * f[0] * im, c_v * v0[1] + c_f * f[1] * im]
@@ -151,9 +162,21 @@ impl Simulation {
                         }
                     }
                 }
+                let speed2 = vn[0] * vn[0] + vn[1] * vn[1];
+                if grouped {
+                    // β m (|v|² − |v̄_g|²): the relative motion's extra kinetic energy and
+                    // mass-damping power, which sum over the group to β Σ m |v − v̄_g|²
+                    let (vg0, vg1) = (
+                        sel.group_velocity[sel.root[i] as usize],
+                        sel.group_velocity_after(i, c_v, c_f),
+                    );
+                    let gavg = [0.5 * (vg0[0] + vg1[0]), 0.5 * (vg0[1] + vg1[1])];
+                    let sq = |u: [f64; 2]| u[0] * u[0] + u[1] * u[1];
+                    p.kinetic += 0.5 * beta * m * (speed2 - sq(vg1));
+                    p.w_mass += alpha * beta * m * (sq(avg) - sq(gavg));
+                }
                 xc[k] = [xc[k][0] + dt * vn[0], xc[k][1] + dt * vn[1]];
                 vc[k] = vn;
-                let speed2 = vn[0] * vn[0] + vn[1] * vn[1];
                 // works as powers (W); the step's dt multiplies the chunk sums
                 let power = |f: [f64; 2]| f[0] * avg[0] + f[1] * avg[1];
                 p.w_joint += power(fj);
@@ -185,28 +208,41 @@ impl Simulation {
     /// With tied nodes, every node's forces are gathered first (a group may span
     /// chunks): total with the external force and gravity `g`, crack elements, contact.
     fn gather_for_ties(&mut self, g: [f64; 2]) {
-        let (a, c, st, load) = (&self.arrays, &self.contacts, &self.state, &self.loading);
         let t = &mut self.ties;
-        let chunks = (
-            Chunks::new(&mut t.f, CHUNK),
-            Chunks::new(&mut t.f_joint, CHUNK),
-            Chunks::new(&mut t.f_contact, CHUNK),
+        let out = (&mut t.f[..], &mut t.f_joint[..], &mut t.f_contact[..]);
+        gather_all(
+            &self.arrays,
+            &self.contacts,
+            &self.state,
+            &self.loading,
+            g,
+            out,
         );
-        for_each_chunk(chunks, |ch, (f, fj, fc)| {
-            let gather_at = a.chunk_gather(ch);
-            for k in 0..f.len() {
-                let i = ch * CHUNK + k;
-                let ft = gather_at.triangles(&st.tri_f, i);
-                fj[k] = gather_at.joints(&st.joint_f, k, i);
-                fc[k] = gather(&c.slot_start, &c.slots, &c.forces, i);
-                let m = a.mass[i];
-                let fe = [load.f_ext[i][0] + m * g[0], load.f_ext[i][1] + m * g[1]];
-                f[k] = [
-                    ft[0] + fj[k][0] + fc[k][0] + fe[0],
-                    ft[1] + fj[k][1] + fc[k][1] + fe[1],
-                ];
-            }
+    }
+
+    /// With selective mass, every node's forces are gathered first, then each group's
+    /// force and mass-weighted velocity at its root (a group may span chunks).
+    fn gather_for_groups(&mut self, g: [f64; 2]) {
+        let s = &mut self.selective;
+        let out = (&mut s.f[..], &mut s.f_joint[..], &mut s.f_contact[..]);
+        gather_all(
+            &self.arrays,
+            &self.contacts,
+            &self.state,
+            &self.loading,
+            g,
+            out,
+        );
+        let (mut fg, mut vg) = (
+            std::mem::take(&mut s.group_force),
+            std::mem::take(&mut s.group_velocity),
+        );
+        let (sel, v, mass) = (&*s, &self.state.v, &self.arrays.mass);
+        let chunks = (Chunks::new(&mut fg, CHUNK), Chunks::new(&mut vg, CHUNK));
+        for_each_chunk(chunks, |ch, (fgc, vgc)| {
+            sel.sum_groups(ch * CHUNK, &sel.f, v, mass, (fgc, vgc))
         });
+        (s.group_force, s.group_velocity) = (fg, vg);
     }
 
     /// Elastic energy stored in the triangles (J), summed in fixed chunks.
@@ -341,4 +377,39 @@ fn fastest_over_size(v: &[[f64; 2]], h_inv2: &[f64], first: usize) -> (f64, u32)
         }
     }
     worst
+}
+
+/// Total, crack-element and contact force per node.
+type NodeForces<'a> = (&'a mut [[f64; 2]], &'a mut [[f64; 2]], &'a mut [[f64; 2]]);
+
+/// Every node's forces into `(f, f_joint, f_contact)`: the total with the external force
+/// and gravity `g`, the crack elements' and the contacts'.
+fn gather_all(
+    a: &super::Arrays,
+    c: &super::Contacts,
+    st: &super::State,
+    load: &super::Loading,
+    g: [f64; 2],
+    (f, f_joint, f_contact): NodeForces<'_>,
+) {
+    let chunks = (
+        Chunks::new(f, CHUNK),
+        Chunks::new(f_joint, CHUNK),
+        Chunks::new(f_contact, CHUNK),
+    );
+    for_each_chunk(chunks, |ch, (f, fj, fc)| {
+        let gather_at = a.chunk_gather(ch);
+        for k in 0..f.len() {
+            let i = ch * CHUNK + k;
+            let ft = gather_at.triangles(&st.tri_f, i);
+            fj[k] = gather_at.joints(&st.joint_f, k, i);
+            fc[k] = gather(&c.slot_start, &c.slots, &c.forces, i);
+            let m = a.mass[i];
+            let fe = [load.f_ext[i][0] + m * g[0], load.f_ext[i][1] + m * g[1]];
+            f[k] = [
+                ft[0] + fj[k][0] + fc[k][0] + fe[0],
+                ft[1] + fj[k][1] + fc[k][1] + fe[1],
+            ];
+        }
+    });
 }

@@ -146,6 +146,7 @@ impl Simulation {
     /// copy of the whole simulation is made.
     fn omega_max(&mut self, with_joints: bool) -> f64 {
         let (state, contacts) = (self.state.clone(), self.contacts.clone());
+        let groups = self.selective.clone();
         // any dormant crack element may be inserted: the bound counts them as intrinsic
         let st = &mut self.state;
         for (s, i) in st.joint_status.iter_mut().zip(&mut st.joint_intact) {
@@ -154,7 +155,7 @@ impl Simulation {
             }
         }
         let lambda = self.power_iteration(with_joints);
-        (self.state, self.contacts) = (state, contacts);
+        (self.state, self.contacts, self.selective) = (state, contacts, groups);
         lambda
     }
 
@@ -224,7 +225,23 @@ impl Simulation {
             }
             force(&mut *s, &mut f);
             let (mut uku, mut umu) = (0.0, 0.0);
-            for i in 0..nn {
+            if s.selective.on {
+                // u ← M⁻¹ K u with the groups' mass matrix, λ = uᵀKu / uᵀMu
+                let mut ku = vec![[0.0; 2]; nn];
+                for i in 0..nn {
+                    for d in 0..2 {
+                        if free(i, d) {
+                            ku[i][d] = -(f[i][d] - f0[i][d]) * umax / eps;
+                            uku += u[i][d] * ku[i][d];
+                        }
+                    }
+                }
+                umu = s.selective.norm2(&u, &s.arrays.mass);
+                let mut sel = std::mem::take(&mut s.selective);
+                sel.solve(&ku, &s.arrays.inv_mass, &mut u);
+                s.selective = sel;
+            }
+            for i in (0..nn).filter(|_| !s.selective.on) {
                 for d in 0..2 {
                     if free(i, d) {
                         let ku = -(f[i][d] - f0[i][d]) * umax / eps;

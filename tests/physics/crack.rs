@@ -291,6 +291,7 @@ fn pulled_bar(
     speed: f64,
     lines: Option<Vec<[[f64; 2]; 2]>>,
     insert: bool,
+    beta: f64,
 ) -> (fdem::Simulation, f64) {
     let (ft, l) = (2e6, 0.2);
     let mut b = ModelBuilder::new();
@@ -311,6 +312,7 @@ fn pulled_bar(
     bar.crack_lines = lines;
     b.block(bar);
     b.numerics.insert_unit_cracks = insert;
+    b.numerics.selective_mass = beta;
     b.support(MotionSpec {
         nodes: side("bar", Side::Left),
         dof: [Some(Dof::Velocity(0.0)), None],
@@ -342,7 +344,7 @@ fn pulled_bar(
 /// stay within 20 % of GfI and one column break.
 #[test]
 fn a_unit_split_in_tension_absorbs_about_gf1_when_pulled_slowly() {
-    let (s, peak) = pulled_bar(0.005, None, false);
+    let (s, peak) = pulled_bar(0.005, None, false, 0.0);
     let area = 0.05 * 0.1;
     let broken = s.state.joint_broken.iter().filter(|&&b| b).count();
     assert_eq!(broken, 5, "one column of five crack elements breaks");
@@ -355,6 +357,26 @@ fn a_unit_split_in_tension_absorbs_about_gf1_when_pulled_slowly() {
     );
 }
 
+/// The same split with selective mass scaling (β = 3): the node copies' groups split as
+/// the column breaks, and the bar still peaks at ft, absorbs about GfI, breaks one
+/// column and balances its energy, kinetic energy of the relative motion included.
+#[test]
+fn a_unit_split_with_selective_mass_absorbs_about_gf1() {
+    let (s, peak) = pulled_bar(0.005, None, false, 3.0);
+    let area = 0.05 * 0.1;
+    let broken = s.state.joint_broken.iter().filter(|&&b| b).count();
+    let ratio = s.ledger.energy.joint / (80.0 * area);
+    let balance = s.ledger.energy.balance_error();
+    eprintln!("unit split, β = 3: absorbed {ratio:.3} GfI, {broken} broken, balance {balance:.2e}");
+    assert_eq!(broken, 5, "one column of five crack elements breaks");
+    assert!(ratio > 0.97 && ratio < 1.2, "absorbed {ratio:.3} × GfI");
+    assert!(
+        (peak / area / 2e6 - 1.0).abs() < 0.02,
+        "peak {peak:.4e} N vs ft"
+    );
+    assert!(balance.abs() < 0.01, "energy balance {balance:.3e}");
+}
+
 /// The same bar with one crack line, its middle: the two halves share their nodes, the
 /// five crack elements on the line are the only ones, and even pulled 20 times faster
 /// (0.1 m/s, where cracking everywhere absorbs 1.84 GfI) it absorbs GfI; pulled at
@@ -362,7 +384,7 @@ fn a_unit_split_in_tension_absorbs_about_gf1_when_pulled_slowly() {
 #[test]
 fn a_bar_with_one_crack_line_absorbs_gf1_at_any_rate() {
     let line = || Some(vec![[[0.1, 0.0], [0.1, 0.05]]]);
-    let (slow, peak) = pulled_bar(0.005, line(), false);
+    let (slow, peak) = pulled_bar(0.005, line(), false, 0.0);
     let area = 0.05 * 0.1;
     assert!(
         (peak / area / 2e6 - 1.0).abs() < 0.02,
@@ -373,7 +395,7 @@ fn a_bar_with_one_crack_line_absorbs_gf1_at_any_rate() {
         (slow_ratio - 1.0).abs() < 0.03,
         "absorbed {slow_ratio:.4} × GfI at 5 mm/s"
     );
-    let (s, _) = pulled_bar(0.1, line(), false);
+    let (s, _) = pulled_bar(0.1, line(), false, 0.0);
     let m = &s.model;
     assert_eq!(m.joints.len(), 5);
     // each half a 10 × 5 grid of shared nodes
@@ -398,7 +420,7 @@ fn a_bar_with_one_crack_line_absorbs_gf1_at_any_rate() {
 fn an_inserted_unit_split_breaks_one_column_and_absorbs_about_gf1() {
     let area = 0.05 * 0.1;
     for (speed, low, high) in [(0.005, 0.93, 1.03), (0.1, 1.0, 1.75)] {
-        let (s, peak) = pulled_bar(speed, None, true);
+        let (s, peak) = pulled_bar(speed, None, true, 0.0);
         let broken = s.state.joint_broken.iter().filter(|&&b| b).count();
         let ratio = s.ledger.energy.joint / (80.0 * area);
         let inserted = (s.state.joint_state.iter())

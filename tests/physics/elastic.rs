@@ -100,7 +100,8 @@ fn rigid_rotation_is_stress_free() {
     }
 }
 
-fn bar_period(fidelity: Fidelity, penalty: f64, insert: bool) -> (f64, f64) {
+/// First axial period of a fixed–free bar, 4L/c, and the step Δt of the run.
+fn bar_period(fidelity: Fidelity, penalty: f64, insert: bool, beta: f64) -> (f64, f64, f64) {
     let (l, e, rho) = (1.0, 1e9, 1000.0);
     let mut b = ModelBuilder::new();
     b.solid(solid("s", e, 0.0, rho));
@@ -115,6 +116,7 @@ fn bar_period(fidelity: Fidelity, penalty: f64, insert: bool) -> (f64, f64) {
     b.phase(fdem::model::builder::PhaseSpec::new("free", 1.0));
     b.numerics.penalty_factor = penalty;
     b.numerics.insert_unit_cracks = insert;
+    b.numerics.selective_mass = beta;
     b.numerics.dt_safety = 0.5;
     let mut s = sim(&b);
     s.begin_phase(0);
@@ -141,13 +143,13 @@ fn bar_period(fidelity: Fidelity, penalty: f64, insert: bool) -> (f64, f64) {
         prev = now;
     }
     let period = (crossings[6] - crossings[0]) / 3.0;
-    (period, expected)
+    (period, expected, s.dt)
 }
 
 /// Fixed–free bar: first axial period 4L/c, c = sqrt(E/ρ) (ν = 0).
 #[test]
 fn bar_first_mode_period_matches_4l_over_c() {
-    let (t, expect) = bar_period(Fidelity::Elastic, 10.0, false);
+    let (t, expect, _) = bar_period(Fidelity::Elastic, 10.0, false, 0.0);
     assert!(
         (t / expect - 1.0).abs() < 0.01,
         "period {t:.6e} s, expected {expect:.6e} s"
@@ -158,7 +160,7 @@ fn bar_first_mode_period_matches_4l_over_c() {
 /// with p = 1000 E the period stays within 1 %.
 #[test]
 fn fracturable_bar_period_with_stiff_penalty() {
-    let (t, expect) = bar_period(Fidelity::Fracturable, 1000.0, false);
+    let (t, expect, _) = bar_period(Fidelity::Fracturable, 1000.0, false, 0.0);
     assert!(
         (t / expect - 1.0).abs() < 0.01,
         "period {t:.6e} s, expected {expect:.6e} s"
@@ -171,9 +173,9 @@ fn fracturable_bar_period_with_stiff_penalty() {
 /// crack elements elastic from the start lengthen it by 9.4 %.
 #[test]
 fn inserted_cracks_leave_a_bar_as_stiff_as_the_continuum() {
-    let (elastic, expect) = bar_period(Fidelity::Elastic, 10.0, false);
-    let (inserted, _) = bar_period(Fidelity::Fracturable, 10.0, true);
-    let (intrinsic, _) = bar_period(Fidelity::Fracturable, 10.0, false);
+    let (elastic, expect, _) = bar_period(Fidelity::Elastic, 10.0, false, 0.0);
+    let (inserted, ..) = bar_period(Fidelity::Fracturable, 10.0, true, 0.0);
+    let (intrinsic, ..) = bar_period(Fidelity::Fracturable, 10.0, false, 0.0);
     eprintln!(
         "bar periods over 4L/c: elastic {:.5}, inserted {:.5}, intrinsic {:.5}",
         elastic / expect,
@@ -188,6 +190,33 @@ fn inserted_cracks_leave_a_bar_as_stiff_as_the_continuum() {
     assert!(
         intrinsic / elastic - 1.0 > 5e-3,
         "intrinsic {intrinsic:.6e} s vs elastic {elastic:.6e} s"
+    );
+}
+
+/// Selective mass scaling leaves the low mode alone and lifts the step that the crack
+/// elements' penalty sets: the fracturable bar at p = 1000 E keeps its first period within
+/// 1 % of 4L/c with β = 3 (the mode moves the node copies together), and Δt grows by
+/// more than 1.5 × (the relative motion of the copies carries 4 × its mass, so up to 2 ×).
+#[test]
+fn selective_mass_keeps_the_bar_period_and_lifts_the_step() {
+    let (lumped, expect, dt0) = bar_period(Fidelity::Fracturable, 1000.0, false, 0.0);
+    let (selective, _, dt3) = bar_period(Fidelity::Fracturable, 1000.0, false, 3.0);
+    eprintln!(
+        "bar periods over 4L/c: lumped {:.5}, selective {:.5}; Δt {dt0:.3e} → {dt3:.3e} s",
+        lumped / expect,
+        selective / expect
+    );
+    assert!(
+        (selective / expect - 1.0).abs() < 0.01,
+        "period {selective:.6e} s, expected {expect:.6e} s"
+    );
+    assert!(
+        (selective / lumped - 1.0).abs() < 1e-3,
+        "selective {selective:.6e} s vs lumped {lumped:.6e} s"
+    );
+    assert!(
+        dt3 / dt0 > 1.5 && dt3 / dt0 <= 2.0 + 1e-9,
+        "Δt {dt0:.3e} → {dt3:.3e} s"
     );
 }
 
