@@ -111,8 +111,16 @@ fn tu_eindhoven_test(s, variant, o) {
     check_options(o, "typologies::tu_eindhoven_test", [],
                   ["law", "mesh", "rate", "push", "vertical", "damping", "fracturable", "numerics", "works",
                    "unit_cracks", "peak_strain"]);
-    let numerics = #{ dt_safety: 0.8, mass_scaling: 2.0 };
-    if "numerics" in o { numerics += o.numerics; }
+    // selective mass β = 3: the node copies' relative motion carries 4 × its mass, so the
+    // crack elements' penalty sets a 1.8 × larger Δt (docs/method.md, docs/validation.md)
+    let numerics = #{ dt_safety: 0.8, mass_scaling: 2.0, selective_mass: 3.0 };
+    if "numerics" in o {
+        numerics += o.numerics;
+        // inserted cracks tie the node copies instead
+        if "insert_cracks" in o.numerics && o.numerics.insert_cracks && !("selective_mass" in o.numerics) {
+            numerics.selective_mass = 0.0;
+        }
+    }
     s.numerics(numerics);
     let law = if "law" in o { o.law } else { "nonlinear" };
     let mesh = if "mesh" in o { o.mesh } else { [4, 2] };

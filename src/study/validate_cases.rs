@@ -458,4 +458,50 @@ pub(super) const CASES: &[Case] = &[
         ],
         "inserted, joint penalty 40 E",
     ),
+    // selective mass scaling (src/study/selective.rs): the default β = 3 against others
+    variant(
+        "j4d_lumped",
+        J4D,
+        &[("numerics", "#{ selective_mass: 0.0 }")],
+        "lumped mass (selective mass β = 0), to 24 mm",
+    ),
+    variant(
+        "j4d_selective",
+        J4D,
+        &[],
+        "the default β = 3 without recording or work measures, to 24 mm",
+    ),
+    variant(
+        "j4d_beta1",
+        J4D,
+        &[("numerics", "#{ selective_mass: 1.0 }"), ("push", "8*mm")],
+        "selective mass β = 1, to 8 mm",
+    ),
+    variant(
+        "j4d_beta10",
+        J4D,
+        &[("numerics", "#{ selective_mass: 10.0 }"), ("push", "8*mm")],
+        "selective mass β = 10, to 8 mm",
+    ),
+    variant(
+        "j7d_lumped",
+        J7D,
+        &[("numerics", "#{ selective_mass: 0.0 }")],
+        "lumped mass (selective mass β = 0)",
+    ),
+    variant(
+        "j7d_selective",
+        J7D,
+        &[],
+        "the default β = 3 without recording",
+    ),
+    variant(
+        "j4d_p40_lumped",
+        J4D,
+        &[
+            ("numerics", "#{ penalty: 40.0, selective_mass: 0.0 }"),
+            ("push", "3*mm"),
+        ],
+        "joint penalty 40 E, lumped mass",
+    ),
 ];
