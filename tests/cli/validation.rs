@@ -123,10 +123,10 @@ fn j7d_default_mesh_peak_in_the_converged_band() {
 
 /// J4D at the default mesh, on the plateau before its first diagonal crack: the force at
 /// 2 mm (averaged over ±0.125 mm) lies in the band of the seven meshes of
-/// docs/validation.md ("Mesh convergence"): 58.9–61.2 kN on the [6, 3], [8, 4], [12, 6],
-/// [16, 8] grids and the Delaunay 40 and 30 mm meshes, 61.3 kN on the default [4, 2]
-/// grid; the band is their middle, 60.1 kN, ± 3 %. (The peak after that crack depends on
-/// the mesh and is not asserted here.)
+/// docs/validation.md ("Mesh convergence", selective mass β = 3): 58.9–61.5 kN on the
+/// [6, 3], [8, 4], [12, 6], [16, 8] grids and the Delaunay 40 and 30 mm meshes, 61.5 kN on
+/// the default [4, 2] grid; the band is their middle, 60.2 kN, ± 3 %. (The peak after
+/// that crack depends on the mesh and is not asserted here.)
 #[test]
 fn j4d_default_mesh_force_at_2_mm_in_the_converged_band() {
     let (_, _, rec, warnings) = wall("j4d.rhai", &["push=2.5*mm"]);
@@ -138,7 +138,7 @@ fn j4d_default_mesh_force_at_2_mm_in_the_converged_band() {
     let d_mm: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
     let f2 = fdem::output::peak::moving_magnitude_at(&f, &d_mm, 0.125, 2.0).unwrap() / 1e3;
     assert!(
-        (f2 / 60.1 - 1.0).abs() < 0.03,
+        (f2 / 60.2 - 1.0).abs() < 0.03,
         "J4D force at 2 mm {f2:.1} kN"
     );
 }
