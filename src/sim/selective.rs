@@ -24,7 +24,10 @@
 use super::Arrays;
 use crate::model::Model;
 
-/// The groups and the per-node sums that the integration reads.
+/// Marks a node that belongs to no group in [`SelectiveMass::group_of`].
+pub(crate) const ALONE: u32 = u32::MAX;
+
+/// The groups and the per-group sums that the integration reads.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct SelectiveMass {
     /// Whether β > 0 (otherwise every other field is empty).
@@ -33,18 +36,20 @@ pub(crate) struct SelectiveMass {
     pub beta: f64,
     /// `1 / (1 + β)`.
     pub blend: f64,
-    /// Smallest node of each node's group (itself when it is alone).
-    pub root: Vec<u32>,
-    /// Next node of the group: a cycle that starts at the root, in ascending order.
-    pub next: Vec<u32>,
-    /// `1 / m_g`, at the root of each group (1/kg).
+    /// Group of each node, or [`ALONE`].
+    pub group_of: Vec<u32>,
+    /// Members of group `g`: `members[start[g]..start[g + 1]]`, ascending.
+    pub start: Vec<u32>,
+    pub members: Vec<u32>,
+    /// `1 / m_g` per group (1/kg).
     pub inv_group_mass: Vec<f64>,
     /// Whether a node may join a group at all.
     eligible: Vec<bool>,
-    /// The group's force `F_g` and mass-weighted velocity `v̄_g` before the step, at the
-    /// root of each group (N, m/s).
+    /// Per group in this step: its force `F_g` (N), and its mass-weighted velocity before
+    /// and after the step (m/s).
     pub group_force: Vec<[f64; 2]>,
-    pub group_velocity: Vec<[f64; 2]>,
+    pub velocity_before: Vec<[f64; 2]>,
+    pub velocity_after: Vec<[f64; 2]>,
     /// Total, crack-element and contact force on every node in this step (N).
     pub f: Vec<[f64; 2]>,
     pub f_joint: Vec<[f64; 2]>,
@@ -79,28 +84,19 @@ impl SelectiveMass {
             on: true,
             beta,
             blend: 1.0 / (1.0 + beta),
-            root: vec![],
-            next: vec![],
-            inv_group_mass: vec![0.0; nn],
             eligible,
-            group_force: vec![[0.0; 2]; nn],
-            group_velocity: vec![[0.0; 2]; nn],
             f: vec![[0.0; 2]; nn],
             f_joint: vec![[0.0; 2]; nn],
             f_contact: vec![[0.0; 2]; nn],
+            ..Default::default()
         };
         s.regroup(m, &a.mass, broken);
         s
     }
 
-    /// Whether node `i` shares a group with others.
-    #[inline(always)]
-    pub fn is_grouped(&self, i: usize) -> bool {
-        self.next[i] as usize != i
-    }
-
     /// Rebuilds every group: the connected components of the links that unbroken crack
-    /// elements make between the node pairs they join (nodes 0–3 and 1–2).
+    /// elements make between the node pairs they join (nodes 0–3 and 1–2), numbered by
+    /// their smallest node.
     pub fn regroup(&mut self, m: &Model, mass: &[f64], broken: &[bool]) {
         let nn = m.nodes.len();
         let mut parent: Vec<u32> = (0..nn as u32).collect();
@@ -118,128 +114,130 @@ impl SelectiveMass {
             for (a, b) in [(e.nodes[0], e.nodes[3]), (e.nodes[1], e.nodes[2])] {
                 if self.eligible[a as usize] && self.eligible[b as usize] {
                     let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
-                    // the smaller node becomes the root
                     if ra != rb {
-                        let (lo, hi) = (ra.min(rb), ra.max(rb));
-                        parent[hi as usize] = lo;
+                        parent[ra.max(rb) as usize] = ra.min(rb);
                     }
                 }
             }
         }
-        // root = smallest member; cycle in ascending order, closed back to the root
-        self.root = (0..nn as u32).map(|i| find(&mut parent, i)).collect();
-        self.next = (0..nn as u32).collect();
-        let mut last: Vec<u32> = (0..nn as u32).collect();
-        for i in 0..nn as u32 {
-            let r = self.root[i as usize];
-            if r != i {
-                self.next[last[r as usize] as usize] = i;
-                last[r as usize] = i;
+        let root: Vec<u32> = (0..nn as u32).map(|i| find(&mut parent, i)).collect();
+        let mut size = vec![0u32; nn];
+        for &r in &root {
+            size[r as usize] += 1;
+        }
+        // groups in the order of their smallest node, members ascending
+        self.group_of = vec![ALONE; nn];
+        self.start = vec![0];
+        for r in 0..nn {
+            if root[r] as usize == r && size[r] > 1 {
+                self.group_of[r] = (self.start.len() - 1) as u32;
+                let end = self.start.last().unwrap() + size[r];
+                self.start.push(end);
             }
         }
-        for (r, &tail) in last.iter().enumerate() {
-            if self.root[r] as usize == r {
-                self.next[tail as usize] = r as u32;
-                let mut sum = 0.0;
-                self.each_member(r, |k| sum += mass[k]);
-                self.inv_group_mass[r] = 1.0 / sum;
+        let ng = self.start.len() - 1;
+        let mut fill: Vec<u32> = self.start[..ng].to_vec();
+        self.members = vec![0; *self.start.last().unwrap() as usize];
+        for (i, &r) in root.iter().enumerate() {
+            let g = self.group_of[r as usize];
+            if g != ALONE {
+                self.group_of[i] = g;
+                self.members[fill[g as usize] as usize] = i as u32;
+                fill[g as usize] += 1;
             }
         }
+        self.inv_group_mass = (0..ng)
+            .map(|g| 1.0 / self.of(g).iter().map(|&n| mass[n as usize]).sum::<f64>())
+            .collect();
+        self.group_force = vec![[0.0; 2]; ng];
+        self.velocity_before = vec![[0.0; 2]; ng];
+        self.velocity_after = vec![[0.0; 2]; ng];
     }
 
-    /// Calls `visit` for every member of the group rooted at `r`, the root first.
+    /// The members of group `g`.
     #[inline(always)]
-    pub fn each_member(&self, r: usize, mut visit: impl FnMut(usize)) {
-        let mut n = r;
-        loop {
-            visit(n);
-            n = self.next[n] as usize;
-            if n == r {
-                break;
-            }
-        }
+    pub fn of(&self, g: usize) -> &[u32] {
+        &self.members[self.start[g] as usize..self.start[g + 1] as usize]
     }
 
-    /// `a_i = (f_i/m_i + β F_g/m_g)/(1 + β)` of a grouped node `i` with total force `f`
+    /// `a_i = (f_i/m_i + β F_g/m_g)/(1 + β)` of a node of group `g` with total force `f`
     /// and inverse mass `inv_mass`, from the group sums of this step.
     #[inline(always)]
-    pub fn acceleration(&self, i: usize, f: [f64; 2], inv_mass: f64) -> [f64; 2] {
-        let r = self.root[i] as usize;
-        let (fg, im) = (self.group_force[r], self.inv_group_mass[r]);
+    pub fn acceleration(&self, g: usize, f: [f64; 2], inv_mass: f64) -> [f64; 2] {
+        let (fg, im) = (self.group_force[g], self.inv_group_mass[g]);
         std::array::from_fn(|d| self.blend * (f[d] * inv_mass + self.beta * fg[d] * im))
     }
 
-    /// The group's mass-weighted velocity after the step, `c_v v̄_g + c_f F_g/m_g`.
-    #[inline(always)]
-    pub fn group_velocity_after(&self, i: usize, c_v: f64, c_f: f64) -> [f64; 2] {
-        let r = self.root[i] as usize;
-        let (fg, vg, im) = (
-            self.group_force[r],
-            self.group_velocity[r],
-            self.inv_group_mass[r],
-        );
-        std::array::from_fn(|d| c_v * vg[d] + c_f * fg[d] * im)
-    }
-
-    /// Group sums of the step for the roots `first..first + fg.len()`: the force of `f`
-    /// and the mass-weighted velocity of `v` (zero for nodes that are not roots).
+    /// Sums of the step for the groups `first..first + out.0.len()`: `F_g` of the forces
+    /// `f`, and the mass-weighted velocity of `v` before and after the step,
+    /// `v̄' = c_v v̄ + c_f F_g/m_g`.
+    #[allow(clippy::type_complexity)]
     pub fn sum_groups(
         &self,
         first: usize,
-        f: &[[f64; 2]],
-        v: &[[f64; 2]],
-        mass: &[f64],
-        (fg, vg): (&mut [[f64; 2]], &mut [[f64; 2]]),
+        (f, v, mass): (&[[f64; 2]], &[[f64; 2]], &[f64]),
+        (c_v, c_f): (f64, f64),
+        (ag, vb, va): (&mut [[f64; 2]], &mut [[f64; 2]], &mut [[f64; 2]]),
     ) {
-        for (k, (fk, vk)) in fg.iter_mut().zip(vg).enumerate() {
-            let r = first + k;
-            if self.root[r] as usize != r || !self.is_grouped(r) {
-                continue;
-            }
+        for k in 0..ag.len() {
+            let g = first + k;
             let (mut sf, mut sp) = ([0.0; 2], [0.0; 2]);
-            self.each_member(r, |n| {
+            for &n in self.of(g) {
+                let n = n as usize;
                 for d in 0..2 {
                     sf[d] += f[n][d];
                     sp[d] += mass[n] * v[n][d];
                 }
-            });
-            let im = self.inv_group_mass[r];
-            (*fk, *vk) = (sf, [sp[0] * im, sp[1] * im]);
+            }
+            let im = self.inv_group_mass[g];
+            ag[k] = sf;
+            vb[k] = [sp[0] * im, sp[1] * im];
+            va[k] = std::array::from_fn(|d| c_v * vb[k][d] + c_f * sf[d] * im);
         }
     }
 
     /// `M⁻¹ f` for every node (`inv_mass` per node), serially: for the power iteration.
     pub fn solve(&mut self, f: &[[f64; 2]], inv_mass: &[f64], out: &mut [[f64; 2]]) {
-        for r in 0..f.len() {
-            if self.root[r] as usize == r && self.is_grouped(r) {
-                let mut sf = [0.0; 2];
-                self.each_member(r, |n| sf = [sf[0] + f[n][0], sf[1] + f[n][1]]);
-                self.group_force[r] = sf;
-            }
-        }
+        let (mut ag, mut vb, mut va) = (
+            std::mem::take(&mut self.group_force),
+            std::mem::take(&mut self.velocity_before),
+            std::mem::take(&mut self.velocity_after),
+        );
+        let rest = vec![[0.0; 2]; f.len()];
+        let unit = vec![1.0; f.len()];
+        self.sum_groups(
+            0,
+            (f, &rest, &unit),
+            (1.0, 0.0),
+            (&mut ag, &mut vb, &mut va),
+        );
+        (self.group_force, self.velocity_before, self.velocity_after) = (ag, vb, va);
         for (i, o) in out.iter_mut().enumerate() {
-            *o = if self.is_grouped(i) {
-                self.acceleration(i, f[i], inv_mass[i])
-            } else {
-                [f[i][0] * inv_mass[i], f[i][1] * inv_mass[i]]
+            *o = match self.group_of[i] {
+                ALONE => [f[i][0] * inv_mass[i], f[i][1] * inv_mass[i]],
+                g => self.acceleration(g as usize, f[i], inv_mass[i]),
             };
         }
     }
 
-    /// `uᵀ M u = Σ m |u|² + β Σ m (|u|² − |ū_g|²)` with `ū_g` each group's mass-weighted
-    /// mean.
+    /// `uᵀ M u = Σ m |u|² + β Σ_g (Σ m |u|² − m_g |ū_g|²)` with `ū_g` each group's
+    /// mass-weighted mean, summed node by node with each group's term at its smallest
+    /// node.
     pub fn norm2(&self, u: &[[f64; 2]], mass: &[f64]) -> f64 {
+        let sq = |p: [f64; 2]| p[0] * p[0] + p[1] * p[1];
         let mut s = 0.0;
         for (i, ui) in u.iter().enumerate() {
-            s += mass[i] * (ui[0] * ui[0] + ui[1] * ui[1]);
-            if self.root[i] as usize == i && self.is_grouped(i) {
+            s += mass[i] * sq(*ui);
+            let g = self.group_of[i];
+            if g != ALONE && self.of(g as usize)[0] as usize == i {
                 let (mut rel, mut p, mut mg) = (0.0, [0.0; 2], 0.0);
-                self.each_member(i, |n| {
-                    rel += mass[n] * (u[n][0] * u[n][0] + u[n][1] * u[n][1]);
-                    p = [p[0] + mass[n] * u[n][0], p[1] + mass[n] * u[n][1]];
-                    mg += mass[n];
-                });
-                s += self.beta * (rel - (p[0] * p[0] + p[1] * p[1]) / mg);
+                for &n in self.of(g as usize) {
+                    let (un, m) = (u[n as usize], mass[n as usize]);
+                    rel += m * sq(un);
+                    p = [p[0] + m * un[0], p[1] + m * un[1]];
+                    mg += m;
+                }
+                s += self.beta * (rel - sq(p) / mg);
             }
         }
         s
@@ -253,20 +251,21 @@ mod tests {
     /// A group of three nodes by hand: the closed-form inverse against `M a = f`.
     #[test]
     fn the_closed_form_inverts_the_group_mass_matrix() {
-        let s = SelectiveMass {
+        let mass = [1.0, 2.0, 3.0];
+        let mut s = SelectiveMass {
             on: true,
             beta: 2.5,
             blend: 1.0 / 3.5,
-            root: vec![0, 0, 0],
-            next: vec![1, 2, 0],
-            inv_group_mass: vec![1.0 / 6.0, 0.0, 0.0],
-            group_force: vec![[0.0; 2]; 3],
-            group_velocity: vec![[0.0; 2]; 3],
+            group_of: vec![0, 0, 0],
+            start: vec![0, 3],
+            members: vec![0, 1, 2],
+            inv_group_mass: vec![1.0 / 6.0],
+            group_force: vec![[0.0; 2]],
+            velocity_before: vec![[0.0; 2]],
+            velocity_after: vec![[0.0; 2]],
             ..Default::default()
         };
-        let mass = [1.0, 2.0, 3.0];
         let f = [[1.0, -2.0], [0.5, 4.0], [-3.0, 1.0]];
-        let mut s = s;
         let mut a = [[0.0; 2]; 3];
         s.solve(&f, &mass.map(|m| 1.0 / m), &mut a);
         // M = (1 + β) D − β m mᵀ / m_g

@@ -1,12 +1,16 @@
 //! One explicit step: every stage is one call.
 use super::arrays::{any_slot, gather, CHUNK};
 use super::ledger::Partial;
+use super::selective::ALONE;
 use super::team::{for_each_chunk, Chunks};
 use super::Simulation;
 
 /// Largest fraction of its element size a node may move in one step before the run
 /// is declared unstable.
 pub(crate) const MAX_STEP_MOTION: f64 = 0.05;
+
+/// Node groups of the selective mass per chunk of the group sums.
+const GROUP_TASK: usize = 128;
 
 impl Simulation {
     /// Advances one time step (central difference). Returns the node that moved too
@@ -62,16 +66,16 @@ impl Simulation {
         if self.ties.on {
             self.gather_for_ties(g);
         }
-        if self.selective.on {
-            self.gather_for_groups(g);
-        }
-        let load = &self.loading;
-        let (alpha, vf) = (load.mass_damping, load.velocity_factor);
+        let (alpha, vf) = (self.loading.mass_damping, self.loading.velocity_factor);
         // v' = c_v v + c_f f/m, the central difference with mass damping α solved for v'
         let (c_v, c_f) = (
             (1.0 - 0.5 * alpha * dt) / (1.0 + 0.5 * alpha * dt),
             dt / (1.0 + 0.5 * alpha * dt),
         );
+        if self.selective.on {
+            self.gather_for_groups(g, (c_v, c_f));
+        }
+        let load = &self.loading;
         let inv_dt = 1.0 / dt;
         let (a, c, ties, sel) = (&self.arrays, &self.contacts, &self.ties, &self.selective);
         let beta = sel.beta;
@@ -133,10 +137,10 @@ impl Simulation {
                     (f, fj, fc)
                 };
                 let v0 = vc[k];
-                let grouped = sel.on && sel.is_grouped(i);
-                let vn = if grouped {
+                let group = if sel.on { sel.group_of[i] } else { ALONE };
+                let vn = if group != ALONE {
                     // selective mass: M⁻¹ f of the group; prescribed nodes are never grouped
-                    let acc = sel.acceleration(i, f, inv_mass[i]);
+                    let acc = sel.acceleration(group as usize, f, inv_mass[i]);
                     [c_v * v0[0] + c_f * acc[0], c_v * v0[1] + c_f * acc[1]]
                 } else if pres[i] == [false; 2] {
                     // the common case, without branches per direction
@@ -163,13 +167,11 @@ impl Simulation {
                     }
                 }
                 let speed2 = vn[0] * vn[0] + vn[1] * vn[1];
-                if grouped {
+                if group != ALONE {
                     // β m (|v|² − |v̄_g|²): the relative motion's extra kinetic energy and
                     // mass-damping power, which sum over the group to β Σ m |v − v̄_g|²
-                    let (vg0, vg1) = (
-                        sel.group_velocity[sel.root[i] as usize],
-                        sel.group_velocity_after(i, c_v, c_f),
-                    );
+                    let g = group as usize;
+                    let (vg0, vg1) = (sel.velocity_before[g], sel.velocity_after[g]);
                     let gavg = [0.5 * (vg0[0] + vg1[0]), 0.5 * (vg0[1] + vg1[1])];
                     let sq = |u: [f64; 2]| u[0] * u[0] + u[1] * u[1];
                     p.kinetic += 0.5 * beta * m * (speed2 - sq(vg1));
@@ -221,8 +223,8 @@ impl Simulation {
     }
 
     /// With selective mass, every node's forces are gathered first, then each group's
-    /// force and mass-weighted velocity at its root (a group may span chunks).
-    fn gather_for_groups(&mut self, g: [f64; 2]) {
+    /// sums (a group may span chunks); `c` is `(c_v, c_f)` of the velocity update.
+    fn gather_for_groups(&mut self, g: [f64; 2], c: (f64, f64)) {
         let s = &mut self.selective;
         let out = (&mut s.f[..], &mut s.f_joint[..], &mut s.f_contact[..]);
         gather_all(
@@ -233,16 +235,21 @@ impl Simulation {
             g,
             out,
         );
-        let (mut fg, mut vg) = (
+        let (mut ag, mut vb, mut va) = (
             std::mem::take(&mut s.group_force),
-            std::mem::take(&mut s.group_velocity),
+            std::mem::take(&mut s.velocity_before),
+            std::mem::take(&mut s.velocity_after),
         );
         let (sel, v, mass) = (&*s, &self.state.v, &self.arrays.mass);
-        let chunks = (Chunks::new(&mut fg, CHUNK), Chunks::new(&mut vg, CHUNK));
-        for_each_chunk(chunks, |ch, (fgc, vgc)| {
-            sel.sum_groups(ch * CHUNK, &sel.f, v, mass, (fgc, vgc))
+        let chunks = (
+            Chunks::new(&mut ag, GROUP_TASK),
+            Chunks::new(&mut vb, GROUP_TASK),
+            Chunks::new(&mut va, GROUP_TASK),
+        );
+        for_each_chunk(chunks, |ch, out| {
+            sel.sum_groups(ch * GROUP_TASK, (&sel.f, v, mass), c, out)
         });
-        (s.group_force, s.group_velocity) = (fg, vg);
+        (s.group_force, s.velocity_before, s.velocity_after) = (ag, vb, va);
     }
 
     /// Elastic energy stored in the triangles (J), summed in fixed chunks.
@@ -399,13 +406,24 @@ fn gather_all(
     );
     for_each_chunk(chunks, |ch, (f, fj, fc)| {
         let gather_at = a.chunk_gather(ch);
+        // as in the integration: chunks without loads or contacts skip those arrays
+        let nodes = ch * CHUNK..ch * CHUNK + f.len();
+        let (loaded, touching) = (load.ext_chunk[ch], any_slot(&c.slot_start, nodes));
         for k in 0..f.len() {
             let i = ch * CHUNK + k;
             let ft = gather_at.triangles(&st.tri_f, i);
             fj[k] = gather_at.joints(&st.joint_f, k, i);
-            fc[k] = gather(&c.slot_start, &c.slots, &c.forces, i);
+            fc[k] = if touching {
+                gather(&c.slot_start, &c.slots, &c.forces, i)
+            } else {
+                [0.0; 2]
+            };
             let m = a.mass[i];
-            let fe = [load.f_ext[i][0] + m * g[0], load.f_ext[i][1] + m * g[1]];
+            let fe = if loaded {
+                [load.f_ext[i][0] + m * g[0], load.f_ext[i][1] + m * g[1]]
+            } else {
+                [0.0 + m * g[0], 0.0 + m * g[1]]
+            };
             f[k] = [
                 ft[0] + fj[k][0] + fc[k][0] + fe[0],
                 ft[1] + fj[k][1] + fc[k][1] + fe[1],
