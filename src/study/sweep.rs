@@ -23,10 +23,10 @@ macro_rules! case {
 
 /// The reference (finest) run first, then one change at a time from the defaults.
 const CASES: &[Case] = &[
-    case!("mesh_6x3", "reference: [6, 3] grid per unit, dt_safety 0.8, 100 mm/s, no mass scaling", "mesh" => "[6, 3]", "numerics" => "#{ mass_scaling: 1.0 }"),
+    case!("mesh_6x3", "reference: [6, 3] grid per unit, dt_safety 0.8, 100 mm/s, no mass scaling, lumped mass", "mesh" => "[6, 3]", "numerics" => "#{ mass_scaling: 1.0, selective_mass: 0.0 }"),
     case!(
         "default",
-        "defaults: [4, 2] grid, dt_safety 0.8, mass scaling 2, 100 mm/s, penalty 10, contact 1",
+        "defaults: [4, 2] grid, dt_safety 0.8, mass scaling 2, selective mass 3, 100 mm/s, penalty 10, contact 1",
     ),
     case!("mesh_2x1", "mesh: [2, 1] grid per unit", "mesh" => "[2, 1]"),
     case!("mesh_delaunay_60", "mesh: Delaunay 60 mm", "mesh" => "60*mm"),
@@ -52,6 +52,9 @@ const CASES: &[Case] = &[
     case!("contact_10", "contact penalty 10 E (the joint's)", "numerics" => "#{ contact_penalty: 10.0 }"),
     case!("elastic_units", "fidelity: every unit elastic (only mortar joints crack)", "fracturable" => "[]"),
     case!("mass_1", "no mass scaling (Δt / 1.41)", "numerics" => "#{ mass_scaling: 1.0 }"),
+    case!("selective_0", "lumped mass (selective mass 0, the default before 15 Dec 2026)", "numerics" => "#{ selective_mass: 0.0 }"),
+    case!("selective_10", "selective mass 10", "numerics" => "#{ selective_mass: 10.0 }"),
+    case!("penalty_40_lumped", "joint penalty 40 E, lumped mass", "numerics" => "#{ penalty: 40.0, selective_mass: 0.0 }"),
     case!("mass_4", "mass scaling 4 (Δt × 1.41)", "numerics" => "#{ mass_scaling: 4.0 }"),
     case!("mass_16", "mass scaling 16 (Δt × 2.83)", "numerics" => "#{ mass_scaling: 16.0 }"),
     case!("damping_0", "no mass damping in the push (default 20 /s)", "damping" => "0.0"),
