@@ -395,6 +395,23 @@ impl Arrays {
     }
 
     /// Whether the step must keep the positions and velocities it started from.
+    /// Nodes that a phase prescribes or that belong to a rigid body: they move on their
+    /// own terms, so neither insertion's ties nor the selective mass's groups take them.
+    pub(crate) fn prescribed_or_rigid(&self, m: &Model) -> Vec<bool> {
+        let mut out = vec![false; m.nodes.len()];
+        for mo in m.phases.iter().flat_map(|p| &p.motions) {
+            for &n in &mo.nodes {
+                out[n as usize] = true;
+            }
+        }
+        for (tri, _) in m.tris.iter().zip(&self.tri_rigid).filter(|(_, &r)| r) {
+            for &n in tri {
+                out[n as usize] = true;
+            }
+        }
+        out
+    }
+
     pub(crate) fn keeps_previous(&self) -> bool {
         !self.rigid.is_empty() || !self.work_joints.is_empty()
     }

@@ -65,21 +65,7 @@ impl SelectiveMass {
             return Self::default();
         }
         let nn = m.nodes.len();
-        let mut eligible = vec![true; nn];
-        for p in &m.phases {
-            for mo in &p.motions {
-                for &n in &mo.nodes {
-                    eligible[n as usize] = false;
-                }
-            }
-        }
-        for (t, tri) in m.tris.iter().enumerate() {
-            if a.tri_rigid[t] {
-                for &n in tri {
-                    eligible[n as usize] = false;
-                }
-            }
-        }
+        let eligible = a.prescribed_or_rigid(m).iter().map(|&x| !x).collect();
         let mut s = Self {
             on: true,
             beta,

@@ -212,14 +212,8 @@ impl Simulation {
     fn gather_for_ties(&mut self, g: [f64; 2]) {
         let t = &mut self.ties;
         let out = (&mut t.f[..], &mut t.f_joint[..], &mut t.f_contact[..]);
-        gather_all(
-            &self.arrays,
-            &self.contacts,
-            &self.state,
-            &self.loading,
-            g,
-            out,
-        );
+        let parts = (&self.arrays, &self.contacts, &self.state, &self.loading);
+        gather_all(parts, g, out);
     }
 
     /// With selective mass, every node's forces are gathered first, then each group's
@@ -227,14 +221,8 @@ impl Simulation {
     fn gather_for_groups(&mut self, g: [f64; 2], c: (f64, f64)) {
         let s = &mut self.selective;
         let out = (&mut s.f[..], &mut s.f_joint[..], &mut s.f_contact[..]);
-        gather_all(
-            &self.arrays,
-            &self.contacts,
-            &self.state,
-            &self.loading,
-            g,
-            out,
-        );
+        let parts = (&self.arrays, &self.contacts, &self.state, &self.loading);
+        gather_all(parts, g, out);
         let (mut ag, mut vb, mut va) = (
             std::mem::take(&mut s.group_force),
             std::mem::take(&mut s.velocity_before),
@@ -392,10 +380,12 @@ type NodeForces<'a> = (&'a mut [[f64; 2]], &'a mut [[f64; 2]], &'a mut [[f64; 2]
 /// Every node's forces into `(f, f_joint, f_contact)`: the total with the external force
 /// and gravity `g`, the crack elements' and the contacts'.
 fn gather_all(
-    a: &super::Arrays,
-    c: &super::Contacts,
-    st: &super::State,
-    load: &super::Loading,
+    (a, c, st, load): (
+        &super::Arrays,
+        &super::Contacts,
+        &super::State,
+        &super::Loading,
+    ),
     g: [f64; 2],
     (f, f_joint, f_contact): NodeForces<'_>,
 ) {

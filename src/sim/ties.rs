@@ -53,21 +53,7 @@ impl Ties {
             return Self::default();
         }
         let nn = m.nodes.len();
-        let mut excluded = vec![false; nn];
-        for p in &m.phases {
-            for mo in &p.motions {
-                for &n in &mo.nodes {
-                    excluded[n as usize] = true;
-                }
-            }
-        }
-        for (t, tri) in m.tris.iter().enumerate() {
-            if a.tri_rigid[t] {
-                for &n in tri {
-                    excluded[n as usize] = true;
-                }
-            }
-        }
+        let excluded = a.prescribed_or_rigid(m);
         for (j, e) in m.joints.iter().enumerate() {
             if !m.joint_between_blocks(j) && !e.nodes.iter().any(|&n| excluded[n as usize]) {
                 st.joint_status[j] = DORMANT;
