@@ -163,9 +163,9 @@ impl SelectiveMass {
         first: usize,
         (f, v, mass): (&[[f64; 2]], &[[f64; 2]], &[f64]),
         (c_v, c_f): (f64, f64),
-        (ag, vb, va): (&mut [[f64; 2]], &mut [[f64; 2]], &mut [[f64; 2]]),
+        (fg, vb, va): (&mut [[f64; 2]], &mut [[f64; 2]], &mut [[f64; 2]]),
     ) {
-        for k in 0..ag.len() {
+        for k in 0..fg.len() {
             let g = first + k;
             let (mut sf, mut sp) = ([0.0; 2], [0.0; 2]);
             for &n in self.of(g) {
@@ -176,7 +176,7 @@ impl SelectiveMass {
                 }
             }
             let im = self.inv_group_mass[g];
-            ag[k] = sf;
+            fg[k] = sf;
             vb[k] = [sp[0] * im, sp[1] * im];
             va[k] = std::array::from_fn(|d| c_v * vb[k][d] + c_f * sf[d] * im);
         }
@@ -184,7 +184,7 @@ impl SelectiveMass {
 
     /// `M⁻¹ f` for every node (`inv_mass` per node), serially: for the power iteration.
     pub fn solve(&mut self, f: &[[f64; 2]], inv_mass: &[f64], out: &mut [[f64; 2]]) {
-        let (mut ag, mut vb, mut va) = (
+        let (mut fg, mut vb, mut va) = (
             std::mem::take(&mut self.group_force),
             std::mem::take(&mut self.velocity_before),
             std::mem::take(&mut self.velocity_after),
@@ -195,9 +195,9 @@ impl SelectiveMass {
             0,
             (f, &rest, &unit),
             (1.0, 0.0),
-            (&mut ag, &mut vb, &mut va),
+            (&mut fg, &mut vb, &mut va),
         );
-        (self.group_force, self.velocity_before, self.velocity_after) = (ag, vb, va);
+        (self.group_force, self.velocity_before, self.velocity_after) = (fg, vb, va);
         for (i, o) in out.iter_mut().enumerate() {
             *o = match self.group_of[i] {
                 ALONE => [f[i][0] * inv_mass[i], f[i][1] * inv_mass[i]],

@@ -223,21 +223,21 @@ impl Simulation {
         let out = (&mut s.f[..], &mut s.f_joint[..], &mut s.f_contact[..]);
         let parts = (&self.arrays, &self.contacts, &self.state, &self.loading);
         gather_all(parts, g, out);
-        let (mut ag, mut vb, mut va) = (
+        let (mut fg, mut vb, mut va) = (
             std::mem::take(&mut s.group_force),
             std::mem::take(&mut s.velocity_before),
             std::mem::take(&mut s.velocity_after),
         );
         let (sel, v, mass) = (&*s, &self.state.v, &self.arrays.mass);
         let chunks = (
-            Chunks::new(&mut ag, GROUP_TASK),
+            Chunks::new(&mut fg, GROUP_TASK),
             Chunks::new(&mut vb, GROUP_TASK),
             Chunks::new(&mut va, GROUP_TASK),
         );
         for_each_chunk(chunks, |ch, out| {
             sel.sum_groups(ch * GROUP_TASK, (&sel.f, v, mass), c, out)
         });
-        (s.group_force, s.velocity_before, s.velocity_after) = (ag, vb, va);
+        (s.group_force, s.velocity_before, s.velocity_after) = (fg, vb, va);
     }
 
     /// Elastic energy stored in the triangles (J), summed in fixed chunks.

@@ -237,19 +237,18 @@ impl Simulation {
                     }
                 }
                 umu = s.selective.norm2(&u, &s.arrays.mass);
-                let mut sel = std::mem::take(&mut s.selective);
-                sel.solve(&ku, &s.arrays.inv_mass, &mut u);
-                s.selective = sel;
-            }
-            for i in (0..nn).filter(|_| !s.selective.on) {
-                for d in 0..2 {
-                    if free(i, d) {
-                        let ku = -(f[i][d] - f0[i][d]) * umax / eps;
-                        uku += u[i][d] * ku;
-                        umu += u[i][d] * u[i][d] * s.arrays.mass[i];
-                        u[i][d] = ku / s.arrays.mass[i];
-                    } else {
-                        u[i][d] = 0.0;
+                s.selective.solve(&ku, &s.arrays.inv_mass, &mut u);
+            } else {
+                for i in 0..nn {
+                    for d in 0..2 {
+                        if free(i, d) {
+                            let ku = -(f[i][d] - f0[i][d]) * umax / eps;
+                            uku += u[i][d] * ku;
+                            umu += u[i][d] * u[i][d] * s.arrays.mass[i];
+                            u[i][d] = ku / s.arrays.mass[i];
+                        } else {
+                            u[i][d] = 0.0;
+                        }
                     }
                 }
             }
