@@ -18,7 +18,9 @@ let w = walls::beam_wall(s, #{
     size: param("mesh", [8, 3]), variant: "J4D", law: "nonlinear", precompression: 0.30*MPa,
     windows: [window.call(3.5 * unit_w), window.call(14.5 * unit_w)]
 });
-s.numerics(#{ dt_safety: 0.8 });
+let numerics = #{ dt_safety: 0.8 };
+numerics += param("numerics", #{});
+s.numerics(numerics);
 s.phase("precompress", #{ duration: 15*ms, ramp: [#{ load: w.precompression, to: 1.0, over: 10*ms }], mass_damping: 400.0 });
 protocols::pushover(s, "push", #{ body: "beam" }, param("rate", 100*mm_s), param("push", 15*mm), "force_N", 0.6, param("damping", 20.0));
 let r = s.run();
