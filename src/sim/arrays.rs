@@ -394,7 +394,6 @@ impl Arrays {
         }
     }
 
-    /// Whether the step must keep the positions and velocities it started from.
     /// Nodes that a phase prescribes or that belong to a rigid body: they move on their
     /// own terms, so neither insertion's ties nor the selective mass's groups take them.
     pub(crate) fn prescribed_or_rigid(&self, m: &Model) -> Vec<bool> {
@@ -412,6 +411,7 @@ impl Arrays {
         out
     }
 
+    /// Whether the step must keep the positions and velocities it started from.
     pub(crate) fn keeps_previous(&self) -> bool {
         !self.rigid.is_empty() || !self.work_joints.is_empty()
     }

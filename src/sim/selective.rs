@@ -45,6 +45,11 @@ pub(crate) struct SelectiveMass {
     pub inv_group_mass: Vec<f64>,
     /// Whether a node may join a group at all.
     eligible: Vec<bool>,
+    /// Scratch of [`Self::regroup`]: union-find parents (then roots), group sizes, fill
+    /// positions.
+    parent: Vec<u32>,
+    size: Vec<u32>,
+    fill: Vec<u32>,
     /// Per group in this step: its force `F_g` (N), and its mass-weighted velocity before
     /// and after the step (m/s).
     pub group_force: Vec<[f64; 2]>,
@@ -84,8 +89,12 @@ impl SelectiveMass {
     /// elements make between the node pairs they join (nodes 0–3 and 1–2), numbered by
     /// their smallest node.
     pub fn regroup(&mut self, m: &Model, mass: &[f64], broken: &[bool]) {
+        // the scratch buffers and the groups' own vectors keep their capacity: a step in
+        // which an element breaks rebuilds the groups without allocating
         let nn = m.nodes.len();
-        let mut parent: Vec<u32> = (0..nn as u32).collect();
+        let mut parent = std::mem::take(&mut self.parent);
+        parent.clear();
+        parent.extend(0..nn as u32);
         fn find(p: &mut [u32], mut i: u32) -> u32 {
             while p[i as usize] != i {
                 p[i as usize] = p[p[i as usize] as usize];
@@ -106,25 +115,35 @@ impl SelectiveMass {
                 }
             }
         }
-        let root: Vec<u32> = (0..nn as u32).map(|i| find(&mut parent, i)).collect();
-        let mut size = vec![0u32; nn];
-        for &r in &root {
+        // from here on `parent` holds each node's root
+        for i in 0..nn {
+            parent[i] = find(&mut parent, i as u32);
+        }
+        let mut size = std::mem::take(&mut self.size);
+        size.clear();
+        size.resize(nn, 0);
+        for &r in &parent {
             size[r as usize] += 1;
         }
         // groups in the order of their smallest node, members ascending
-        self.group_of = vec![ALONE; nn];
-        self.start = vec![0];
+        self.group_of.clear();
+        self.group_of.resize(nn, ALONE);
+        self.start.clear();
+        self.start.push(0);
         for r in 0..nn {
-            if root[r] as usize == r && size[r] > 1 {
+            if parent[r] as usize == r && size[r] > 1 {
                 self.group_of[r] = (self.start.len() - 1) as u32;
                 let end = self.start.last().unwrap() + size[r];
                 self.start.push(end);
             }
         }
         let ng = self.start.len() - 1;
-        let mut fill: Vec<u32> = self.start[..ng].to_vec();
-        self.members = vec![0; *self.start.last().unwrap() as usize];
-        for (i, &r) in root.iter().enumerate() {
+        let mut fill = std::mem::take(&mut self.fill);
+        fill.clear();
+        fill.extend_from_slice(&self.start[..ng]);
+        self.members.clear();
+        self.members.resize(self.start[ng] as usize, 0);
+        for (i, &r) in parent.iter().enumerate() {
             let g = self.group_of[r as usize];
             if g != ALONE {
                 self.group_of[i] = g;
@@ -132,12 +151,21 @@ impl SelectiveMass {
                 fill[g as usize] += 1;
             }
         }
-        self.inv_group_mass = (0..ng)
-            .map(|g| 1.0 / self.of(g).iter().map(|&n| mass[n as usize]).sum::<f64>())
-            .collect();
-        self.group_force = vec![[0.0; 2]; ng];
-        self.velocity_before = vec![[0.0; 2]; ng];
-        self.velocity_after = vec![[0.0; 2]; ng];
+        let (start, members) = (&self.start, &self.members);
+        self.inv_group_mass.clear();
+        self.inv_group_mass.extend((0..ng).map(|g| {
+            let of = &members[start[g] as usize..start[g + 1] as usize];
+            1.0 / of.iter().map(|&n| mass[n as usize]).sum::<f64>()
+        }));
+        for v in [
+            &mut self.group_force,
+            &mut self.velocity_before,
+            &mut self.velocity_after,
+        ] {
+            v.clear();
+            v.resize(ng, [0.0; 2]);
+        }
+        (self.parent, self.size, self.fill) = (parent, size, fill);
     }
 
     /// The members of group `g`.
