@@ -320,7 +320,7 @@ fn write_page(
         let k = id.trim_start_matches("j4d_rig_");
         let _ = writeln!(md, "| K = {k} N/m | {p:.1} | {v:.0} |");
     }
-    let _ = writeln!(md, "| none (pre-compression constant) | {pf:.1} | 0 |\n\nJ7D with K = 3e8 N/m: {p7r:.1} kN against {p7:.1} kN rigid ({}): the high pre-compression wall hardly feels the restraint, the low one is governed by it. On this default mesh the J4D experiment (45–55 kN) lies in the range of a rig about as stiff as the wall, but the finer grids make a second rise there (section \"Mesh convergence\"); the J7D experiment is above every fdem run. With both walls on the 3e8 N/m rig the J7D/J4D peak ratio is {:.2} (target 2.5–3.3; {:.2} with the beam held).\n", err_pct(p7r, p7), p7r / pk("j4d_rig_3e8"), p7 / pj);
+    let _ = writeln!(md, "| none (pre-compression constant) | {pf:.1} | 0 |\n\nJ7D with K = 3e8 N/m: {p7r:.1} kN against {p7:.1} kN rigid ({}): the high pre-compression wall hardly feels the restraint, the low one is governed by it. The J4D experiment (45–55 kN) lies between the rigs of 1e8 and 3e8 N/m, about as stiff as the wall, where a mesh either peaks on its plateau or rises a second time (section \"Mesh convergence\"); the J7D experiment is above every fdem run. With both walls on the 3e8 N/m rig the J7D/J4D peak ratio is {:.2} (target 2.5–3.3; {:.2} with the beam held).\n", err_pct(p7r, p7), p7r / pk("j4d_rig_3e8"), p7 / pj);
     let j4d_test: Option<Band> = find("J4D", "experiment").map(|r| {
         (
             format!("experiment, recalled ({}–{} kN)", r.low, r.high),
