@@ -397,12 +397,16 @@ impl Arrays {
     /// Nodes that a phase prescribes or that belong to a rigid body: they move on their
     /// own terms, so neither insertion's ties nor the selective mass's groups take them.
     pub(crate) fn prescribed_or_rigid(&self, m: &Model) -> Vec<bool> {
-        let mut out = vec![false; m.nodes.len()];
-        for mo in m.phases.iter().flat_map(|p| &p.motions) {
-            for &n in &mo.nodes {
-                out[n as usize] = true;
-            }
+        let mut out = self.rigid_nodes(m);
+        for (o, p) in out.iter_mut().zip(prescribed_in_a_phase(m)) {
+            *o |= p;
         }
+        out
+    }
+
+    /// Nodes of the triangles of rigid bodies.
+    pub(crate) fn rigid_nodes(&self, m: &Model) -> Vec<bool> {
+        let mut out = vec![false; m.nodes.len()];
         for (tri, _) in m.tris.iter().zip(&self.tri_rigid).filter(|(_, &r)| r) {
             for &n in tri {
                 out[n as usize] = true;
@@ -423,6 +427,17 @@ impl Arrays {
             .map(|&n| self.h_node[n as usize])
             .fold(f64::INFINITY, f64::min)
     }
+}
+
+/// Nodes that some phase prescribes (in either direction).
+pub(crate) fn prescribed_in_a_phase(m: &Model) -> Vec<bool> {
+    let mut out = vec![false; m.nodes.len()];
+    for mo in m.phases.iter().flat_map(|p| &p.motions) {
+        for &n in &mo.nodes {
+            out[n as usize] = true;
+        }
+    }
+    out
 }
 
 /// A crack element snaps back when its softening branch holds less energy than GfI leaves.

@@ -163,8 +163,8 @@ impl Simulation {
             .open_faces_of_new_breaks(&self.model, &self.state.joint_new_break);
         if broke && self.selective.on {
             let st = &self.state;
-            self.selective
-                .regroup(&self.model, &self.arrays.mass, &st.joint_broken);
+            let (m, mass) = (&self.model, &self.arrays.mass);
+            self.selective.regroup(m, mass, &st.joint_broken, &st.v);
         }
     }
 

@@ -20,9 +20,30 @@
 //! a blend of each node's own acceleration and its group's as one body (β = 0 is the
 //! lumped mass, β → ∞ ties the group). Mass damping acts as `α M v`, so the central
 //! difference keeps its closed form. A group splits when an element between its members
-//! breaks; nodes that a phase prescribes or that belong to a rigid body are never grouped.
+//! breaks; nodes of rigid bodies are never grouped.
+//!
+//! A group may hold nodes whose motion a phase prescribes (a mortar joint on a held beam).
+//! Per direction, their generalised accelerations `ã_p = (v'_p − c_v v_p)/c_f` are given,
+//! and the free members solve `M_ff ã_f = f_f − M_fp ã_p`, again closed-form:
+//!
+//! ```text
+//! ã_i = (f_i/m_i + β q/m_g + β B/(m_g + β m_P)) / (1 + β),
+//! q = Σ_P m_p ã_p,   B = Σ_F f_i + β m_F q/m_g,   m_P + m_F = m_g
+//! ```
+//! (`m_P = 0` gives the formula above), and a prescribed member's reaction gains the
+//! coupling `β m_p (ã_p − ā_g)`, `ā_g = Σ m ã / m_g`, so that the energy balance holds.
+use super::arrays::prescribed_in_a_phase;
 use super::Arrays;
 use crate::model::Model;
+
+/// The directions a phase prescribes in this step and their velocities
+/// `target × factor` (m/s).
+#[derive(Clone, Copy)]
+pub(crate) struct Prescribed<'a> {
+    pub on: &'a [[bool; 2]],
+    pub target: &'a [[f64; 2]],
+    pub factor: f64,
+}
 
 /// Marks a node that belongs to no group in [`SelectiveMass::group_of`].
 pub(crate) const ALONE: u32 = u32::MAX;
@@ -43,18 +64,26 @@ pub(crate) struct SelectiveMass {
     pub members: Vec<u32>,
     /// `1 / m_g` per group (1/kg).
     pub inv_group_mass: Vec<f64>,
-    /// Whether a node may join a group at all.
+    /// Whether a group holds a node that some phase prescribes.
+    pub constrained: Vec<bool>,
+    /// Whether a node may join a group at all, and whether some phase prescribes it.
     eligible: Vec<bool>,
+    anchored: Vec<bool>,
     /// Scratch of [`Self::regroup`]: union-find parents (then roots), group sizes, fill
     /// positions.
     parent: Vec<u32>,
     size: Vec<u32>,
     fill: Vec<u32>,
-    /// Per group in this step: its force `F_g` (N), and its mass-weighted velocity before
-    /// and after the step (m/s).
-    pub group_force: Vec<[f64; 2]>,
+    /// Per group in this step: the shift `s` of its members' accelerations,
+    /// `ã_i = (f_i/m_i + s)/(1 + β)` (`s = β F_g/m_g` without prescribed members; m/s²),
+    /// the mass-weighted acceleration `ā_g` (m/s²; with prescribed members only), and the
+    /// mass-weighted velocity before and after the step (m/s).
+    pub shift: Vec<[f64; 2]>,
+    pub mean_acceleration: Vec<[f64; 2]>,
     pub velocity_before: Vec<[f64; 2]>,
     pub velocity_after: Vec<[f64; 2]>,
+    /// Relative kinetic energy the groups lost when they last split, not yet booked (J).
+    pub split_loss: f64,
     /// Total, crack-element and contact force on every node in this step (N).
     pub f: Vec<[f64; 2]>,
     pub f_joint: Vec<[f64; 2]>,
@@ -70,25 +99,45 @@ impl SelectiveMass {
             return Self::default();
         }
         let nn = m.nodes.len();
-        let eligible = a.prescribed_or_rigid(m).iter().map(|&x| !x).collect();
+        let eligible = a.rigid_nodes(m).iter().map(|&x| !x).collect();
         let mut s = Self {
             on: true,
             beta,
             blend: 1.0 / (1.0 + beta),
             eligible,
+            anchored: prescribed_in_a_phase(m),
             f: vec![[0.0; 2]; nn],
             f_joint: vec![[0.0; 2]; nn],
             f_contact: vec![[0.0; 2]; nn],
             ..Default::default()
         };
-        s.regroup(m, &a.mass, broken);
+        s.regroup(m, &a.mass, broken, &vec![[0.0; 2]; nn]);
         s
+    }
+
+    /// `½ β Σ_g (Σ m |v|² − m_g |v̄_g|²)`: the kinetic energy of the relative motion
+    /// within the groups beyond the lumped mass's (J), summed group by group.
+    pub fn relative_kinetic(&self, v: &[[f64; 2]], mass: &[f64]) -> f64 {
+        let sq = |p: [f64; 2]| p[0] * p[0] + p[1] * p[1];
+        let mut s = 0.0;
+        for g in 0..self.inv_group_mass.len() {
+            let (mut rel, mut p) = (0.0, [0.0; 2]);
+            for &n in self.of(g) {
+                let (vn, m) = (v[n as usize], mass[n as usize]);
+                rel += m * sq(vn);
+                p = [p[0] + m * vn[0], p[1] + m * vn[1]];
+            }
+            s += rel - sq(p) * self.inv_group_mass[g];
+        }
+        0.5 * self.beta * s
     }
 
     /// Rebuilds every group: the connected components of the links that unbroken crack
     /// elements make between the node pairs they join (nodes 0–3 and 1–2), numbered by
-    /// their smallest node.
-    pub fn regroup(&mut self, m: &Model, mass: &[f64], broken: &[bool]) {
+    /// their smallest node. The relative kinetic energy at velocities `v` that the split
+    /// takes away (the subgroups' is never more) goes to [`Self::split_loss`].
+    pub fn regroup(&mut self, m: &Model, mass: &[f64], broken: &[bool], v: &[[f64; 2]]) {
+        let before = self.relative_kinetic(v, mass);
         // the scratch buffers and the groups' own vectors keep their capacity: a step in
         // which an element breaks rebuilds the groups without allocating
         let nn = m.nodes.len();
@@ -157,8 +206,15 @@ impl SelectiveMass {
             let of = &members[start[g] as usize..start[g + 1] as usize];
             1.0 / of.iter().map(|&n| mass[n as usize]).sum::<f64>()
         }));
+        let anchored = &self.anchored;
+        self.constrained.clear();
+        self.constrained.extend((0..ng).map(|g| {
+            let of = &members[start[g] as usize..start[g + 1] as usize];
+            of.iter().any(|&n| anchored[n as usize])
+        }));
         for v in [
-            &mut self.group_force,
+            &mut self.shift,
+            &mut self.mean_acceleration,
             &mut self.velocity_before,
             &mut self.velocity_after,
         ] {
@@ -166,6 +222,7 @@ impl SelectiveMass {
             v.resize(ng, [0.0; 2]);
         }
         (self.parent, self.size, self.fill) = (parent, size, fill);
+        self.split_loss += before - self.relative_kinetic(v, mass);
     }
 
     /// The members of group `g`.
@@ -174,27 +231,50 @@ impl SelectiveMass {
         &self.members[self.start[g] as usize..self.start[g + 1] as usize]
     }
 
-    /// `a_i = (f_i/m_i + β F_g/m_g)/(1 + β)` of a node of group `g` with total force `f`
-    /// and inverse mass `inv_mass`, from the group sums of this step.
+    /// `ã_i = (f_i/m_i + s)/(1 + β)` of a free node of group `g` with total force `f` and
+    /// inverse mass `inv_mass`, from the group's shift `s` of this step.
     #[inline(always)]
     pub fn acceleration(&self, g: usize, f: [f64; 2], inv_mass: f64) -> [f64; 2] {
-        let (fg, im) = (self.group_force[g], self.inv_group_mass[g]);
-        std::array::from_fn(|d| self.blend * (f[d] * inv_mass + self.beta * fg[d] * im))
+        let s = self.shift[g];
+        std::array::from_fn(|d| self.blend * (f[d] * inv_mass + s[d]))
     }
 
-    /// Sums of the step for the groups `first..first + out.0.len()`: `F_g` of the forces
-    /// `f`, and the mass-weighted velocity of `v` before and after the step,
-    /// `v̄' = c_v v̄ + c_f F_g/m_g`.
+    /// The coupling `β m (ã_p − ā_g)` that the group mass matrix adds to the reaction of a
+    /// prescribed node of mass `m` with generalised acceleration `acc` (N).
+    #[inline(always)]
+    pub fn reaction_coupling(&self, g: usize, d: usize, m: f64, acc: f64) -> f64 {
+        self.beta * m * (acc - self.mean_acceleration[g][d])
+    }
+
+    /// Sums of the step for the groups `first..first + out.0.len()`, from the forces `f`,
+    /// the velocities `v` before the step and the prescribed velocities `p`: each group's
+    /// shift and mean acceleration, and its mass-weighted velocity before and after the
+    /// step, `v̄' = c_v v̄ + c_f ā_g`.
     #[allow(clippy::type_complexity)]
     pub fn sum_groups(
         &self,
         first: usize,
-        (f, v, mass): (&[[f64; 2]], &[[f64; 2]], &[f64]),
+        (f, v, mass, p): (&[[f64; 2]], &[[f64; 2]], &[f64], Prescribed),
         (c_v, c_f): (f64, f64),
-        (fg, vb, va): (&mut [[f64; 2]], &mut [[f64; 2]], &mut [[f64; 2]]),
+        out: (
+            &mut [[f64; 2]],
+            &mut [[f64; 2]],
+            &mut [[f64; 2]],
+            &mut [[f64; 2]],
+        ),
     ) {
-        for k in 0..fg.len() {
+        let (shift, mean, vb, va) = out;
+        for k in 0..shift.len() {
             let g = first + k;
+            let im = self.inv_group_mass[g];
+            if self.constrained[g] {
+                for d in 0..2 {
+                    let (s, a, b) = self.constrained_sums(g, d, (f, v, mass, p), (c_v, c_f));
+                    (shift[k][d], mean[k][d], vb[k][d]) = (s, a, b);
+                    va[k][d] = c_v * b + c_f * a;
+                }
+                continue;
+            }
             let (mut sf, mut sp) = ([0.0; 2], [0.0; 2]);
             for &n in self.of(g) {
                 let n = n as usize;
@@ -203,35 +283,94 @@ impl SelectiveMass {
                     sp[d] += mass[n] * v[n][d];
                 }
             }
-            let im = self.inv_group_mass[g];
-            fg[k] = sf;
+            shift[k] = [self.beta * sf[0] * im, self.beta * sf[1] * im];
             vb[k] = [sp[0] * im, sp[1] * im];
             va[k] = std::array::from_fn(|d| c_v * vb[k][d] + c_f * sf[d] * im);
         }
     }
 
-    /// `M⁻¹ f` for every node (`inv_mass` per node), serially: for the power iteration.
-    pub fn solve(&mut self, f: &[[f64; 2]], inv_mass: &[f64], out: &mut [[f64; 2]]) {
-        let (mut fg, mut vb, mut va) = (
-            std::mem::take(&mut self.group_force),
-            std::mem::take(&mut self.velocity_before),
-            std::mem::take(&mut self.velocity_after),
-        );
+    /// Direction `d` of a group with prescribed members (formula of the module doc):
+    /// its shift `β q/m_g + β B/(m_g + β m_P)`, its mean acceleration
+    /// `ā_g = (B m_g/(m_g + β m_P) + q)/m_g` and its mass-weighted velocity.
+    fn constrained_sums(
+        &self,
+        g: usize,
+        d: usize,
+        (f, v, mass, p): (&[[f64; 2]], &[[f64; 2]], &[f64], Prescribed),
+        (c_v, c_f): (f64, f64),
+    ) -> (f64, f64, f64) {
+        let (im, beta) = (self.inv_group_mass[g], self.beta);
+        let (mut m_p, mut q, mut f_free, mut sp) = (0.0, 0.0, 0.0, 0.0);
+        for &n in self.of(g) {
+            let (n, m) = (n as usize, mass[n as usize]);
+            sp += m * v[n][d];
+            if p.on[n][d] {
+                m_p += m;
+                q += m * (p.target[n][d] * p.factor - c_v * v[n][d]) / c_f;
+            } else {
+                f_free += f[n][d];
+            }
+        }
+        let m_g = 1.0 / im;
+        let b = f_free + beta * (m_g - m_p) * q * im;
+        let denom = m_g + beta * m_p;
+        let shift = beta * q * im + beta * b / denom;
+        let mean = (b * m_g / denom + q) * im;
+        (shift, mean, sp * im)
+    }
+
+    /// `M⁻¹ f` for every node (`inv_mass` per node, masses `mass`), serially, with the
+    /// directions `on` held (zero): for the power iteration.
+    pub fn solve(
+        &mut self,
+        (f, inv_mass, mass): (&[[f64; 2]], &[f64], &[f64]),
+        on: &[[bool; 2]],
+        out: &mut [[f64; 2]],
+    ) {
+        let mut sums = self.sums_scratch();
         let rest = vec![[0.0; 2]; f.len()];
-        let unit = vec![1.0; f.len()];
-        self.sum_groups(
-            0,
-            (f, &rest, &unit),
-            (1.0, 0.0),
-            (&mut fg, &mut vb, &mut va),
-        );
-        (self.group_force, self.velocity_before, self.velocity_after) = (fg, vb, va);
+        let held = Prescribed {
+            on,
+            target: &rest,
+            factor: 0.0,
+        };
+        let (s, a, vb, va) = &mut sums;
+        self.sum_groups(0, (f, &rest, mass, held), (1.0, 1.0), (s, a, vb, va));
+        (
+            self.shift,
+            self.mean_acceleration,
+            self.velocity_before,
+            self.velocity_after,
+        ) = sums;
         for (i, o) in out.iter_mut().enumerate() {
             *o = match self.group_of[i] {
                 ALONE => [f[i][0] * inv_mass[i], f[i][1] * inv_mass[i]],
                 g => self.acceleration(g as usize, f[i], inv_mass[i]),
             };
+            for d in 0..2 {
+                if on[i][d] {
+                    o[d] = 0.0;
+                }
+            }
         }
+    }
+
+    /// Takes the four per-group vectors of this step's sums out, to be filled and put back.
+    #[allow(clippy::type_complexity)]
+    pub fn sums_scratch(
+        &mut self,
+    ) -> (
+        Vec<[f64; 2]>,
+        Vec<[f64; 2]>,
+        Vec<[f64; 2]>,
+        Vec<[f64; 2]>,
+    ) {
+        (
+            std::mem::take(&mut self.shift),
+            std::mem::take(&mut self.mean_acceleration),
+            std::mem::take(&mut self.velocity_before),
+            std::mem::take(&mut self.velocity_after),
+        )
     }
 
     /// `uᵀ M u = Σ m |u|² + β Σ_g (Σ m |u|² − m_g |ū_g|²)` with `ū_g` each group's
@@ -262,11 +401,10 @@ impl SelectiveMass {
 mod tests {
     use super::*;
 
-    /// A group of three nodes by hand: the closed-form inverse against `M a = f`.
-    #[test]
-    fn the_closed_form_inverts_the_group_mass_matrix() {
-        let mass = [1.0, 2.0, 3.0];
-        let mut s = SelectiveMass {
+    /// One group of three nodes with masses 1, 2 and 3 kg, β = 2.5.
+    fn three_nodes() -> SelectiveMass {
+        let v = vec![[0.0; 2]];
+        SelectiveMass {
             on: true,
             beta: 2.5,
             blend: 1.0 / 3.5,
@@ -274,26 +412,37 @@ mod tests {
             start: vec![0, 3],
             members: vec![0, 1, 2],
             inv_group_mass: vec![1.0 / 6.0],
-            group_force: vec![[0.0; 2]],
-            velocity_before: vec![[0.0; 2]],
-            velocity_after: vec![[0.0; 2]],
+            constrained: vec![false],
+            shift: v.clone(),
+            mean_acceleration: v.clone(),
+            velocity_before: v.clone(),
+            velocity_after: v,
             ..Default::default()
-        };
+        }
+    }
+
+    /// `(M a)_i` with `M = (1 + β) D − β m mᵀ / m_g`.
+    fn mass_times(s: &SelectiveMass, mass: &[f64; 3], a: &[[f64; 2]; 3], i: usize, d: usize) -> f64 {
+        let mut ma = (1.0 + s.beta) * mass[i] * a[i][d];
+        for j in 0..3 {
+            ma -= s.beta * mass[i] * mass[j] / 6.0 * a[j][d];
+        }
+        ma
+    }
+
+    /// The closed-form inverse against `M a = f`.
+    #[test]
+    fn the_closed_form_inverts_the_group_mass_matrix() {
+        let mass = [1.0, 2.0, 3.0];
+        let mut s = three_nodes();
         let f = [[1.0, -2.0], [0.5, 4.0], [-3.0, 1.0]];
         let mut a = [[0.0; 2]; 3];
-        s.solve(&f, &mass.map(|m| 1.0 / m), &mut a);
-        // M = (1 + β) D − β m mᵀ / m_g
+        let free = [[false; 2]; 3];
+        s.solve((&f, &mass.map(|m| 1.0 / m), &mass), &free, &mut a);
         for i in 0..3 {
             for d in 0..2 {
-                let mut ma = (1.0 + s.beta) * mass[i] * a[i][d];
-                for j in 0..3 {
-                    ma -= s.beta * mass[i] * mass[j] / 6.0 * a[j][d];
-                }
-                assert!(
-                    (ma - f[i][d]).abs() < 1e-12,
-                    "node {i}: {ma} vs {}",
-                    f[i][d]
-                );
+                let ma = mass_times(&s, &mass, &a, i, d);
+                assert!((ma - f[i][d]).abs() < 1e-12, "node {i}: {ma} vs {}", f[i][d]);
             }
         }
         // the group's momentum sees the lumped masses: Σ m a = Σ f
@@ -304,5 +453,46 @@ mod tests {
         assert!((s.norm2(&rigid, &mass) - 6.0).abs() < 1e-12);
         let rel = [[3.0, 0.0], [0.0, 0.0], [-1.0, 0.0]];
         assert!((s.norm2(&rel, &mass) - 3.5 * 12.0).abs() < 1e-9);
+    }
+
+    /// Node 1 prescribed along x: the free members solve `M_ff ã_f = f_f − M_fp ã_p`, the
+    /// reaction's coupling is the rest of `(M ã)_p`, and the mean velocity after the step
+    /// is that of the updated velocities.
+    #[test]
+    fn a_prescribed_member_enters_the_group_solve() {
+        let mass = [1.0, 2.0, 3.0];
+        let mut s = three_nodes();
+        s.constrained = vec![true];
+        let f = [[1.0, -2.0], [0.5, 4.0], [-3.0, 1.0]];
+        let v = [[0.2, 0.1], [-0.4, 0.3], [0.1, -0.2]];
+        let on = [[false; 2], [true, false], [false; 2]];
+        let target = [[0.0; 2], [0.7, 0.0], [0.0; 2]];
+        let p = Prescribed { on: &on, target: &target, factor: 0.5 };
+        let (c_v, c_f) = (0.9, 1e-3);
+        let mut out = s.sums_scratch();
+        let (sh, me, vb, va) = &mut out;
+        s.sum_groups(0, (&f, &v, &mass, p), (c_v, c_f), (sh, me, vb, va));
+        (s.shift, s.mean_acceleration, s.velocity_before, s.velocity_after) = out;
+        let mut a = [[0.0; 2]; 3];
+        for i in 0..3 {
+            a[i] = s.acceleration(0, f[i], 1.0 / mass[i]);
+        }
+        a[1][0] = (0.7 * 0.5 - c_v * v[1][0]) / c_f;
+        for i in 0..3 {
+            for d in 0..2 {
+                let ma = mass_times(&s, &mass, &a, i, d);
+                if on[i][d] {
+                    let coupling = s.reaction_coupling(0, d, mass[i], a[i][d]);
+                    let want = ma - mass[i] * a[i][d];
+                    assert!((coupling - want).abs() < 1e-9 * want.abs(), "{coupling} vs {want}");
+                } else {
+                    assert!((ma - f[i][d]).abs() < 1e-9, "node {i}, {d}: {ma} vs {}", f[i][d]);
+                }
+            }
+        }
+        for d in 0..2 {
+            let after: f64 = (0..3).map(|i| mass[i] * (c_v * v[i][d] + c_f * a[i][d])).sum();
+            assert!((s.velocity_after[0][d] - after / 6.0).abs() < 1e-12);
+        }
     }
 }

@@ -1,7 +1,7 @@
 //! One explicit step: every stage is one call.
 use super::arrays::{any_slot, gather, CHUNK};
 use super::ledger::Partial;
-use super::selective::ALONE;
+use super::selective::{Prescribed, ALONE};
 use super::team::{for_each_chunk, Chunks};
 use super::Simulation;
 
@@ -138,10 +138,24 @@ impl Simulation {
                 };
                 let v0 = vc[k];
                 let group = if sel.on { sel.group_of[i] } else { ALONE };
-                let vn = if group != ALONE {
-                    // selective mass: M⁻¹ f of the group; prescribed nodes are never grouped
+                let vn = if group != ALONE && pres[i] == [false; 2] {
+                    // selective mass: M⁻¹ f of the group
                     let acc = sel.acceleration(group as usize, f, inv_mass[i]);
                     [c_v * v0[0] + c_f * acc[0], c_v * v0[1] + c_f * acc[1]]
+                } else if group != ALONE {
+                    // a prescribed member: its reaction carries the group's coupling
+                    let (g, acc) = (group as usize, sel.acceleration(group as usize, f, inv_mass[i]));
+                    std::array::from_fn(|d| {
+                        if pres[i][d] {
+                            let vn = tv[i][d] * vf;
+                            let coupling = sel.reaction_coupling(g, d, m, (vn - c_v * v0[d]) / c_f);
+                            rc[k][d] = m * (vn - v0[d]) * inv_dt - f[d] + coupling;
+                            p.w_sup += rc[k][d] * (0.5 * (v0[d] + vn));
+                            vn
+                        } else {
+                            c_v * v0[d] + c_f * acc[d]
+                        }
+                    })
                 } else if pres[i] == [false; 2] {
                     // the common case, without branches per direction
                     let im = inv_mass[i];
@@ -223,21 +237,29 @@ impl Simulation {
         let out = (&mut s.f[..], &mut s.f_joint[..], &mut s.f_contact[..]);
         let parts = (&self.arrays, &self.contacts, &self.state, &self.loading);
         gather_all(parts, g, out);
-        let (mut fg, mut vb, mut va) = (
-            std::mem::take(&mut s.group_force),
-            std::mem::take(&mut s.velocity_before),
-            std::mem::take(&mut s.velocity_after),
-        );
+        let mut sums = s.sums_scratch();
         let (sel, v, mass) = (&*s, &self.state.v, &self.arrays.mass);
+        let load = &self.loading;
+        let p = Prescribed {
+            on: &load.prescribed,
+            target: &load.target_v,
+            factor: load.velocity_factor,
+        };
         let chunks = (
-            Chunks::new(&mut fg, GROUP_TASK),
-            Chunks::new(&mut vb, GROUP_TASK),
-            Chunks::new(&mut va, GROUP_TASK),
+            Chunks::new(&mut sums.0, GROUP_TASK),
+            Chunks::new(&mut sums.1, GROUP_TASK),
+            Chunks::new(&mut sums.2, GROUP_TASK),
+            Chunks::new(&mut sums.3, GROUP_TASK),
         );
         for_each_chunk(chunks, |ch, out| {
-            sel.sum_groups(ch * GROUP_TASK, (&sel.f, v, mass), c, out)
+            sel.sum_groups(ch * GROUP_TASK, (&sel.f, v, mass, p), c, out)
         });
-        (s.group_force, s.velocity_before, s.velocity_after) = (fg, vb, va);
+        (
+            s.shift,
+            s.mean_acceleration,
+            s.velocity_before,
+            s.velocity_after,
+        ) = sums;
     }
 
     /// Elastic energy stored in the triangles (J), summed in fixed chunks.
@@ -283,7 +305,8 @@ impl Simulation {
         e.kinetic = s.kinetic;
         e.external += s.w_ext;
         e.support += s.w_sup;
-        e.mass_damping += s.w_mass;
+        // with selective mass, the relative kinetic energy that splitting groups lose
+        e.mass_damping += s.w_mass + std::mem::take(&mut self.selective.split_loss);
         e.joint -= s.w_joint;
         e.contact -= s.w_contact;
         // viscous dissipation: the triangles' powers summed in order (sequential: a

@@ -237,7 +237,9 @@ impl Simulation {
                     }
                 }
                 umu = s.selective.norm2(&u, &s.arrays.mass);
-                s.selective.solve(&ku, &s.arrays.inv_mass, &mut u);
+                let a = &s.arrays;
+                s.selective
+                    .solve((&ku, &a.inv_mass, &a.mass), &prescribed, &mut u);
             } else {
                 for i in 0..nn {
                     for d in 0..2 {
