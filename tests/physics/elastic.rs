@@ -195,8 +195,10 @@ fn inserted_cracks_leave_a_bar_as_stiff_as_the_continuum() {
 
 /// Selective mass scaling leaves the low mode alone and lifts the step that the crack
 /// elements' penalty sets: the fracturable bar at p = 1000 E keeps its first period within
-/// 1 % of 4L/c with β = 3 (the mode moves the node copies together), and Δt grows by
-/// more than 1.5 × (the relative motion of the copies carries 4 × its mass, so up to 2 ×).
+/// 1 % of 4L/c with β = 3 (the mode moves the node copies together), and Δt doubles:
+/// the relative motion of the copies carries 4 × its mass, also at the held end, whose
+/// copies share their groups with the held nodes (measured 2.000 ×; the power iteration
+/// estimates each Δt to about 1e-6).
 #[test]
 fn selective_mass_keeps_the_bar_period_and_lifts_the_step() {
     let (lumped, expect, dt0) = bar_period(Fidelity::Fracturable, 1000.0, false, 0.0);
@@ -215,7 +217,7 @@ fn selective_mass_keeps_the_bar_period_and_lifts_the_step() {
         "selective {selective:.6e} s vs lumped {lumped:.6e} s"
     );
     assert!(
-        dt3 / dt0 > 1.5 && dt3 / dt0 <= 2.0 + 1e-9,
+        (dt3 / dt0 - 2.0).abs() < 2e-3,
         "Δt {dt0:.3e} → {dt3:.3e} s"
     );
 }
