@@ -99,7 +99,9 @@ fn tu_eindhoven_geometry(variant, law, size) {
 /// stay elastic; default all), unit_cracks ("everywhere", or "middle": only the vertical
 /// middle line of each unit, Lourenço's potential cracks), peak_strain (k: the units'
 /// peak compressive strains k fc/E, default 2, assumed), numerics (a map for s.numerics; here
-/// dt_safety defaults to 0.8 and mass_scaling to 2, both from the speed–accuracy sweep of
+/// penalty defaults to 40 and selective_mass to 15, from the penalty study and the selective
+/// mass section of docs/validation.md, and
+/// dt_safety to 0.8 and mass_scaling to 2, both from the speed–accuracy sweep of
 /// docs/speed-accuracy.md: Δt is set by the crack elements (the steel–steel contact penalty
 /// is lowered so that contact does not set it), J4D's peak moved by under 0.5 % between
 /// dt_safety 0.3 and 0.8, and by under 1 % with the inertia doubled). Measures
@@ -111,14 +113,18 @@ fn tu_eindhoven_test(s, variant, o) {
     check_options(o, "typologies::tu_eindhoven_test", [],
                   ["law", "mesh", "rate", "push", "vertical", "damping", "fracturable", "numerics", "works",
                    "unit_cracks", "peak_strain"]);
-    // selective mass β = 3: the node copies' relative motion carries 4 × its mass, so the
-    // crack elements' penalty sets a 1.8 × larger Δt (docs/method.md, docs/validation.md)
-    let numerics = #{ dt_safety: 0.8, mass_scaling: 2.0, selective_mass: 3.0 };
+    // joint penalty 40 E: the plateau lies within about 2 % of its stiff limit
+    // (docs/validation.md, "Joint penalty"); selective mass β = 15: the node copies'
+    // relative motion carries 16 × its mass, so the triangles, not that penalty, set Δt
+    // (docs/method.md, docs/validation.md, "Selective mass scaling")
+    let numerics = #{ dt_safety: 0.8, mass_scaling: 2.0, penalty: 40.0, selective_mass: 15.0 };
     if "numerics" in o {
         numerics += o.numerics;
-        // inserted cracks tie the node copies instead
-        if "insert_cracks" in o.numerics && o.numerics.insert_cracks && !("selective_mass" in o.numerics) {
-            numerics.selective_mass = 0.0;
+        // inserted cracks tie the node copies instead, with the lumped mass, and keep the
+        // penalty 10 E of their study unless given (at 40 E their Δt would halve)
+        if "insert_cracks" in o.numerics && o.numerics.insert_cracks {
+            if !("selective_mass" in o.numerics) { numerics.selective_mass = 0.0; }
+            if !("penalty" in o.numerics) { numerics.penalty = 10.0; }
         }
     }
     s.numerics(numerics);

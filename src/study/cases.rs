@@ -34,6 +34,8 @@ pub struct Outcome {
     pub dt_ratio: f64,
     /// Δt_crit of the run (s).
     pub dt_crit: f64,
+    /// What set Δt_crit ("triangles", "crack elements", …; summary.json).
+    pub dt_limited_by: String,
     /// The run's warnings (summary.json).
     pub warnings: Vec<String>,
     /// Crack elements broken by the end of the run (summary.json).
@@ -56,6 +58,7 @@ impl Outcome {
             end: summary["end_state"].as_str().unwrap_or("").to_string(),
             dt_ratio: summary["dt_over_dt_crit"].as_f64().unwrap_or(f64::NAN),
             dt_crit: summary["dt_crit_s"].as_f64().unwrap_or(f64::NAN),
+            dt_limited_by: summary["dt_limited_by"].as_str().unwrap_or("").to_string(),
             broken: summary["broken_crack_elements"].as_u64().unwrap_or(0),
             warnings: summary["warnings"]
                 .as_array()
@@ -232,6 +235,7 @@ mod tests {
             end: "completed".into(),
             dt_ratio: 0.5,
             dt_crit: 1e-6,
+            dt_limited_by: String::new(),
             warnings: vec![],
             broken: 0,
         }

@@ -192,10 +192,12 @@ pub fn section(
     Ok(md)
 }
 
-/// Joint penalties of the penalty series (× E) and the runs at them, the default 10 E second.
+/// Joint penalties of the penalty series (× E) and the runs at them, the default 40 E at
+/// [`DEFAULT_PENALTY`].
 const PENALTIES: [f64; 5] = [5.0, 10.0, 20.0, 40.0, 80.0];
-const J4D_PENALTY: [&str; 5] = ["j4d_p5", "j4d", "j4d_p20", "j4d_p40", "j4d_p80"];
-const J7D_PENALTY: [&str; 5] = ["j7d_p5", "j7d", "j7d_p20", "j7d_p40", "j7d_p80"];
+const DEFAULT_PENALTY: usize = 3;
+const J4D_PENALTY: [&str; 5] = ["j4d_p5", "j4d_p10", "j4d_p20", "j4d_p40", "j4d_p80"];
+const J7D_PENALTY: [&str; 5] = ["j7d_p5", "j7d_p10", "j7d_p20", "j7d", "j7d_p80"];
 
 /// The limit of a sequence whose steps shrink geometrically, from its last three values
 /// (Aitken): `v∞ = v3 + d2 r / (1 − r)` with `d1 = v2 − v1`, `d2 = v3 − v2`, `r = d2/d1`,
@@ -213,7 +215,7 @@ pub fn extrapolated([v1, v2, v3]: [f64; 3]) -> Option<(f64, f64)> {
 /// at `over`) and how far the default's `value` lies below it, or why there is none.
 pub(super) fn limit_line(what: &str, v: [f64; 3], over: &str, value: f64) -> String {
     match extrapolated(v) {
-        Some((lim, u)) => format!("- {what} tends to {lim:.1} kN ± {u:.1} kN as α grows (Aitken's extrapolation over {over}); the default 10 E lies {:.1} % below that limit.", 100.0 * (1.0 - value / lim)),
+        Some((lim, u)) => format!("- {what} tends to {lim:.1} kN ± {u:.1} kN as α grows (Aitken's extrapolation over {over}); the default {} E lies {:.1} % below that limit.", PENALTIES[DEFAULT_PENALTY], 100.0 * (1.0 - value / lim)),
         None => format!("- {what}: the changes over {over} do not shrink steadily, so no limit is extrapolated."),
     }
 }
@@ -229,7 +231,7 @@ pub fn penalty_section(results: &[(&Case, Outcome)]) -> String {
     let mut md = String::new();
     let _ = writeln!(md, "## Joint penalty: the compliance of the crack elements
 
-Every crack element, in the mortar joints and inside the units, is elastic with the slope p/h before it softens, p = α E; its compliance is an artefact of the method that vanishes as α grows (the default is α = 10; the time step shrinks as 1/√α). J4D on the default mesh, F({PLATEAU_MM} mm), and the J7D peak:\n\n| penalty α | J4D F({PLATEAU_MM} mm) (kN) | change from the previous α | J7D peak (kN) | change from the previous α |\n|---|---|---|---|---|");
+Every crack element, in the mortar joints and inside the units, is elastic with the slope p/h before it softens, p = α E; its compliance is an artefact of the method that vanishes as α grows (the walls' default is α = 40 since 16 December 2026, α = 10 before; the lumped step shrinks as 1/√α, the selective mass of the walls keeps it: section \"Selective mass scaling\"). J4D on the default mesh, F({PLATEAU_MM} mm), and the J7D peak:\n\n| penalty α | J4D F({PLATEAU_MM} mm) (kN) | change from the previous α | J7D peak (kN) | change from the previous α |\n|---|---|---|---|---|");
     for k in 0..PENALTIES.len() {
         let change = |v: &[f64]| {
             if k == 0 {
@@ -242,7 +244,7 @@ Every crack element, in the mortar joints and inside the units, is elastic with 
             md,
             "| {} E{} | {:.1} | {} | {:.1} | {} |",
             PENALTIES[k],
-            if k == 1 { " (default)" } else { "" },
+            if k == DEFAULT_PENALTY { " (default)" } else { "" },
             f4[k],
             change(&f4),
             p7[k],
@@ -257,7 +259,7 @@ Every crack element, in the mortar joints and inside the units, is elastic with 
         let _ = writeln!(
             md,
             "{}",
-            limit_line(&what, [v[2], v[3], v[4]], "20, 40 and 80 E", v[1])
+            limit_line(&what, [v[2], v[3], v[4]], "20, 40 and 80 E", v[DEFAULT_PENALTY])
         );
     }
     md.push('\n');

@@ -133,6 +133,7 @@ mod tests {
             end: "completed".into(),
             dt_ratio: 0.5,
             dt_crit: 1e-6,
+            dt_limited_by: String::new(),
             warnings: vec![],
             broken: 0,
         };

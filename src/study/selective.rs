@@ -3,19 +3,20 @@ use super::cases::{peak, Case, Outcome};
 use super::convergence::{plateau_force, PLATEAU_MM};
 use std::fmt::Write as _;
 
-/// The rows: run id, wall, β, what the run is.
-const ROWS: [(&str, &str, &str, &str); 7] = [
-    ("j4d_lumped", "J4D", "0 (lumped)", "to 24 mm"),
-    ("j4d_beta1", "J4D", "1", "to 8 mm"),
-    ("j4d_selective", "J4D", "3 (default)", "to 24 mm"),
-    ("j4d_beta10", "J4D", "10", "to 8 mm"),
-    ("j7d_lumped", "J7D", "0 (lumped)", "to 8 mm"),
-    ("j7d_selective", "J7D", "3 (default)", "to 8 mm"),
+/// The rows: run id, wall, joint penalty, β, what the run is.
+const ROWS: [(&str, &str, &str, &str, &str); 7] = [
+    ("j4d_lumped", "J4D", "40 E", "0 (lumped)", "to 24 mm"),
+    ("j4d_beta3", "J4D", "40 E", "3", "to 8 mm"),
+    ("j4d_selective", "J4D", "40 E", "15 (default)", "to 24 mm"),
+    ("j4d_beta31", "J4D", "40 E", "31", "to 8 mm"),
+    ("j7d_lumped", "J7D", "40 E", "0 (lumped)", "to 8 mm"),
+    ("j7d_selective", "J7D", "40 E", "15 (default)", "to 8 mm"),
     (
-        "j4d_p40_lumped",
-        "J4D, penalty 40 E",
-        "0 (lumped)",
-        "to 3 mm",
+        "j4d_p10_beta3",
+        "J4D",
+        "10 E",
+        "3 (the default until 16 Dec 2026)",
+        "to 24 mm",
     ),
 ];
 
@@ -28,14 +29,15 @@ fn step_of(r: &Outcome) -> f64 {
 pub fn section(results: &[(&Case, Outcome)]) -> String {
     let get = |id: &str| super::validate::get(results, id);
     let mut md = String::new();
-    let _ = writeln!(md, "## Selective mass scaling: the step that the penalty sets\n\nThe crack elements' penalty, not the triangles, sets the time step of these walls: the node copies that a crack element joins vibrate against each other on its stiff spring. Selective mass scaling (`numerics: #{{ selective_mass: β }}`, `docs/method.md`) gives that relative motion (1 + β) times its mass and leaves the copies' motion together, the wall's own deformation, with the lumped mass; groups split as elements break. The walls' default is β = 3 (the runs of this page); the rows below compare it with other β on the default mesh, 2 threads, none of them recorded (the wall times of runs run one after the other on this VM scatter by 10–30 %).\n\n| wall | β | run | Δt (s) | steps | wall time (s) | F({PLATEAU_MM} mm) (kN) | peak (kN at mm) |\n|---|---|---|---|---|---|---|---|");
-    for (id, wall, beta, what) in ROWS {
+    let _ = writeln!(md, "## Selective mass scaling: the step that the penalty sets\n\nWith the lumped mass the crack elements' penalty, not the triangles, sets the time step of these walls: the node copies that a crack element joins vibrate against each other on its stiff spring. Selective mass scaling (`numerics: #{{ selective_mass: β }}`, `docs/method.md`) gives that relative motion (1 + β) times its mass and leaves the copies' motion together, the wall's own deformation, with the lumped mass; groups split as elements break, and the copies joined to the held base and beam share their groups with those nodes. The walls' default is β = 15 at the joint penalty 40 E (the runs of this page); the rows below compare it with other β on the default mesh, 2 threads, none of them recorded (the wall times of runs run one after the other on this VM scatter by 10–30 %).\n\n| wall | penalty | β | run | Δt (s) | limited by | steps | wall time (s) | F({PLATEAU_MM} mm) (kN) | peak (kN at mm) |\n|---|---|---|---|---|---|---|---|---|---|");
+    for (id, wall, penalty, beta, what) in ROWS {
         let r = get(id);
         let (p, d) = peak(r);
         let _ = writeln!(
             md,
-            "| {wall} | {beta} | {what} | {:.3e} | {} | {:.1} | {:.1} | {p:.1} at {d:.2} |",
+            "| {wall} | {penalty} | {beta} | {what} | {:.3e} | {} | {} | {:.1} | {:.1} | {p:.1} at {d:.2} |",
             step_of(r),
+            r.dt_limited_by,
             r.steps,
             r.wall_time,
             plateau_force(r),
@@ -43,28 +45,27 @@ pub fn section(results: &[(&Case, Outcome)]) -> String {
     }
     let (j4, j4l) = (get("j4d_selective"), get("j4d_lumped"));
     let (j7, j7l) = (get("j7d_selective"), get("j7d_lumped"));
+    let old = get("j4d_p10_beta3");
     let pct = |a: f64, b: f64| 100.0 * (a / b - 1.0);
     let (p4, p4l) = (peak(j4).0, peak(j4l).0);
     let _ = writeln!(
         md,
-        "\n- **Cost.** β = 3 lengthens J4D's step {:.2} × and J7D's {:.2} ×; J4D to collapse takes {:.1} s instead of {:.1} s and J7D {:.1} s instead of {:.1} s (each step costs a little more: every node's forces are gathered before the groups' sums). At the joint penalty 40 E, which the section \"Joint penalty\" shows within a few per cent of its stiff limit, β = 3 gives J4D a step of {:.3e} s against {:.3e} s lumped, about the step of the lumped default at 10 E.",
+        "\n- **Cost.** At 40 E, β = 15 lengthens J4D's step {:.2} × and J7D's {:.2} × over the lumped mass; J4D to collapse takes {:.1} s instead of {:.1} s and J7D {:.1} s instead of {:.1} s (each step costs a little more: every node's forces are gathered before the groups' sums). The previous default, 10 E with β = 3, took J4D to collapse in {:.1} s with a step of {:.3e} s: the penalty that the section \"Joint penalty\" shows within about 2 % of its stiff limit now costs what 10 E did.",
         step_of(j4) / step_of(j4l),
         step_of(j7) / step_of(j7l),
         j4.wall_time,
         j4l.wall_time,
         j7.wall_time,
         j7l.wall_time,
-        step_of(get("j4d_p40")),
-        step_of(get("j4d_p40_lumped")),
+        old.wall_time,
+        step_of(old),
     );
     let _ = writeln!(
         md,
-        "- **Accuracy.** J4D's F({PLATEAU_MM} mm) moves by {:+.1} % and J7D's peak by {:+.1} % against the lumped mass; J4D's peak, which the mesh moves by several per cent (section \"Mesh convergence\"), by {:+.1} %. At 40 E, F({PLATEAU_MM} mm) is {:.1} kN with β = 3 and {:.1} kN lumped. The extra inertia acts only where node copies move against each other, at the cracks as they open, which is why the curve before the first drop does not change.\n",
+        "- **Accuracy.** J4D's F({PLATEAU_MM} mm) moves by {:+.1} % and J7D's peak by {:+.1} % against the lumped mass; J4D's peak, which the mesh moves by several per cent (section \"Mesh convergence\"), by {:+.1} %. The extra inertia acts only where node copies move against each other, at the cracks as they open, which is why the curve before the first drop does not change.\n",
         pct(plateau_force(j4), plateau_force(j4l)),
         pct(peak(j7).0, peak(j7l).0),
         pct(p4, p4l),
-        plateau_force(get("j4d_p40")),
-        plateau_force(get("j4d_p40_lumped")),
     );
     md
 }

@@ -336,8 +336,8 @@ fn write_page(
     md.push_str(&super::convergence::penalty_section(results));
     md.push_str(&super::insertion::section(results));
     md.push_str(&super::selective::section(results));
-    let _ = writeln!(md, "## What the J7D peak does not depend on\n\nJ7D is below the test and further below the paper's FDEM. These runs change one numerical or modelling choice each:\n\n| change | J7D peak (kN) | against the default run |\n|---|---|---|\n| default: 100 mm/s, mass damping 20 1/s, mass scaling 2, joint penalty 10 E | {p7:.1} | – |");
-    let numerical = ["j7d_slow", "j7d_mass1", "j7d_damped", "j7d_p20", "j7d_p40"];
+    let _ = writeln!(md, "## What the J7D peak does not depend on\n\nJ7D is below the test and further below the paper's FDEM. These runs change one numerical or modelling choice each:\n\n| change | J7D peak (kN) | against the default run |\n|---|---|---|\n| default: 100 mm/s, mass damping 20 1/s, mass scaling 2, joint penalty 40 E, selective mass 15 | {p7:.1} | – |");
+    let numerical = ["j7d_slow", "j7d_mass1", "j7d_damped", "j7d_p20", "j7d_p10"];
     for id in numerical {
         let label = CASES.iter().find(|c| c.id == id).map_or("", |c| c.label);
         let _ = writeln!(

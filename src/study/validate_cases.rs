@@ -127,10 +127,10 @@ pub(super) const CASES: &[Case] = &[
         "joint penalty 20 E",
     ),
     variant(
-        "j7d_p40",
+        "j7d_p10",
         J7D,
-        &[("numerics", "#{ penalty: 40.0 }")],
-        "joint penalty 40 E",
+        &[("numerics", "#{ penalty: 10.0 }")],
+        "joint penalty 10 E",
     ),
     variant(
         "j7d_uncracked_units",
@@ -322,8 +322,14 @@ pub(super) const CASES: &[Case] = &[
     variant(
         "j4d_p40",
         J4D,
-        &[("numerics", "#{ penalty: 40.0 }"), ("push", "3*mm")],
-        "joint penalty 40 E",
+        &[("push", "3*mm")],
+        "joint penalty 40 E (the default), to 3 mm like the rest of the series",
+    ),
+    variant(
+        "j4d_p10",
+        J4D,
+        &[("numerics", "#{ penalty: 10.0 }"), ("push", "3*mm")],
+        "joint penalty 10 E",
     ),
     variant(
         "j4d_p80",
@@ -469,19 +475,19 @@ pub(super) const CASES: &[Case] = &[
         "j4d_selective",
         J4D,
         &[],
-        "the default β = 3 without recording or work measures, to 24 mm",
+        "the default β = 15 without recording or work measures, to 24 mm",
     ),
     variant(
-        "j4d_beta1",
+        "j4d_beta3",
         J4D,
-        &[("numerics", "#{ selective_mass: 1.0 }"), ("push", "8*mm")],
-        "selective mass β = 1, to 8 mm",
+        &[("numerics", "#{ selective_mass: 3.0 }"), ("push", "8*mm")],
+        "selective mass β = 3, to 8 mm",
     ),
     variant(
-        "j4d_beta10",
+        "j4d_beta31",
         J4D,
-        &[("numerics", "#{ selective_mass: 10.0 }"), ("push", "8*mm")],
-        "selective mass β = 10, to 8 mm",
+        &[("numerics", "#{ selective_mass: 31.0 }"), ("push", "8*mm")],
+        "selective mass β = 31, to 8 mm",
     ),
     variant(
         "j7d_lumped",
@@ -493,15 +499,12 @@ pub(super) const CASES: &[Case] = &[
         "j7d_selective",
         J7D,
         &[],
-        "the default β = 3 without recording",
+        "the default β = 15 without recording",
     ),
     variant(
-        "j4d_p40_lumped",
+        "j4d_p10_beta3",
         J4D,
-        &[
-            ("numerics", "#{ penalty: 40.0, selective_mass: 0.0 }"),
-            ("push", "3*mm"),
-        ],
-        "joint penalty 40 E, lumped mass",
+        &[("numerics", "#{ penalty: 10.0, selective_mass: 3.0 }")],
+        "joint penalty 10 E with selective mass β = 3 (the default until 16 December 2026), to 24 mm",
     ),
 ];
