@@ -92,7 +92,7 @@ pub fn section(results: &[(&Case, Outcome)]) -> String {
     for (wall, ids) in [("J4D", [a.1, b.1, c.1]), ("J7D", [a.2, b.2, c.2])] {
         let what = format!("With insertion, {wall} F({PLATEAU_MM} mm)");
         let v = ids.map(at);
-        let line = super::convergence::limit_line(&what, v, "10, 20 and 40 E", v[0]);
+        let line = super::convergence::limit_line(&what, v, "10, 20 and 40 E", (v[0], 10.0));
         let _ = writeln!(md, "{line}");
     }
     md.push('\n');

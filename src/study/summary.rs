@@ -10,10 +10,17 @@ pub(super) fn in_short(results: &[(&Case, Outcome)], toe: Option<f64>) -> String
     let pk = |id: &str| peak(get(results, id)).0;
     let (j4, j7) = (pk("j4d"), pk("j7d"));
     let pct = |v: f64, r: f64| format!("{:+.0} %", 100.0 * (v / r - 1.0));
-    let j7_limit = extrapolated(["j7d", "j7d_8x4", "j7d_16x8"].map(pk))
-        .map_or("does not settle".to_string(), |(l, u)| {
-            format!("tends to {l:.1} ± {u:.1} kN")
-        });
+    let j7_grids = ["j7d", "j7d_8x4", "j7d_16x8"].map(pk);
+    let j7_limit = format!(
+        "peaks at {:.1}, {:.1} and {:.1} kN on the [4, 2], [8, 4] and [16, 8] grids{}",
+        j7_grids[0],
+        j7_grids[1],
+        j7_grids[2],
+        extrapolated(j7_grids).map_or(
+            " (the changes do not shrink steadily, so no limit is extrapolated)".to_string(),
+            |(l, u)| format!(", tending to {l:.1} ± {u:.1} kN as the element size halves")
+        )
+    );
     let rig = [
         "j4d_rig_3e8_6x3",
         "j4d_rig_3e8_8x4",
@@ -25,15 +32,23 @@ pub(super) fn in_short(results: &[(&Case, Outcome)], toe: Option<f64>) -> String
         rig.iter().copied().fold(f64::INFINITY, f64::min),
         rig.iter().copied().fold(0.0, f64::max),
     );
-    // the rig's peak settles if the four finer grids agree within ±3 % of their middle
-    let rig_settles = rig_hi - rig_lo <= 0.06 * 0.5 * (rig_hi + rig_lo);
+    // a peak settles if the finer grids agree within ±3 % of their middle
+    let within = |lo: f64, hi: f64| hi - lo <= 0.06 * 0.5 * (hi + lo);
     let (rig_default, rig_at) = peak(get(results, "j4d_rig_3e8"));
-    let rig_line = if rig_settles {
-        format!("On a rig of 3e8 N/m it does, to {rig_lo:.1}–{rig_hi:.1} kN on the four finer grids, while the default grid peaks at {rig_default:.1} kN at {rig_at:.2} mm.")
-    } else {
-        format!("On a rig of 3e8 N/m it does not either: {rig_lo:.1}–{rig_hi:.1} kN on the four finer grids, {rig_default:.1} kN at {rig_at:.2} mm on the default one.")
-    };
+    let rig_line = format!(
+        "On a rig of 3e8 N/m the four finer grids peak at {rig_lo:.1}–{rig_hi:.1} kN ({} ±3 %), the default grid at {rig_default:.1} kN at {rig_at:.2} mm.",
+        if within(rig_lo, rig_hi) { "within" } else { "not within" }
+    );
     let held = ["j4d_8x4", "j4d_12x6", "j4d_16x8"].map(pk);
+    let (held_lo, held_hi) = (
+        held.iter().copied().fold(f64::INFINITY, f64::min),
+        held.iter().copied().fold(0.0, f64::max),
+    );
+    let held_line = if within(held_lo, held_hi) {
+        format!("J4D's peak with the top beam held settles on the three finest grids ({:.1}, {:.1} and {:.1} kN, within ±3 %), below the default grid's {j4:.1} kN.", held[0], held[1], held[2])
+    } else {
+        format!("J4D's peak with the top beam held does not converge: {:.1}, {:.1} and {:.1} kN on the three finest grids.", held[0], held[1], held[2])
+    };
     let (lin4, lin7) = (pk("j4d_linear") / j4, pk("j7d_linear") / j7);
     let linear = if (1.15..=1.35).contains(&lin4) && (0.95..=1.05).contains(&lin7) {
         "lie in"
@@ -53,7 +68,7 @@ pub(super) fn in_short(results: &[(&Case, Outcome)], toe: Option<f64>) -> String
     format!(
         "## In short\n\n\
          - **The peaks miss their targets.** On the default mesh J4D peaks at {j4:.1} kN ({} against the recalled 50 kN) and J7D at {j7:.1} kN ({} against 145 kN), so J7D/J4D is {:.2} against the tests' 2.5–3.3. Linear units raise J4D by {:.2} × and J7D by {:.2} ×, which {linear} the targets drawn from the paper (1.15–1.35 and 0.95–1.05).\n\
-         - **What the mesh does.** J7D {j7_limit} as the element size halves ([4, 2], [8, 4], [16, 8] grids). J4D's force at 2 mm, on its plateau, is {:.1} kN on the finest grid ([16, 8]; {:.1} kN on the default one). J4D's peak with the top beam held does not converge: {:.1}, {:.1} and {:.1} kN on the three finest grids. {rig_line}\n\
+         - **What the mesh does.** J7D {j7_limit} as the element size halves ([4, 2], [8, 4], [16, 8] grids). J4D's force at 2 mm, on its plateau, is {:.1} kN on the finest grid ([16, 8]; {:.1} kN on the default one). {held_line} {rig_line}\n\
          - **Why J4D is high.** The held beam adds {:.0} kN of compression by J4D's peak, {:.1} times the pre-compression of 29.7 kN, and {toe} (sections \"Stiffness of the vertical restraint\" and \"Compressive stress at the corners\"). The rig's real stiffness is not known here.\n\
          - **Why J7D is low.** Once the head joints fail, the cracks run on through the units beside them, in vertical shear and then tension. Units that cannot crack carry about {uncracked:.0} kN, {below} the test (section \"What the numbers say\").\n",
         pct(j4, 50.0),
@@ -63,9 +78,6 @@ pub(super) fn in_short(results: &[(&Case, Outcome)], toe: Option<f64>) -> String
         lin7,
         plateau_force(get(results, "j4d_16x8")),
         plateau_force(j4d),
-        held[0],
-        held[1],
-        held[2],
         added_vertical_at(j4d, peak(j4d).1),
         added_vertical_at(j4d, peak(j4d).1) / 29.7,
     )
