@@ -100,11 +100,12 @@ fn tu_eindhoven_geometry(variant, law, size) {
 /// middle line of each unit, Lourenço's potential cracks), peak_strain (k: the units'
 /// peak compressive strains k fc/E, default 2, assumed), numerics (a map for s.numerics; here
 /// penalty defaults to 40 and selective_mass to 15, from the penalty study and the selective
-/// mass section of docs/validation.md, and
-/// dt_safety to 0.8 and mass_scaling to 2, both from the speed–accuracy sweep of
-/// docs/speed-accuracy.md: Δt is set by the crack elements (the steel–steel contact penalty
-/// is lowered so that contact does not set it), J4D's peak moved by under 0.5 % between
-/// dt_safety 0.3 and 0.8, and by under 1 % with the inertia doubled). Measures
+/// mass section of docs/validation.md (F(2 mm) 2.6 % below its stiff limit, Δt set by the
+/// triangles), and dt_safety to 0.8 and mass_scaling to 2, both from the speed–accuracy
+/// sweep of docs/speed-accuracy.md (the steel–steel contact penalty is lowered so that
+/// contact does not set Δt; J4D's peak moved by under 0.5 % between dt_safety 0.3 and 0.8,
+/// and by 2 % without the mass scaling); insert_cracks keeps the lumped mass and 10 E
+/// unless given). Measures
 /// displacement_m, force_N, vertical_N (the beam's vertical reaction: compression added
 /// by the restraint); with works: true also the work absorbed by the crack elements by
 /// kind (J): bottom_bed_work_J and top_bed_work_J (the bed joints on the base and under
@@ -113,7 +114,7 @@ fn tu_eindhoven_test(s, variant, o) {
     check_options(o, "typologies::tu_eindhoven_test", [],
                   ["law", "mesh", "rate", "push", "vertical", "damping", "fracturable", "numerics", "works",
                    "unit_cracks", "peak_strain"]);
-    // joint penalty 40 E: the plateau lies within about 2 % of its stiff limit
+    // joint penalty 40 E: the plateau lies within about 3 % of its stiff limit
     // (docs/validation.md, "Joint penalty"); selective mass β = 15: the node copies'
     // relative motion carries 16 × its mass, so the triangles, not that penalty, set Δt
     // (docs/method.md, docs/validation.md, "Selective mass scaling")

@@ -50,7 +50,7 @@ pub fn section(results: &[(&Case, Outcome)]) -> String {
     let (p4, p4l) = (peak(j4).0, peak(j4l).0);
     let _ = writeln!(
         md,
-        "\n- **Cost.** At 40 E, β = 15 lengthens J4D's step {:.2} × and J7D's {:.2} × over the lumped mass; J4D to collapse takes {:.1} s instead of {:.1} s and J7D {:.1} s instead of {:.1} s (each step costs a little more: every node's forces are gathered before the groups' sums). The previous default, 10 E with β = 3, took J4D to collapse in {:.1} s with a step of {:.3e} s: the penalty that the section \"Joint penalty\" shows within about 2 % of its stiff limit now costs what 10 E did.",
+        "\n- **Cost.** At 40 E, β = 15 lengthens J4D's step {:.2} × and J7D's {:.2} × over the lumped mass; J4D to collapse takes {:.1} s instead of {:.1} s and J7D {:.1} s instead of {:.1} s (each step costs a little more: every node's forces are gathered before the groups' sums). The previous default, 10 E with β = 3, took J4D to collapse in {:.1} s with a step of {:.3e} s: the penalty that the section \"Joint penalty\" shows within about 3 % of its stiff limit now costs what 10 E did.",
         step_of(j4) / step_of(j4l),
         step_of(j7) / step_of(j7l),
         j4.wall_time,
