@@ -45,6 +45,10 @@ pub(crate) struct Prescribed<'a> {
     pub factor: f64,
 }
 
+/// What the group sums read: every node's force (N), velocity before the step (m/s) and
+/// mass (kg), and the prescribed directions.
+pub(crate) type GroupInputs<'a> = (&'a [[f64; 2]], &'a [[f64; 2]], &'a [f64], Prescribed<'a>);
+
 /// Marks a node that belongs to no group in [`SelectiveMass::group_of`].
 pub(crate) const ALONE: u32 = u32::MAX;
 
@@ -113,6 +117,18 @@ impl SelectiveMass {
         };
         s.regroup(m, &a.mass, broken, &vec![[0.0; 2]; nn]);
         s
+    }
+
+    /// Lets node `n`, prescribed from now on, constrain its group (nodes that no phase of
+    /// the model prescribes are not marked at the start).
+    pub fn anchor(&mut self, n: u32) {
+        if !self.on {
+            return;
+        }
+        self.anchored[n as usize] = true;
+        if let Some(c) = self.constrained.get_mut(self.group_of[n as usize] as usize) {
+            *c = true;
+        }
     }
 
     /// `½ β Σ_g (Σ m |v|² − m_g |v̄_g|²)`: the kinetic energy of the relative motion
@@ -254,7 +270,7 @@ impl SelectiveMass {
     pub fn sum_groups(
         &self,
         first: usize,
-        (f, v, mass, p): (&[[f64; 2]], &[[f64; 2]], &[f64], Prescribed),
+        (f, v, mass, p): GroupInputs,
         (c_v, c_f): (f64, f64),
         out: (
             &mut [[f64; 2]],
@@ -296,7 +312,7 @@ impl SelectiveMass {
         &self,
         g: usize,
         d: usize,
-        (f, v, mass, p): (&[[f64; 2]], &[[f64; 2]], &[f64], Prescribed),
+        (f, v, mass, p): GroupInputs,
         (c_v, c_f): (f64, f64),
     ) -> (f64, f64, f64) {
         let (im, beta) = (self.inv_group_mass[g], self.beta);
@@ -357,14 +373,7 @@ impl SelectiveMass {
 
     /// Takes the four per-group vectors of this step's sums out, to be filled and put back.
     #[allow(clippy::type_complexity)]
-    pub fn sums_scratch(
-        &mut self,
-    ) -> (
-        Vec<[f64; 2]>,
-        Vec<[f64; 2]>,
-        Vec<[f64; 2]>,
-        Vec<[f64; 2]>,
-    ) {
+    pub fn sums_scratch(&mut self) -> (Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<[f64; 2]>) {
         (
             std::mem::take(&mut self.shift),
             std::mem::take(&mut self.mean_acceleration),
@@ -422,7 +431,13 @@ mod tests {
     }
 
     /// `(M a)_i` with `M = (1 + β) D − β m mᵀ / m_g`.
-    fn mass_times(s: &SelectiveMass, mass: &[f64; 3], a: &[[f64; 2]; 3], i: usize, d: usize) -> f64 {
+    fn mass_times(
+        s: &SelectiveMass,
+        mass: &[f64; 3],
+        a: &[[f64; 2]; 3],
+        i: usize,
+        d: usize,
+    ) -> f64 {
         let mut ma = (1.0 + s.beta) * mass[i] * a[i][d];
         for j in 0..3 {
             ma -= s.beta * mass[i] * mass[j] / 6.0 * a[j][d];
@@ -432,6 +447,7 @@ mod tests {
 
     /// The closed-form inverse against `M a = f`.
     #[test]
+    #[allow(clippy::needless_range_loop)]
     fn the_closed_form_inverts_the_group_mass_matrix() {
         let mass = [1.0, 2.0, 3.0];
         let mut s = three_nodes();
@@ -442,7 +458,11 @@ mod tests {
         for i in 0..3 {
             for d in 0..2 {
                 let ma = mass_times(&s, &mass, &a, i, d);
-                assert!((ma - f[i][d]).abs() < 1e-12, "node {i}: {ma} vs {}", f[i][d]);
+                assert!(
+                    (ma - f[i][d]).abs() < 1e-12,
+                    "node {i}: {ma} vs {}",
+                    f[i][d]
+                );
             }
         }
         // the group's momentum sees the lumped masses: Σ m a = Σ f
@@ -459,6 +479,7 @@ mod tests {
     /// reaction's coupling is the rest of `(M ã)_p`, and the mean velocity after the step
     /// is that of the updated velocities.
     #[test]
+    #[allow(clippy::needless_range_loop)]
     fn a_prescribed_member_enters_the_group_solve() {
         let mass = [1.0, 2.0, 3.0];
         let mut s = three_nodes();
@@ -467,12 +488,21 @@ mod tests {
         let v = [[0.2, 0.1], [-0.4, 0.3], [0.1, -0.2]];
         let on = [[false; 2], [true, false], [false; 2]];
         let target = [[0.0; 2], [0.7, 0.0], [0.0; 2]];
-        let p = Prescribed { on: &on, target: &target, factor: 0.5 };
+        let p = Prescribed {
+            on: &on,
+            target: &target,
+            factor: 0.5,
+        };
         let (c_v, c_f) = (0.9, 1e-3);
         let mut out = s.sums_scratch();
         let (sh, me, vb, va) = &mut out;
         s.sum_groups(0, (&f, &v, &mass, p), (c_v, c_f), (sh, me, vb, va));
-        (s.shift, s.mean_acceleration, s.velocity_before, s.velocity_after) = out;
+        (
+            s.shift,
+            s.mean_acceleration,
+            s.velocity_before,
+            s.velocity_after,
+        ) = out;
         let mut a = [[0.0; 2]; 3];
         for i in 0..3 {
             a[i] = s.acceleration(0, f[i], 1.0 / mass[i]);
@@ -484,14 +514,23 @@ mod tests {
                 if on[i][d] {
                     let coupling = s.reaction_coupling(0, d, mass[i], a[i][d]);
                     let want = ma - mass[i] * a[i][d];
-                    assert!((coupling - want).abs() < 1e-9 * want.abs(), "{coupling} vs {want}");
+                    assert!(
+                        (coupling - want).abs() < 1e-9 * want.abs(),
+                        "{coupling} vs {want}"
+                    );
                 } else {
-                    assert!((ma - f[i][d]).abs() < 1e-9, "node {i}, {d}: {ma} vs {}", f[i][d]);
+                    assert!(
+                        (ma - f[i][d]).abs() < 1e-9,
+                        "node {i}, {d}: {ma} vs {}",
+                        f[i][d]
+                    );
                 }
             }
         }
         for d in 0..2 {
-            let after: f64 = (0..3).map(|i| mass[i] * (c_v * v[i][d] + c_f * a[i][d])).sum();
+            let after: f64 = (0..3)
+                .map(|i| mass[i] * (c_v * v[i][d] + c_f * a[i][d]))
+                .sum();
             assert!((s.velocity_after[0][d] - after / 6.0).abs() < 1e-12);
         }
     }

@@ -168,6 +168,7 @@ impl Simulation {
         if dof != crate::model::Dof::Free {
             self.ties
                 .release_node(&self.model, &self.arrays, &mut self.state, node);
+            self.selective.anchor(node);
         }
         self.loading
             .set_dof(&mut self.state.reaction, node, dir, dof);

@@ -144,7 +144,10 @@ impl Simulation {
                     [c_v * v0[0] + c_f * acc[0], c_v * v0[1] + c_f * acc[1]]
                 } else if group != ALONE {
                     // a prescribed member: its reaction carries the group's coupling
-                    let (g, acc) = (group as usize, sel.acceleration(group as usize, f, inv_mass[i]));
+                    let (g, acc) = (
+                        group as usize,
+                        sel.acceleration(group as usize, f, inv_mass[i]),
+                    );
                     std::array::from_fn(|d| {
                         if pres[i][d] {
                             let vn = tv[i][d] * vf;

@@ -214,7 +214,12 @@ pub fn extrapolated([v1, v2, v3]: [f64; 3]) -> Option<(f64, f64)> {
 /// A bullet with the Aitken limit of the last three values `v` of a penalty series (taken
 /// at `over`) and how far the default's `value`, at `default` × E, lies below it, or why
 /// there is none.
-pub(super) fn limit_line(what: &str, v: [f64; 3], over: &str, (value, default): (f64, f64)) -> String {
+pub(super) fn limit_line(
+    what: &str,
+    v: [f64; 3],
+    over: &str,
+    (value, default): (f64, f64),
+) -> String {
     match extrapolated(v) {
         Some((lim, u)) => format!("- {what} tends to {lim:.1} kN ± {u:.1} kN as α grows (Aitken's extrapolation over {over}); the default {default} E lies {:.1} % below that limit.", 100.0 * (1.0 - value / lim)),
         None => format!("- {what}: the changes over {over} do not shrink steadily, so no limit is extrapolated."),
@@ -245,7 +250,11 @@ Every crack element, in the mortar joints and inside the units, is elastic with 
             md,
             "| {} E{} | {:.1} | {} | {:.1} | {} |",
             PENALTIES[k],
-            if k == DEFAULT_PENALTY { " (default)" } else { "" },
+            if k == DEFAULT_PENALTY {
+                " (default)"
+            } else {
+                ""
+            },
             f4[k],
             change(&f4),
             p7[k],
@@ -260,7 +269,12 @@ Every crack element, in the mortar joints and inside the units, is elastic with 
         let _ = writeln!(
             md,
             "{}",
-            limit_line(&what, [v[2], v[3], v[4]], "20, 40 and 80 E", (v[DEFAULT_PENALTY], PENALTIES[DEFAULT_PENALTY]))
+            limit_line(
+                &what,
+                [v[2], v[3], v[4]],
+                "20, 40 and 80 E",
+                (v[DEFAULT_PENALTY], PENALTIES[DEFAULT_PENALTY])
+            )
         );
     }
     md.push('\n');

@@ -377,6 +377,60 @@ fn a_unit_split_with_selective_mass_absorbs_about_gf1() {
     assert!(balance.abs() < 0.01, "energy balance {balance:.3e}");
 }
 
+/// A node prescribed through `Simulation::set_dof`, which no phase of the model names,
+/// constrains its selective-mass group as a phase's motion does: the bar pulled at its
+/// right end that way follows the run whose phase prescribes the same pull bit for bit.
+#[test]
+fn a_node_prescribed_later_constrains_its_group_like_a_phase() {
+    let bar = |pull_in_phase: bool| {
+        let mut b = ModelBuilder::new();
+        let mut m = solid("unit", 7.5e9, 0.0, 1800.0);
+        m.crack.ft = 2e6;
+        b.solid(m);
+        b.block(block(
+            "bar",
+            Polygon::rectangle(0.0, 0.0, 0.2, 0.05),
+            "unit",
+            Fidelity::Fracturable,
+            Mesher::Grid { nx: 8, ny: 2 },
+        ));
+        b.numerics.selective_mass = 3.0;
+        b.support(hold(side("bar", Side::Left)));
+        let mut pull = PhaseSpec::new("pull", 1.0);
+        if pull_in_phase {
+            pull.motions.push(MotionSpec {
+                nodes: side("bar", Side::Right),
+                dof: [Some(Dof::Velocity(0.01)), None],
+            });
+        }
+        b.phase(pull);
+        let mut s = sim(&b);
+        s.begin_phase(0);
+        if !pull_in_phase {
+            let right: Vec<u32> = (0..s.model.nodes.len() as u32)
+                .filter(|&n| (s.model.nodes[n as usize][0] - 0.2).abs() < 1e-9)
+                .collect();
+            for n in right {
+                s.set_dof(n, 0, Dof::Velocity(0.01));
+            }
+        }
+        s.steps(2000).unwrap();
+        s
+    };
+    let (by_phase, later) = (bar(true), bar(false));
+    assert!(
+        by_phase.state.x.iter().any(|p| p[0] > 0.2 + 1e-7),
+        "the bar is pulled"
+    );
+    assert_eq!(by_phase.state.x, later.state.x);
+    // the ledger's strain energy is booked at curve rows; stepping by hand, book it here
+    let mut e = later.ledger.energy;
+    e.strain = later.strain_energy();
+    let balance = e.balance_error();
+    eprintln!("prescribed later: energy balance {balance:.2e}");
+    assert!(balance.abs() < 1e-3, "energy balance {balance:.3e}");
+}
+
 /// The same bar with one crack line, its middle: the two halves share their nodes, the
 /// five crack elements on the line are the only ones, and even pulled 20 times faster
 /// (0.1 m/s, where cracking everywhere absorbs 1.84 GfI) it absorbs GfI; pulled at

@@ -216,10 +216,7 @@ fn selective_mass_keeps_the_bar_period_and_lifts_the_step() {
         (selective / lumped - 1.0).abs() < 1e-3,
         "selective {selective:.6e} s vs lumped {lumped:.6e} s"
     );
-    assert!(
-        (dt3 / dt0 - 2.0).abs() < 2e-3,
-        "Δt {dt0:.3e} → {dt3:.3e} s"
-    );
+    assert!((dt3 / dt0 - 2.0).abs() < 2e-3, "Δt {dt0:.3e} → {dt3:.3e} s");
 }
 
 /// Golden check of the co-rotational CST against an independent nalgebra formulation
