@@ -134,18 +134,8 @@ impl SelectiveMass {
     /// `½ β Σ_g (Σ m |v|² − m_g |v̄_g|²)`: the kinetic energy of the relative motion
     /// within the groups beyond the lumped mass's (J), summed group by group.
     pub fn relative_kinetic(&self, v: &[[f64; 2]], mass: &[f64]) -> f64 {
-        let sq = |p: [f64; 2]| p[0] * p[0] + p[1] * p[1];
-        let mut s = 0.0;
-        for g in 0..self.inv_group_mass.len() {
-            let (mut rel, mut p) = (0.0, [0.0; 2]);
-            for &n in self.of(g) {
-                let (vn, m) = (v[n as usize], mass[n as usize]);
-                rel += m * sq(vn);
-                p = [p[0] + m * vn[0], p[1] + m * vn[1]];
-            }
-            s += rel - sq(p) * self.inv_group_mass[g];
-        }
-        0.5 * self.beta * s
+        let groups = 0..self.inv_group_mass.len();
+        0.5 * self.beta * groups.map(|g| self.relative_norm2(g, v, mass)).sum::<f64>()
     }
 
     /// Rebuilds every group: the connected components of the links that unbroken crack
@@ -392,17 +382,24 @@ impl SelectiveMass {
             s += mass[i] * sq(*ui);
             let g = self.group_of[i];
             if g != ALONE && self.of(g as usize)[0] as usize == i {
-                let (mut rel, mut p, mut mg) = (0.0, [0.0; 2], 0.0);
-                for &n in self.of(g as usize) {
-                    let (un, m) = (u[n as usize], mass[n as usize]);
-                    rel += m * sq(un);
-                    p = [p[0] + m * un[0], p[1] + m * un[1]];
-                    mg += m;
-                }
-                s += self.beta * (rel - sq(p) / mg);
+                s += self.beta * self.relative_norm2(g as usize, u, mass);
             }
         }
         s
+    }
+
+    /// `Σ m |u|² − m_g |ū_g|²` over the members of group `g`: the mass-weighted square of
+    /// their motion relative to the group's mean.
+    fn relative_norm2(&self, g: usize, u: &[[f64; 2]], mass: &[f64]) -> f64 {
+        let sq = |p: [f64; 2]| p[0] * p[0] + p[1] * p[1];
+        let (mut rel, mut p, mut mg) = (0.0, [0.0; 2], 0.0);
+        for &n in self.of(g) {
+            let (un, m) = (u[n as usize], mass[n as usize]);
+            rel += m * sq(un);
+            p = [p[0] + m * un[0], p[1] + m * un[1]];
+            mg += m;
+        }
+        rel - sq(p) / mg
     }
 }
 
