@@ -142,34 +142,27 @@ impl Simulation {
                     // selective mass: M⁻¹ f of the group
                     let acc = sel.acceleration(group as usize, f, inv_mass[i]);
                     [c_v * v0[0] + c_f * acc[0], c_v * v0[1] + c_f * acc[1]]
-                } else if group != ALONE {
-                    // a prescribed member: its reaction carries the group's coupling
-                    let (g, acc) = (
-                        group as usize,
-                        sel.acceleration(group as usize, f, inv_mass[i]),
-                    );
-                    std::array::from_fn(|d| {
-                        if pres[i][d] {
-                            let vn = tv[i][d] * vf;
-                            let coupling = sel.reaction_coupling(g, d, m, (vn - c_v * v0[d]) / c_f);
-                            rc[k][d] = m * (vn - v0[d]) * inv_dt - f[d] + coupling;
-                            p.w_sup += rc[k][d] * (0.5 * (v0[d] + vn));
-                            vn
-                        } else {
-                            c_v * v0[d] + c_f * acc[d]
-                        }
-                    })
                 } else if pres[i] == [false; 2] {
                     // the common case, without branches per direction
                     let im = inv_mass[i];
                     [c_v * v0[0] + c_f * f[0] * im, c_v * v0[1] + c_f * f[1] * im]
                 } else {
+                    // prescribed directions; a group member's reaction carries the group's
+                    // coupling, its free direction the group's acceleration
+                    let acc =
+                        (group != ALONE).then(|| sel.acceleration(group as usize, f, inv_mass[i]));
                     std::array::from_fn(|d| {
                         if pres[i][d] {
                             let vn = tv[i][d] * vf;
                             rc[k][d] = m * (vn - v0[d]) * inv_dt - f[d];
+                            if acc.is_some() {
+                                let a_p = (vn - c_v * v0[d]) / c_f;
+                                rc[k][d] += sel.reaction_coupling(group as usize, d, m, a_p);
+                            }
                             p.w_sup += rc[k][d] * (0.5 * (v0[d] + vn));
                             vn
+                        } else if let Some(acc) = acc {
+                            c_v * v0[d] + c_f * acc[d]
                         } else {
                             c_v * v0[d] + c_f * f[d] * inv_mass[i]
                         }
