@@ -28,7 +28,12 @@ fn beam_wall(s, o) {
     if "fracturable" in o { b.fracturable = o.fracturable; }
     if "unit_cracks" in o { b.unit_cracks = o.unit_cracks; }
     if type_of(o.size) == "array" {
-        // structured units; the beams' grid lines meet every unit vertex
+        // structured units; the beams' grid lines meet every unit vertex, which needs an
+        // even nx: a half unit gets nx/2 cells (with an odd nx the beams' nodes would land
+        // a fraction of a millimetre from the units', and those slivers set Δt)
+        if o.size[0] % 2 != 0 {
+            throw `mesh [${o.size[0]}, ${o.size[1]}]: a running-bond wall on beams needs an even nx, so that a half unit has nx/2 cells and the beams' grid meets every unit vertex`;
+        }
         b.unit_grid = o.size;
         steel.grid = [(o.length / (o.unit_w / o.size[0])).round().to_int(), 1];
     } else {

@@ -236,6 +236,8 @@ fn user_errors_have_messages_and_lines() {
         ("s.block(\"base\", rect(0, 0.1, 0.1, 0.1), #{ material: \"stone\", size: 0.05, thickness: 0.1 });\n", "a block named `base` already exists", 5),
         // an error thrown inside a stdlib function: one line, the script's line first
         ("import \"materials\" as materials;\nmaterials::tu_eindhoven(s, \"J9D\", \"linear\");\n", "unknown TU Eindhoven wall \"J9D\" (J4D, J5D, J7D) (through materials.rhai:", 6),
+        // a structured TU wall whose half units cannot match the beams' grid
+        ("import \"typologies\" as walls;\nwalls::tu_eindhoven_wall(s, \"J4D\", \"linear\", [7, 2]);\n", "needs an even nx", 6),
         // crack lines: a bad choice in a bond, and a line off the mesh
         ("import \"bonds\" as bonds;\nbonds::running_bond(s, #{ x0: 0.0, y0: 0.0, length: 0.4, courses: 1, unit_w: 0.2, unit_h: 0.05, material: \"stone\", unit_grid: [4, 1], thickness: 0.1, unit_cracks: \"diagonal\" });\n", "unit_cracks is \"everywhere\" or \"middle\", not \"diagonal\"", 6),
         ("s.block(\"u\", rect(0, 0.1, 0.2, 0.1), #{ material: \"stone\", grid: [4, 2], thickness: 0.1, cracks: [[0.07, 0.1, 0.07, 0.2]] });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "the crack line (0.07, 0.1)–(0.07, 0.2) lies on no edge of its mesh", 5),
