@@ -254,6 +254,9 @@ impl Context {
             })?;
         }
         let recorders = if self.opts.check { None } else { spec.open()? };
+        if let Some(w) = crate::sim::sliver_warning(&model) {
+            eprintln!("warning: run `{name}`: {w}");
+        }
         let mut sim = Simulation::new(Arc::new(model))?;
         let (n, t, j) = sim.counts();
         if self.opts.check {

@@ -222,3 +222,59 @@ mod tests {
         assert_eq!(strength_ratio([0.0, -fc, 0.0], ft, None), 0.0);
     }
 }
+
+/// Smallest altitude over the median one below which triangles are reported as slivers.
+pub const SLIVER_RATIO: f64 = 0.05;
+
+/// Smallest altitude of a triangle, `2 A / longest edge` (m).
+fn smallest_altitude(p: [[f64; 2]; 3]) -> f64 {
+    let edge = |a: [f64; 2], b: [f64; 2]| (b[0] - a[0]).hypot(b[1] - a[1]);
+    let longest = edge(p[0], p[1]).max(edge(p[1], p[2])).max(edge(p[2], p[0]));
+    let cross =
+        (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
+    cross.abs() / longest
+}
+
+/// A warning when some triangles' smallest altitude lies below [`SLIVER_RATIO`] of the
+/// median one: it names the block of the worst and where it is. Such slivers come from
+/// separately meshed grids whose vertices nearly meet, and they cut Δt for the whole run.
+pub fn sliver_warning(model: &Model) -> Option<String> {
+    let h: Vec<f64> = model
+        .tris
+        .iter()
+        .map(|t| smallest_altitude(t.map(|n| model.nodes[n as usize])))
+        .collect();
+    let mut sorted = h.clone();
+    let mid = sorted.len() / 2;
+    if sorted.is_empty() {
+        return None;
+    }
+    let median = *sorted.select_nth_unstable_by(mid, f64::total_cmp).1;
+    let limit = SLIVER_RATIO * median;
+    let count = h.iter().filter(|&&a| a < limit).count();
+    let (worst, &a) = h.iter().enumerate().min_by(|x, y| x.1.total_cmp(y.1))?;
+    (count > 0).then(|| {
+        let block = &model.bodies[model.tri_body[worst] as usize].name;
+        let c = model.tris[worst].map(|n| model.nodes[n as usize]);
+        let centre = [(c[0][0] + c[1][0] + c[2][0]) / 3.0, (c[0][1] + c[1][1] + c[2][1]) / 3.0];
+        format!(
+            "{count} sliver triangles (altitude below {:.0} % of the median {:.3e} m); the thinnest, {a:.2e} m, is in block `{block}` near ({:.4}, {:.4}) m: where separately meshed grids meet at vertices that nearly coincide, make their grid lines meet (slivers set a small Δt)",
+            100.0 * SLIVER_RATIO,
+            median,
+            centre[0],
+            centre[1]
+        )
+    })
+}
+
+#[cfg(test)]
+mod sliver_tests {
+    use super::smallest_altitude;
+
+    #[test]
+    fn the_altitude_of_a_right_triangle_is_over_its_hypotenuse() {
+        let h = smallest_altitude([[0.0, 0.0], [3.0, 0.0], [0.0, 4.0]]);
+        assert!((h - 12.0 / 5.0).abs() < 1e-12, "{h}");
+        assert!(smallest_altitude([[0.0, 0.0], [1.0, 0.0], [0.5, 1e-4]]) < 1.1e-4);
+    }
+}

@@ -20,7 +20,7 @@ mod ties;
 mod timestep;
 
 pub use arrays::Arrays;
-pub use checks::INERTIA_RATIO;
+pub use checks::{sliver_warning, INERTIA_RATIO};
 pub(crate) use contacts::Contacts;
 pub use energy::Energy;
 pub use ledger::Ledger;

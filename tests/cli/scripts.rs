@@ -296,6 +296,43 @@ fn check_reports_counts_and_draws_the_mesh() {
     );
 }
 
+/// Two bonded grids whose vertices nearly meet (32 against 31 cells on 0.99 m) make
+/// slivers; `fdem check` names the block of the thinnest, and a clean model gets no warning.
+#[test]
+fn sliver_triangles_are_reported_with_their_block() {
+    let blocks = |nx_top: u32| {
+        format!(
+            r#"let s = scene();
+s.material("stone", #{{ E: 10*GPa, nu: 0.2, density: 2500*kg_m3, ft: 3*MPa, GfI: 100*N_m, friction: 0.6, damping: 0.1 }});
+s.block("base", rect(0, -0.05, 0.99, 0.05), #{{ material: "stone", fidelity: "elastic", grid: [32, 1], thickness: 0.1, group: "g" }});
+s.block("top", rect(0, 0, 0.99, 0.05), #{{ material: "stone", fidelity: "elastic", grid: [{nx_top}, 1], thickness: 0.1, group: "g" }});
+s.bond("g", "stone");
+s.fix(#{{ body: "base" }});
+s.phase("p", #{{ duration: 1e-4 }});
+s.run();
+"#
+        )
+    };
+    for (nx, warned) in [(31, true), (32, false)] {
+        let (file, out) = write_script(&format!("sliver{nx}"), &blocks(nx));
+        let o = super::run_fdem([
+            "check",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{err}");
+        assert_eq!(err.contains("sliver triangles"), warned, "[{nx}, 1]: {err}");
+        if warned {
+            assert!(
+                err.contains("4 sliver triangles") && err.contains("in block `top`"),
+                "{err}"
+            );
+        }
+    }
+}
+
 /// Every shipped script runs through the real CLI (shortened to a few thousand steps).
 #[test]
 fn every_shipped_script_runs() {
