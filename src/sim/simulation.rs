@@ -12,16 +12,17 @@ pub const MAX_STEPS: f64 = 1e10;
 pub struct StageClock {
     pub(crate) last: std::time::Instant,
     /// Seconds per stage, in the order of [`StageClock::NAMES`].
-    pub seconds: [f64; 6],
+    pub seconds: [f64; 7],
 }
 
 impl StageClock {
     /// The stages of one step, in order.
-    pub const NAMES: [&str; 6] = [
+    pub const NAMES: [&str; 7] = [
         "contact detection",
         "triangles",
         "crack elements",
         "contact forces",
+        "node gather for groups",
         "integration",
         "energy ledger and checks",
     ];
@@ -144,7 +145,7 @@ impl Simulation {
     pub fn time_stages(&mut self) {
         self.clock = Some(StageClock {
             last: std::time::Instant::now(),
-            seconds: [0.0; 6],
+            seconds: [0.0; 7],
         });
     }
 

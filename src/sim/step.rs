@@ -31,12 +31,14 @@ impl Simulation {
             st.x_prev.copy_from_slice(&st.x);
             st.v_prev.copy_from_slice(&st.v);
         }
+        self.gather_for_groups_or_ties();
+        self.lap(4);
         self.integrate();
         self.move_rigid_bodies();
         self.book_joint_work();
-        self.lap(4);
-        let r = self.account_step();
         self.lap(5);
+        let r = self.account_step();
+        self.lap(6);
         r
     }
 
@@ -56,25 +58,39 @@ impl Simulation {
         }
     }
 
-    /// Stage 4: gathers forces per node, applies supports and mass damping, updates
-    /// velocities and positions, and sums the works of the step per fixed-size chunk.
-    pub(crate) fn integrate(&mut self) {
-        let dt = self.dt;
-        // the nodal masses are inertial (scaled); gravity acts on the real mass
-        let s = self.model.numerics.mass_scaling;
+    /// Gravity per unit inertial mass, `g / s` (the nodal masses are scaled by the mass
+    /// scaling `s`; gravity acts on the real mass), and `(c_v, c_f)` of the velocity
+    /// update `v' = c_v v + c_f f/m`: the central difference with mass damping α solved
+    /// for v'.
+    fn update_coefficients(&self) -> ([f64; 2], (f64, f64)) {
+        let (dt, s) = (self.dt, self.model.numerics.mass_scaling);
+        let alpha = self.loading.mass_damping;
         let g = [self.loading.gravity[0] / s, self.loading.gravity[1] / s];
-        if self.ties.on {
-            self.gather_for_ties(g);
-        }
-        let (alpha, vf) = (self.loading.mass_damping, self.loading.velocity_factor);
-        // v' = c_v v + c_f f/m, the central difference with mass damping α solved for v'
-        let (c_v, c_f) = (
+        let c = (
             (1.0 - 0.5 * alpha * dt) / (1.0 + 0.5 * alpha * dt),
             dt / (1.0 + 0.5 * alpha * dt),
         );
-        if self.selective.on {
-            self.gather_for_groups(g, (c_v, c_f));
+        (g, c)
+    }
+
+    /// Stage 4: with tied nodes or selective mass, every node's forces are gathered first
+    /// and then each group's sums (a group may span chunks).
+    fn gather_for_groups_or_ties(&mut self) {
+        let (g, c) = self.update_coefficients();
+        if self.ties.on {
+            self.gather_for_ties(g);
         }
+        if self.selective.on {
+            self.gather_for_groups(g, c);
+        }
+    }
+
+    /// Stage 5: gathers forces per node, applies supports and mass damping, updates
+    /// velocities and positions, and sums the works of the step per fixed-size chunk.
+    pub(crate) fn integrate(&mut self) {
+        let dt = self.dt;
+        let (g, (c_v, c_f)) = self.update_coefficients();
+        let (alpha, vf) = (self.loading.mass_damping, self.loading.velocity_factor);
         let load = &self.loading;
         let inv_dt = 1.0 / dt;
         let (a, c, ties, sel) = (&self.arrays, &self.contacts, &self.ties, &self.selective);
