@@ -321,11 +321,12 @@ pub fn inserted_point_state(sigma: f64, tau: f64, law: &CrackLaw, pt: &CrackPoin
     }
 }
 
-/// Whether the stress `(σ, τ)` on an edge has reached its crack law's strength:
-/// `σ ≥ ft` or `|τ| ≥ fs + μ (−σ)⁺`.
+/// Whether the stress `(σ, τ)` on an edge has reached the fraction `at` of its crack
+/// law's strength: `σ ≥ at ft` or `|τ| ≥ at fs + μ (−σ)⁺` (at = 1: the strength itself;
+/// the cohesion and tensile strength are scaled, the friction is not).
 #[inline(always)]
-pub fn strength_reached(sigma: f64, tau: f64, law: &CrackLaw) -> bool {
-    sigma >= law.ft || tau.abs() >= law.fs + law.mu * (-sigma).max(0.0)
+pub fn strength_reached(sigma: f64, tau: f64, law: &CrackLaw, at: f64) -> bool {
+    sigma >= at * law.ft || tau.abs() >= at * law.fs + law.mu * (-sigma).max(0.0)
 }
 
 /// Edge frame of a crack element from its nodes: unit tangent `ê` and normal `n` (from A

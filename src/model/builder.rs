@@ -414,6 +414,12 @@ impl ModelBuilder {
                 n.selective_mass
             ));
         }
+        if !(n.insert_at > 0.0 && n.insert_at <= 1.0) {
+            return bad(format!(
+                "numerics insert_at {} must lie in (0, 1]: the fraction of the strength at which a crack element is inserted",
+                n.insert_at
+            ));
+        }
         if n.selective_mass > 0.0 && n.insert_unit_cracks {
             return bad(
                 "numerics selective_mass and insert_cracks cannot be combined: inserted cracks tie the node copies instead".into(),

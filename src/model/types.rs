@@ -191,6 +191,11 @@ pub struct Numerics {
     /// once the stress of its two triangles on its edge reaches its strength. Off: every
     /// crack element is elastic with the penalty from the start (intrinsic).
     pub insert_unit_cracks: bool,
+    /// With insertion on, the fraction `k` of the strength at which a dormant element is
+    /// inserted: when `σ ≥ k ft` or `|τ| ≥ k fs + μ (−σ)⁺` on its edge (0 < k ≤ 1,
+    /// default 1). The inserted element starts on its curve with the traction it takes
+    /// over, so `k < 1` only lets it take part earlier.
+    pub insert_at: f64,
     /// Selective mass scaling β ≥ 0: the relative motion of the node copies that crack
     /// elements join carries `(1 + β)` times its mass, their motion together none more
     /// (`src/sim/selective.rs`), so the penalty of the crack elements sets a larger Δt.
@@ -214,6 +219,7 @@ impl Default for Numerics {
             mass_scaling: 1.0,
             max_triangles: 4e6,
             insert_unit_cracks: false,
+            insert_at: 1.0,
             selective_mass: 0.0,
         }
     }

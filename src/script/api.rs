@@ -437,6 +437,7 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
             n.mass_scaling = num_or(&m, "mass_scaling", n.mass_scaling)?;
             n.max_triangles = num_or(&m, "max_triangles", n.max_triangles)?;
             n.insert_unit_cracks = bool_or(&m, "insert_cracks", n.insert_unit_cracks)?;
+            n.insert_at = num_or(&m, "insert_at", n.insert_at)?;
             n.selective_mass = num_or(&m, "selective_mass", n.selective_mass)?;
             Ok(())
         },

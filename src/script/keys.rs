@@ -174,6 +174,7 @@ pub const NUMERICS: &[Key] = &[
     k("mass_scaling", "number", "× inertia", "1"),
     k("max_triangles", "number", "triangles", "4e6"),
     k("insert_cracks", "bool", "", "false"),
+    k("insert_at", "number", "× strength", "1"),
     k("selective_mass", "number", "× mass of relative motion", "0"),
 ];
 

@@ -48,6 +48,8 @@ struct Inputs<'a> {
     free_edges: &'a [u8],
     /// How each crack element takes part, and the triangles' stresses it is checked with.
     joint_status: &'a [u8],
+    /// Fraction of the strength at which a dormant crack element is inserted.
+    insert_at: f64,
     tri_sigma: &'a [[f64; 3]],
     dt: f64,
 }
@@ -110,6 +112,7 @@ impl Simulation {
             pair_laws: &c.laws,
             free_edges: &c.free_edges,
             joint_status: &st.joint_status,
+            insert_at: self.model.numerics.insert_at,
             tri_sigma: &st.tri_sigma,
             dt: self.dt,
         };
@@ -278,8 +281,9 @@ impl Inputs<'_> {
                     DORMANT => {
                         let [a, b] = j.tris.map(|t| self.tri_sigma[t as usize]);
                         let law = &self.crack_laws[j.solid as usize];
-                        request[k] = may_reach_strength(a, b, law)
-                            && dormant_strength_reached(nodes_of(i), a, b, law);
+                        let at = self.insert_at;
+                        request[k] = may_reach_strength(a, b, law, at)
+                            && dormant_strength_reached(nodes_of(i), a, b, law, at);
                         continue;
                     }
                     WAITING => continue,

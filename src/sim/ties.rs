@@ -252,31 +252,33 @@ pub(crate) fn edge_traction(s: [f64; 3], u: [f64; 2], n: [f64; 2]) -> (f64, f64)
     (t[0] * n[0] + t[1] * n[1], t[0] * u[0] + t[1] * u[1])
 }
 
-/// Whether the mean of the stresses `sa`, `sb` can reach the strength of `law` on any
-/// plane: no plane carries a normal or shear stress above the largest principal
-/// magnitude `|c| + r ≤ |c| + |d| + |σxy|` (`c`, `d` the half sum and half difference of
-/// σxx and σyy), and reaching the strength needs `σ ≥ ft` or `|τ| ≥ fs`. A cheap test
-/// that spares most dormant elements the edge frame; it never says no where
+/// Whether the mean of the stresses `sa`, `sb` can reach the fraction `at` of the
+/// strength of `law` on any plane: no plane carries a normal or shear stress above the
+/// largest principal magnitude `|c| + r ≤ |c| + |d| + |σxy|` (`c`, `d` the half sum and
+/// half difference of σxx and σyy), and reaching it needs `σ ≥ at ft` or `|τ| ≥ at fs`.
+/// A cheap test that spares most dormant elements the edge frame; it never says no where
 /// [`dormant_strength_reached`] would say yes.
 #[inline(always)]
-pub(crate) fn may_reach_strength(sa: [f64; 3], sb: [f64; 3], law: &CrackLaw) -> bool {
+pub(crate) fn may_reach_strength(sa: [f64; 3], sb: [f64; 3], law: &CrackLaw, at: f64) -> bool {
     let (sx, sy, sxy) = (
         0.5 * (sa[0] + sb[0]),
         0.5 * (sa[1] + sb[1]),
         0.5 * (sa[2] + sb[2]),
     );
     let bound = (0.5 * (sx + sy)).abs() + (0.5 * (sx - sy)).abs() + sxy.abs();
-    bound >= law.ft.min(law.fs)
+    bound >= at * law.ft.min(law.fs)
 }
 
 /// Whether a dormant element on the edge `x` between triangles of stresses `sa`, `sb`
-/// has reached the strength of `law`.
+/// has reached the fraction `at` of the strength of `law`: `σ ≥ at ft` or
+/// `|τ| ≥ at fs + μ (−σ)⁺` (the cohesion and tensile strength scaled, the friction not).
 #[inline(always)]
 pub(crate) fn dormant_strength_reached(
     x: [[f64; 2]; 4],
     sa: [f64; 3],
     sb: [f64; 3],
     law: &CrackLaw,
+    at: f64,
 ) -> bool {
     let sig = [
         0.5 * (sa[0] + sb[0]),
@@ -285,7 +287,7 @@ pub(crate) fn dormant_strength_reached(
     ];
     let (u, n) = crack_edge_frame(x);
     let (sn, tau) = edge_traction(sig, u, n);
-    strength_reached(sn, tau, law)
+    strength_reached(sn, tau, law, at)
 }
 
 #[cfg(test)]
@@ -396,30 +398,34 @@ mod tests {
         assert!((total / m - 1.0).abs() < 1e-12, "{total} vs {m}");
     }
 
-    /// The cheap bound never rules out a stress that reaches the strength on the edge
-    /// (random stresses and edge directions), and does rule out small ones.
+    /// The cheap bound never rules out a stress that reaches the strength (or a fraction
+    /// `at` of it) on the edge (random stresses and edge directions), and does rule out
+    /// small ones.
     #[test]
     fn may_reach_strength_is_a_bound() {
         let law = CrackLaw::new(1e6, 1.5e6, 50.0, 50.0, 0.8);
         let mut r = crate::testing::uniform01(7);
         let mut ruled_out = 0;
-        for _ in 0..20_000 {
+        for k in 0..20_000 {
+            let at = [1.0, 0.5, 0.1][k % 3];
             let mut s = || [4e6 * (r() - 0.5), 4e6 * (r() - 0.5), 2e6 * (r() - 0.5)];
             let (sa, sb) = (s(), s());
             let a = std::f64::consts::TAU * r();
             let (c, sn) = (a.cos(), a.sin());
             let x = [[0.0, 0.0], [c, sn], [c, sn], [0.0, 0.0]];
-            if dormant_strength_reached(x, sa, sb, &law) {
-                assert!(may_reach_strength(sa, sb, &law), "{sa:?} {sb:?} at {a}");
+            if dormant_strength_reached(x, sa, sb, &law, at) {
+                assert!(
+                    may_reach_strength(sa, sb, &law, at),
+                    "{sa:?} {sb:?} at {a}, {at}"
+                );
             }
-            ruled_out += usize::from(!may_reach_strength(sa, sb, &law));
+            ruled_out += usize::from(!may_reach_strength(sa, sb, &law, 1.0));
         }
         assert!(ruled_out > 1000, "the bound ruled out only {ruled_out}");
-        assert!(!may_reach_strength(
-            [0.3e6, -0.4e6, 0.2e6],
-            [0.3e6, -0.4e6, 0.2e6],
-            &law
-        ));
+        let small = [0.3e6, -0.4e6, 0.2e6];
+        assert!(!may_reach_strength(small, small, &law, 1.0));
+        // at half the strength the same stress may reach it (its bound is 0.6e6 Pa)
+        assert!(may_reach_strength(small, small, &law, 0.5));
     }
 
     /// The traction on an edge from a global stress: a pure shear σxy on a horizontal

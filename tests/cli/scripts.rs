@@ -206,6 +206,8 @@ fn user_errors_have_messages_and_lines() {
         ("s.support(#{ nodes: #{ body: \"base\" }, x: #{ history: 3 }, y: \"fixed\" });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "history that does not exist (0 loaded)", 5),
         // a negative load id
         ("s.fix(#{ body: \"base\" });\ns.phase(\"p\", #{ duration: 0.001, ramp: [#{ load: -1, to: 1.0 }] });\n", "`load` must be a whole number ≥ 0", 6),
+        // an insertion threshold above the strength
+        ("s.fix(#{ body: \"base\" });\ns.numerics(#{ insert_cracks: true, insert_at: 1.5 });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "numerics insert_at 1.5 must lie in (0, 1]", 8),
         // a grid without cells
         ("s.block(\"b\", rect(0, 0.1, 0.1, 0.1), #{ material: \"stone\", grid: [0, 4], thickness: 0.1 });\n", "`grid` must be a whole number ≥ 1", 5),
         // an endless phase

@@ -286,11 +286,12 @@ fn bonded_interface_in_tension_absorbs_gf1() {
 }
 
 /// A fracturable bar 0.2 × 0.05 m (20 × 5 grid) pulled apart along x at `speed` (m/s),
-/// cracking everywhere or only on `lines`; returns the simulation after the run.
+/// cracking everywhere or only on `lines`, its crack elements intrinsic (`insert` None)
+/// or inserted at a fraction of their strength; returns the simulation after the run.
 fn pulled_bar(
     speed: f64,
     lines: Option<Vec<[[f64; 2]; 2]>>,
-    insert: bool,
+    insert: Option<f64>,
     beta: f64,
 ) -> (fdem::Simulation, f64) {
     let (ft, l) = (2e6, 0.2);
@@ -311,7 +312,8 @@ fn pulled_bar(
     );
     bar.crack_lines = lines;
     b.block(bar);
-    b.numerics.insert_unit_cracks = insert;
+    b.numerics.insert_unit_cracks = insert.is_some();
+    b.numerics.insert_at = insert.unwrap_or(1.0);
     b.numerics.selective_mass = beta;
     b.support(MotionSpec {
         nodes: side("bar", Side::Left),
@@ -344,7 +346,7 @@ fn pulled_bar(
 /// stay within 20 % of GfI and one column break.
 #[test]
 fn a_unit_split_in_tension_absorbs_about_gf1_when_pulled_slowly() {
-    let (s, peak) = pulled_bar(0.005, None, false, 0.0);
+    let (s, peak) = pulled_bar(0.005, None, None, 0.0);
     let area = 0.05 * 0.1;
     let broken = s.state.joint_broken.iter().filter(|&&b| b).count();
     assert_eq!(broken, 5, "one column of five crack elements breaks");
@@ -362,7 +364,7 @@ fn a_unit_split_in_tension_absorbs_about_gf1_when_pulled_slowly() {
 /// column and balances its energy, kinetic energy of the relative motion included.
 #[test]
 fn a_unit_split_with_selective_mass_absorbs_about_gf1() {
-    let (s, peak) = pulled_bar(0.005, None, false, 3.0);
+    let (s, peak) = pulled_bar(0.005, None, None, 3.0);
     let area = 0.05 * 0.1;
     let broken = s.state.joint_broken.iter().filter(|&&b| b).count();
     let ratio = s.ledger.energy.joint / (80.0 * area);
@@ -438,7 +440,7 @@ fn a_node_prescribed_later_constrains_its_group_like_a_phase() {
 #[test]
 fn a_bar_with_one_crack_line_absorbs_gf1_at_any_rate() {
     let line = || Some(vec![[[0.1, 0.0], [0.1, 0.05]]]);
-    let (slow, peak) = pulled_bar(0.005, line(), false, 0.0);
+    let (slow, peak) = pulled_bar(0.005, line(), None, 0.0);
     let area = 0.05 * 0.1;
     assert!(
         (peak / area / 2e6 - 1.0).abs() < 0.02,
@@ -449,7 +451,7 @@ fn a_bar_with_one_crack_line_absorbs_gf1_at_any_rate() {
         (slow_ratio - 1.0).abs() < 0.03,
         "absorbed {slow_ratio:.4} × GfI at 5 mm/s"
     );
-    let (s, _) = pulled_bar(0.1, line(), false, 0.0);
+    let (s, _) = pulled_bar(0.1, line(), None, 0.0);
     let m = &s.model;
     assert_eq!(m.joints.len(), 5);
     // each half a 10 × 5 grid of shared nodes
@@ -474,7 +476,7 @@ fn a_bar_with_one_crack_line_absorbs_gf1_at_any_rate() {
 fn an_inserted_unit_split_breaks_one_column_and_absorbs_about_gf1() {
     let area = 0.05 * 0.1;
     for (speed, low, high) in [(0.005, 0.93, 1.03), (0.1, 1.0, 1.75)] {
-        let (s, peak) = pulled_bar(speed, None, true, 0.0);
+        let (s, peak) = pulled_bar(speed, None, Some(1.0), 0.0);
         let broken = s.state.joint_broken.iter().filter(|&&b| b).count();
         let ratio = s.ledger.energy.joint / (80.0 * area);
         let inserted = (s.state.joint_state.iter())
@@ -505,6 +507,45 @@ fn an_inserted_unit_split_breaks_one_column_and_absorbs_about_gf1() {
             "energy balance"
         );
     }
+}
+
+/// Inserted at half their strength (`insert_at` 0.5), the crack elements of the bar start
+/// on their curve with the traction they take over, so the bar still splits at ft, in one
+/// column, and the energy balances; more elements take part than at the strength (110
+/// against 93), and they absorb 1.119 GfI, between the 0.956 of insertion at ft and the
+/// 1.15 of elements elastic from the start: each stores its curve above half the strength.
+#[test]
+fn inserting_at_half_the_strength_still_splits_the_bar_at_its_strength() {
+    let area = 0.05 * 0.1;
+    let taking_part = |s: &fdem::Simulation| {
+        (s.state.joint_state.iter())
+            .filter(|p| p[1].o_shift != 0.0 || p[1].slip != 0.0)
+            .count()
+    };
+    let (full, _) = pulled_bar(0.005, None, Some(1.0), 0.0);
+    let (s, peak) = pulled_bar(0.005, None, Some(0.5), 0.0);
+    let broken = s.state.joint_broken.iter().filter(|&&b| b).count();
+    let ratio = s.ledger.energy.joint / (80.0 * area);
+    eprintln!(
+        "inserted at 0.5 ft: absorbed {ratio:.4} GfI, {broken} broken, {} inserted against {} at ft, peak {:.4} ft",
+        taking_part(&s),
+        taking_part(&full),
+        peak / area / 2e6
+    );
+    assert_eq!(broken, 5, "one column of five crack elements breaks");
+    assert!(
+        (peak / area / 2e6 - 1.0).abs() < 0.03,
+        "peak {peak:.4e} N vs ft"
+    );
+    assert!(ratio > 1.0 && ratio < 1.17, "absorbed {ratio:.4} × GfI");
+    assert!(
+        taking_part(&s) > taking_part(&full),
+        "more take part below the strength"
+    );
+    assert!(
+        s.ledger.energy.balance_error().abs() < 0.01,
+        "energy balance"
+    );
 }
 
 /// A crack line off every mesh edge is refused with the block's name.
