@@ -201,7 +201,13 @@ pub struct Numerics {
     /// (`src/sim/selective.rs`), so the penalty of the crack elements sets a larger Δt.
     /// 0 (the default) is the lumped mass.
     pub selective_mass: f64,
+    /// Choose β: starting from `selective_mass`, double it plus one (3, 7, 15, 31, …, at
+    /// most [`MAX_AUTO_SELECTIVE_MASS`]) until the crack elements no longer set Δt.
+    pub selective_auto: bool,
 }
+
+/// The largest β that `selective_mass: "auto"` takes.
+pub const MAX_AUTO_SELECTIVE_MASS: f64 = 255.0;
 
 impl Default for Numerics {
     fn default() -> Self {
@@ -221,6 +227,7 @@ impl Default for Numerics {
             insert_unit_cracks: false,
             insert_at: 1.0,
             selective_mass: 0.0,
+            selective_auto: false,
         }
     }
 }

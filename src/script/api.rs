@@ -438,7 +438,21 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
             n.max_triangles = num_or(&m, "max_triangles", n.max_triangles)?;
             n.insert_unit_cracks = bool_or(&m, "insert_cracks", n.insert_unit_cracks)?;
             n.insert_at = num_or(&m, "insert_at", n.insert_at)?;
-            n.selective_mass = num_or(&m, "selective_mass", n.selective_mass)?;
+            match m.get("selective_mass") {
+                Some(v) if v.is_string() => {
+                    let s = v.clone().into_string().unwrap_or_default();
+                    if s != "auto" {
+                        return err(format!(
+                            "`selective_mass` must be a number ≥ 0 or \"auto\", not \"{s}\""
+                        ));
+                    }
+                    (n.selective_mass, n.selective_auto) = (3.0, true);
+                }
+                _ => {
+                    n.selective_mass = num_or(&m, "selective_mass", n.selective_mass)?;
+                    n.selective_auto = false;
+                }
+            }
             Ok(())
         },
     );

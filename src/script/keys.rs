@@ -175,7 +175,12 @@ pub const NUMERICS: &[Key] = &[
     k("max_triangles", "number", "triangles", "4e6"),
     k("insert_cracks", "bool", "", "false"),
     k("insert_at", "number", "× strength", "1"),
-    k("selective_mass", "number", "× mass of relative motion", "0"),
+    k(
+        "selective_mass",
+        "number or \"auto\"",
+        "× mass of relative motion",
+        "0",
+    ),
 ];
 
 pub const RUN: &[Key] = &[

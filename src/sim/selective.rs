@@ -119,6 +119,11 @@ impl SelectiveMass {
         s
     }
 
+    /// Sets β for the following steps (the groups stay).
+    pub fn set_beta(&mut self, beta: f64) {
+        (self.beta, self.blend) = (beta, 1.0 / (1.0 + beta));
+    }
+
     /// Lets node `n`, prescribed from now on, constrain its group (nodes that no phase of
     /// the model prescribes are not marked at the start).
     pub fn anchor(&mut self, n: u32) {

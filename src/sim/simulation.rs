@@ -87,7 +87,14 @@ impl Simulation {
             clock: None,
             model: model.clone(),
         };
-        sim.limit = sim.critical_step();
+        let (chosen, steps) = if m.numerics.selective_auto {
+            let (beta, steps) = sim.choose_selective_mass();
+            (Some(beta), steps)
+        } else {
+            (None, sim.element_steps())
+        };
+        sim.limit = sim.critical_step(steps);
+        sim.limit.selective_mass_chosen = chosen;
         sim.dt = m
             .numerics
             .dt

@@ -1,6 +1,7 @@
 //! The critical time step: power iteration on the linearised system plus a contact bound.
 use super::arrays::gather;
 use super::Simulation;
+use crate::model::MAX_AUTO_SELECTIVE_MASS;
 
 /// What limits the time step, as reported to the user.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
@@ -19,6 +20,8 @@ pub struct StepLimit {
     pub limited_by: String,
     /// Solid pairs whose contact penalty was lowered so that contact does not set Δt.
     pub capped: Vec<CappedContact>,
+    /// β that `selective_mass: "auto"` chose, if it did.
+    pub selective_mass_chosen: Option<f64>,
 }
 
 /// A solid pair whose contact penalty was lowered to the stable value at `dt_elements`.
@@ -37,8 +40,12 @@ impl StepLimit {
     /// "; contact penalty lowered so that contact does not set Δt: steel–steel × 0.42"
     /// when pairs were lowered, or "".
     pub fn capped_note(&self) -> String {
+        let chosen = match self.selective_mass_chosen {
+            Some(b) => format!("; selective mass β = {b} chosen"),
+            None => String::new(),
+        };
         if self.capped.is_empty() {
-            return String::new();
+            return chosen;
         }
         let pairs: Vec<String> = self
             .capped
@@ -46,10 +53,16 @@ impl StepLimit {
             .map(|c| format!("{}–{} × {:.2}", c.solids[0], c.solids[1], c.factor))
             .collect();
         format!(
-            "; contact penalty lowered so that contact does not set Δt: {}",
+            "{chosen}; contact penalty lowered so that contact does not set Δt: {}",
             pairs.join(", ")
         )
     }
+}
+
+/// Whether the crack elements, not the triangles, set the step: `dt_elements` below 0.95
+/// of `dt_triangles`.
+fn crack_limited(dt_triangles: f64, dt_elements: f64) -> bool {
+    dt_elements < 0.95 * dt_triangles
 }
 
 impl Simulation {
@@ -61,13 +74,9 @@ impl Simulation {
     /// does not, by at most [`MIN_CONTACT_CAP`] (LS-DYNA's "soft" contact idea), so that a
     /// stiff pair that may never touch, such as two steel beams, does not set Δt for the
     /// whole run.
-    pub(crate) fn critical_step(&mut self) -> StepLimit {
-        let dt_triangles = 2.0 / self.omega_max(false).sqrt();
-        let dt_elements = if self.state.joint_f.is_empty() {
-            dt_triangles
-        } else {
-            2.0 / self.omega_max(true).sqrt()
-        };
+    /// `steps` are the elements' `(dt_triangles, dt_elements)` of [`Self::element_steps`].
+    pub(crate) fn critical_step(&mut self, steps: (f64, f64)) -> StepLimit {
+        let (dt_triangles, dt_elements) = steps;
         let ns = self.model.solids.len();
         let mut bounds = self.contact_bounds();
         let mut capped = vec![];
@@ -93,7 +102,7 @@ impl Simulation {
         let dt_crit = dt_elements.min(dt_contact);
         let limited_by = if dt_contact < dt_elements {
             "contact"
-        } else if dt_elements < 0.95 * dt_triangles {
+        } else if crack_limited(dt_triangles, dt_elements) {
             "crack elements"
         } else {
             "triangles"
@@ -106,6 +115,40 @@ impl Simulation {
             dt_contact,
             limited_by: limited_by.into(),
             capped,
+            selective_mass_chosen: None,
+        }
+    }
+
+    /// `2/ω_max` of the triangles alone and with the crack elements (s).
+    pub(crate) fn element_steps(&mut self) -> (f64, f64) {
+        let dt_triangles = 2.0 / self.omega_max(false).sqrt();
+        let dt_elements = if self.state.joint_f.is_empty() {
+            dt_triangles
+        } else {
+            2.0 / self.omega_max(true).sqrt()
+        };
+        (dt_triangles, dt_elements)
+    }
+
+    /// For `selective_mass: "auto"`: from the model's β, raises β along 3, 7, 15, 31, …
+    /// (`2β + 1`, at most [`MAX_AUTO_SELECTIVE_MASS`]) until the crack elements no longer
+    /// set the step, and returns the β chosen with the elements' steps there. The step of
+    /// the copies' relative motion grows as `√(1 + β)`, so each try skips to the first β
+    /// of the ladder with `1 + β ≥ (1 + β_now) (dt_triangles / dt_elements)²`; each try
+    /// costs two power iterations.
+    pub(crate) fn choose_selective_mass(&mut self) -> (f64, (f64, f64)) {
+        loop {
+            let (dt_triangles, dt_elements) = self.element_steps();
+            let beta = self.selective.beta;
+            if !crack_limited(dt_triangles, dt_elements) || beta >= MAX_AUTO_SELECTIVE_MASS {
+                return (beta, (dt_triangles, dt_elements));
+            }
+            let wanted = (1.0 + beta) * (dt_triangles / dt_elements).powi(2) - 1.0;
+            let mut next = 2.0 * beta + 1.0;
+            while next < wanted && next < MAX_AUTO_SELECTIVE_MASS {
+                next = 2.0 * next + 1.0;
+            }
+            self.selective.set_beta(next.min(MAX_AUTO_SELECTIVE_MASS));
         }
     }
 

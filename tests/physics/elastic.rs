@@ -219,6 +219,49 @@ fn selective_mass_keeps_the_bar_period_and_lifts_the_step() {
     assert!((dt3 / dt0 - 2.0).abs() < 2e-3, "Δt {dt0:.3e} → {dt3:.3e} s");
 }
 
+/// `selective_mass: "auto"` on a fracturable bar whose crack elements (40 E) set Δt:
+/// it takes the first β of the ladder 3, 7, 15, … at which the triangles set Δt, and the
+/// β below it on the ladder still leaves the crack elements in charge.
+#[test]
+fn automatic_selective_mass_takes_the_first_beta_that_frees_the_step() {
+    let limit = |beta: f64, auto: bool| {
+        let mut b = ModelBuilder::new();
+        b.solid(solid("s", 1e9, 0.0, 1000.0));
+        b.block(block(
+            "bar",
+            Polygon::rectangle(0.0, 0.0, 1.0, 0.05),
+            "s",
+            Fidelity::Fracturable,
+            Mesher::Grid { nx: 40, ny: 2 },
+        ));
+        b.support(hold(side("bar", Side::Left)));
+        b.phase(fdem::model::builder::PhaseSpec::new("free", 1e-3));
+        b.numerics.penalty_factor = 40.0;
+        (b.numerics.selective_mass, b.numerics.selective_auto) = (beta, auto);
+        sim(&b).limit
+    };
+    let auto = limit(3.0, true);
+    let chosen = auto.selective_mass_chosen.expect("auto reports its β");
+    let below = (chosen - 1.0) / 2.0;
+    eprintln!(
+        "auto: β = {chosen}, Δt_crit {:.4e} s ({}); β = {below}: {}",
+        auto.dt_crit,
+        auto.limited_by,
+        limit(below, false).limited_by
+    );
+    assert!(
+        [7.0, 15.0, 31.0, 63.0, 127.0, 255.0].contains(&chosen),
+        "β = {chosen}"
+    );
+    assert_eq!(auto.limited_by, "triangles");
+    assert_eq!(limit(below, false).limited_by, "crack elements");
+    let fixed = limit(chosen, false);
+    assert_eq!(
+        (fixed.dt_crit, fixed.selective_mass_chosen),
+        (auto.dt_crit, None)
+    );
+}
+
 /// Golden check of the co-rotational CST against an independent nalgebra formulation
 /// (polar decomposition by SVD), on random triangles and large deformations.
 #[test]
