@@ -32,9 +32,10 @@ pub struct CappedContact {
     pub factor: f64,
 }
 
-/// The most a contact penalty is lowered (× 0.1, penetration × 10): a pair that would
+/// The most a contact penalty is lowered (× 0.02, penetration × 50; the overlap check
+/// warns when contacts then overlap by more than 5 % of their elements): a pair that would
 /// need more, such as rigid bodies whose elements set no step at all, sets Δt instead.
-pub(crate) const MIN_CONTACT_CAP: f64 = 0.1;
+pub(crate) const MIN_CONTACT_CAP: f64 = 0.02;
 
 impl StepLimit {
     /// "; contact penalty lowered so that contact does not set Δt: steel–steel × 0.42"

@@ -232,6 +232,23 @@ fn contact_bound_is_stable_and_three_times_it_is_not() {
     }
 }
 
+/// A contact penalty of 40 E on the same stack needs its penalty lowered below × 0.1: it
+/// is lowered too, down to the floor of × 0.02, and the run stays stable at the elements'
+/// step (before 16 December 2026 the floor was × 0.1, and such a pair, like the two steel
+/// beams of a Delaunay-meshed TU wall, set Δt).
+#[test]
+fn a_far_too_stiff_contact_is_lowered_down_to_the_floor() {
+    let (mut s, _) = pressed_stack(Fidelity::Fracturable, 0.025, None, 40.0, true);
+    let l = s.limit.clone();
+    assert_eq!(l.limited_by, "crack elements", "{l:?}");
+    assert!(
+        l.capped[0].factor >= 0.02 && l.capped[0].factor < 0.1,
+        "{l:?}"
+    );
+    let r = s.run(&mut ());
+    assert_eq!(r.end, fdem::sim::EndState::Completed, "{:?}", r.warnings);
+}
+
 /// With the penalty cap on (the default), the same stack with a 10 E contact penalty runs
 /// at the elements' step: the pair's penalty is lowered by (bound/Δt_elements)², the run
 /// reports it, stays stable and carries the 2 MPa with the overlap the lower penalty gives.
