@@ -32,10 +32,15 @@ pub struct CappedContact {
     pub factor: f64,
 }
 
-/// The most a contact penalty is lowered (× 0.02, penetration × 50; the overlap check
-/// warns when contacts then overlap by more than 5 % of their elements): a pair that would
+/// The most the contact penalty of a pair of solids that touch at the start (free faces
+/// within the contact buffer) is lowered (× 0.1, penetration × 10): a pair that would
 /// need more, such as rigid bodies whose elements set no step at all, sets Δt instead.
-pub(crate) const MIN_CONTACT_CAP: f64 = 0.02;
+pub(crate) const MIN_CONTACT_CAP: f64 = 0.1;
+
+/// The same for a pair of solids that do not touch at the start (× 0.02; faces that
+/// come into contact later, once joints break or blocks fall, and the overlap check warns
+/// when such a softer contact lets them sink in by more than 5 % of their elements).
+pub(crate) const MIN_CONTACT_CAP_APART: f64 = 0.02;
 
 impl StepLimit {
     /// "; contact penalty lowered so that contact does not set Δt: steel–steel × 0.42"
@@ -80,12 +85,18 @@ impl Simulation {
         let (dt_triangles, dt_elements) = steps;
         let ns = self.model.solids.len();
         let mut bounds = self.contact_bounds();
+        let touching = self.solid_pairs_touching();
         let mut capped = vec![];
         if self.model.numerics.cap_contact_penalty {
             for (k, b) in bounds.iter_mut().enumerate() {
                 // the bound goes as 1/sqrt(p): p · (b/Δt)² puts it at Δt
                 let factor = (*b / dt_elements).powi(2);
-                if (MIN_CONTACT_CAP..1.0).contains(&factor) {
+                let floor = if touching[k] {
+                    MIN_CONTACT_CAP
+                } else {
+                    MIN_CONTACT_CAP_APART
+                };
+                if (floor..1.0).contains(&factor) {
                     self.contacts.scale_penalty(k, factor);
                     let (a, c) = (k / ns, k % ns);
                     if a <= c {
@@ -118,6 +129,25 @@ impl Simulation {
             capped,
             selective_mass_chosen: None,
         }
+    }
+
+    /// Per pair of solids `(a, b)`, indexed `a · n + b`, whether the broad phase at the
+    /// reference state finds a pair of their triangles that may touch (bonded faces do
+    /// not count: they interact through their crack elements).
+    fn solid_pairs_touching(&mut self) -> Vec<bool> {
+        let (m, st) = (&*self.model, &self.state);
+        self.contacts.update(m, &st.x, &st.joint_broken);
+        let ns = m.solids.len();
+        let mut touching = vec![false; ns * ns];
+        for &[a, b] in &self.contacts.pairs {
+            let (sa, sb) = (
+                self.arrays.tri_solid[a as usize] as usize,
+                self.arrays.tri_solid[b as usize] as usize,
+            );
+            touching[sa * ns + sb] = true;
+            touching[sb * ns + sa] = true;
+        }
+        touching
     }
 
     /// `2/ω_max` of the triangles alone and with the crack elements (s).

@@ -232,20 +232,44 @@ fn contact_bound_is_stable_and_three_times_it_is_not() {
     }
 }
 
-/// A contact penalty of 40 E on the same stack needs its penalty lowered below × 0.1: it
-/// is lowered too, down to the floor of × 0.02, and the run stays stable at the elements'
-/// step (before 16 December 2026 the floor was × 0.1, and such a pair, like the two steel
-/// beams of a Delaunay-meshed TU wall, set Δt).
+/// A contact penalty of 40 E needs the pair's penalty lowered below × 0.1. Blocks that
+/// touch at the start (the pressed stack) keep the floor of × 0.1, so contact sets Δt;
+/// the same blocks apart (0.3 m gaps, beyond the contact buffer) are lowered down to the
+/// floor of × 0.02, like the two steel beams of a TU wall, and run at the elements' step
+/// (before 16 December 2026 every pair had the floor × 0.1, and those beams set Δt of the
+/// Delaunay-meshed walls).
 #[test]
-fn a_far_too_stiff_contact_is_lowered_down_to_the_floor() {
-    let (mut s, _) = pressed_stack(Fidelity::Fracturable, 0.025, None, 40.0, true);
-    let l = s.limit.clone();
+fn a_stiff_contact_of_blocks_apart_is_lowered_further_than_of_blocks_touching() {
+    let (touching, _) = pressed_stack(Fidelity::Fracturable, 0.025, None, 40.0, true);
+    assert_eq!(touching.limit.limited_by, "contact", "{:?}", touching.limit);
+    assert!(touching.limit.capped.is_empty(), "{:?}", touching.limit);
+    let mut b = ModelBuilder::new();
+    b.solid(solid("s", 10e9, 0.2, 2000.0));
+    b.numerics.contact_penalty_factor = 40.0;
+    for (name, y) in [("base", -0.1), ("a", 0.3), ("b", 0.7)] {
+        let fidelity = if name == "base" {
+            Fidelity::Elastic
+        } else {
+            Fidelity::Fracturable
+        };
+        b.block(block(
+            name,
+            Polygon::rectangle(0.0, y, 0.3, 0.1),
+            "s",
+            fidelity,
+            Mesher::Delaunay { size: 0.025 },
+        ));
+    }
+    b.support(hold(on("base")));
+    b.phase(PhaseSpec::new("rest", 1e-3));
+    let mut apart = sim(&b);
+    let l = apart.limit.clone();
     assert_eq!(l.limited_by, "crack elements", "{l:?}");
     assert!(
-        l.capped[0].factor >= 0.02 && l.capped[0].factor < 0.1,
+        l.capped.len() == 1 && l.capped[0].factor >= 0.02 && l.capped[0].factor < 0.1,
         "{l:?}"
     );
-    let r = s.run(&mut ());
+    let r = apart.run(&mut ());
     assert_eq!(r.end, fdem::sim::EndState::Completed, "{:?}", r.warnings);
 }
 
