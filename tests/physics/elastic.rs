@@ -100,14 +100,14 @@ fn rigid_rotation_is_stress_free() {
     }
 }
 
-/// First axial period of a fixed–free bar, 4L/c, and the step Δt of the run.
-fn bar_period(fidelity: Fidelity, penalty: f64, insert: bool, beta: f64) -> (f64, f64, f64) {
-    let (l, e, rho) = (1.0, 1e9, 1000.0);
+/// A fixed–free bar 1 m × 0.05 m (E = 1 GPa, ν = 0, ρ = 1000 kg/m³, 40 × 2 grid), held
+/// at its left end, with one free phase of 1 s and the joint penalty `penalty` × E.
+fn fixed_free_bar(fidelity: Fidelity, penalty: f64) -> ModelBuilder {
     let mut b = ModelBuilder::new();
-    b.solid(solid("s", e, 0.0, rho));
+    b.solid(solid("s", 1e9, 0.0, 1000.0));
     b.block(block(
         "bar",
-        Polygon::rectangle(0.0, 0.0, l, 0.05),
+        Polygon::rectangle(0.0, 0.0, 1.0, 0.05),
         "s",
         fidelity,
         Mesher::Grid { nx: 40, ny: 2 },
@@ -115,6 +115,14 @@ fn bar_period(fidelity: Fidelity, penalty: f64, insert: bool, beta: f64) -> (f64
     b.support(hold(side("bar", Side::Left)));
     b.phase(fdem::model::builder::PhaseSpec::new("free", 1.0));
     b.numerics.penalty_factor = penalty;
+    b
+}
+
+/// First axial period of a fixed–free bar, 4L/c, and the step Δt of the run.
+fn bar_period(fidelity: Fidelity, penalty: f64, insert: bool, beta: f64) -> (f64, f64, f64) {
+    // the bar of fixed_free_bar
+    let (l, e, rho): (f64, f64, f64) = (1.0, 1e9, 1000.0);
+    let mut b = fixed_free_bar(fidelity, penalty);
     b.numerics.insert_unit_cracks = insert;
     b.numerics.selective_mass = beta;
     b.numerics.dt_safety = 0.5;
@@ -225,18 +233,7 @@ fn selective_mass_keeps_the_bar_period_and_lifts_the_step() {
 #[test]
 fn automatic_selective_mass_takes_the_first_beta_that_frees_the_step() {
     let limit = |beta: f64, auto: bool| {
-        let mut b = ModelBuilder::new();
-        b.solid(solid("s", 1e9, 0.0, 1000.0));
-        b.block(block(
-            "bar",
-            Polygon::rectangle(0.0, 0.0, 1.0, 0.05),
-            "s",
-            Fidelity::Fracturable,
-            Mesher::Grid { nx: 40, ny: 2 },
-        ));
-        b.support(hold(side("bar", Side::Left)));
-        b.phase(fdem::model::builder::PhaseSpec::new("free", 1e-3));
-        b.numerics.penalty_factor = 40.0;
+        let mut b = fixed_free_bar(Fidelity::Fracturable, 40.0);
         (b.numerics.selective_mass, b.numerics.selective_auto) = (beta, auto);
         sim(&b).limit
     };
