@@ -448,10 +448,11 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
                     }
                     (n.selective_mass, n.selective_auto) = (3.0, true);
                 }
-                _ => {
+                Some(_) => {
                     n.selective_mass = num_or(&m, "selective_mass", n.selective_mass)?;
                     n.selective_auto = false;
                 }
+                None => {}
             }
             Ok(())
         },

@@ -1,6 +1,7 @@
 //! Checks on a run that the step loop cannot make alone: passive elements that give
 //! energy back (a step above the critical one), loading that is not quasi-static, too
-//! little damping, and penalties too low for the stresses (contact overlap, joint compliance).
+//! little damping, and penalties too low for the stresses (contact overlap, joint compliance);
+//! and, before a run, sliver triangles that would set a tiny Δt.
 use super::{Energy, Sample, Simulation};
 use crate::model::{Dof, Model};
 
@@ -204,25 +205,6 @@ impl Simulation {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::strength_ratio;
-
-    #[test]
-    fn strength_ratio_of_simple_states() {
-        let (ft, fc) = (2e6, 10e6);
-        // uniaxial tension at ft, pure shear τ = ft (σ1 = τ), uniaxial compression at fc
-        assert!((strength_ratio([ft, 0.0, 0.0], ft, Some(fc)) - 1.0).abs() < 1e-12);
-        assert!((strength_ratio([0.0, 0.0, ft], ft, Some(fc)) - 1.0).abs() < 1e-12);
-        assert!((strength_ratio([0.0, -fc, 0.0], ft, Some(fc)) - 1.0).abs() < 1e-12);
-        // rotated by 45°: σx = σy = ft/2, τ = ft/2 is uniaxial ft
-        let h = 0.5 * ft;
-        assert!((strength_ratio([h, h, h], ft, None) - 1.0).abs() < 1e-12);
-        // compression without a compression law does not count
-        assert_eq!(strength_ratio([0.0, -fc, 0.0], ft, None), 0.0);
-    }
-}
-
 /// Smallest altitude over the median one below which triangles are reported as slivers.
 pub const SLIVER_RATIO: f64 = 0.05;
 
@@ -268,8 +250,22 @@ pub fn sliver_warning(model: &Model) -> Option<String> {
 }
 
 #[cfg(test)]
-mod sliver_tests {
-    use super::smallest_altitude;
+mod tests {
+    use super::{smallest_altitude, strength_ratio};
+
+    #[test]
+    fn strength_ratio_of_simple_states() {
+        let (ft, fc) = (2e6, 10e6);
+        // uniaxial tension at ft, pure shear τ = ft (σ1 = τ), uniaxial compression at fc
+        assert!((strength_ratio([ft, 0.0, 0.0], ft, Some(fc)) - 1.0).abs() < 1e-12);
+        assert!((strength_ratio([0.0, 0.0, ft], ft, Some(fc)) - 1.0).abs() < 1e-12);
+        assert!((strength_ratio([0.0, -fc, 0.0], ft, Some(fc)) - 1.0).abs() < 1e-12);
+        // rotated by 45°: σx = σy = ft/2, τ = ft/2 is uniaxial ft
+        let h = 0.5 * ft;
+        assert!((strength_ratio([h, h, h], ft, None) - 1.0).abs() < 1e-12);
+        // compression without a compression law does not count
+        assert_eq!(strength_ratio([0.0, -fc, 0.0], ft, None), 0.0);
+    }
 
     #[test]
     fn the_altitude_of_a_right_triangle_is_over_its_hypotenuse() {
