@@ -31,9 +31,10 @@ impl Simulation {
             st.x_prev.copy_from_slice(&st.x);
             st.v_prev.copy_from_slice(&st.v);
         }
-        self.gather_for_groups_or_ties();
+        let coefficients = self.update_coefficients();
+        self.gather_for_groups_or_ties(coefficients);
         self.lap(4);
-        self.integrate();
+        self.integrate(coefficients);
         self.move_rigid_bodies();
         self.book_joint_work();
         self.lap(5);
@@ -75,8 +76,8 @@ impl Simulation {
 
     /// Stage 4: with tied nodes or selective mass, every node's forces are gathered first
     /// and then each group's sums (a group may span chunks).
-    fn gather_for_groups_or_ties(&mut self) {
-        let (g, c) = self.update_coefficients();
+    /// `(g, c)` are [`Self::update_coefficients`].
+    fn gather_for_groups_or_ties(&mut self, (g, c): ([f64; 2], (f64, f64))) {
         if self.ties.on {
             self.gather_for_ties(g);
         }
@@ -87,9 +88,9 @@ impl Simulation {
 
     /// Stage 5: gathers forces per node, applies supports and mass damping, updates
     /// velocities and positions, and sums the works of the step per fixed-size chunk.
-    pub(crate) fn integrate(&mut self) {
+    /// `(g, (c_v, c_f))` are [`Self::update_coefficients`].
+    pub(crate) fn integrate(&mut self, (g, (c_v, c_f)): ([f64; 2], (f64, f64))) {
         let dt = self.dt;
-        let (g, (c_v, c_f)) = self.update_coefficients();
         let (alpha, vf) = (self.loading.mass_damping, self.loading.velocity_factor);
         let load = &self.loading;
         let inv_dt = 1.0 / dt;

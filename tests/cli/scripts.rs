@@ -9,6 +9,16 @@ pub(super) fn write_script(name: &str, body: &str) -> (PathBuf, PathBuf) {
     (file, dir.join("out"))
 }
 
+/// `fdem check FILE --out OUT`: builds the script's models without running them.
+fn check(file: &Path, out: &Path) -> std::process::Output {
+    super::run_fdem([
+        "check",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
+
 fn fdem(file: &Path, out: &Path) -> std::process::Output {
     super::run_fdem([
         "script",
@@ -270,12 +280,7 @@ fn user_errors_have_messages_and_lines() {
 fn check_reports_counts_and_draws_the_mesh() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let out = std::env::temp_dir().join(format!("fdem-check-{}", std::process::id()));
-    let o = super::run_fdem([
-        "check",
-        root.join("scripts/pushover.rhai").to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = check(&root.join("scripts/pushover.rhai"), &out);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(
@@ -317,12 +322,7 @@ s.run();
     };
     for (nx, warned) in [(31, true), (32, false)] {
         let (file, out) = write_script(&format!("sliver{nx}"), &blocks(nx));
-        let o = super::run_fdem([
-            "check",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let o = check(&file, &out);
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(o.status.success(), "{err}");
         assert_eq!(err.contains("sliver triangles"), warned, "[{nx}, 1]: {err}");
@@ -637,12 +637,7 @@ fn summary_counts_mortar_joints_and_unit_crack_elements() {
         n("crack_elements"),
         n("crack_elements_in_units") + n("mortar_joints")
     );
-    let c = super::run_fdem([
-        "check",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let c = check(&file, &out);
     let text = String::from_utf8_lossy(&c.stdout);
     assert!(
         text.contains("6 crack elements in units, 1 bonded joints"),
