@@ -10,7 +10,7 @@ import "typologies" as walls;
 let s = scene();
 walls::tu_eindhoven_test(s, "J5D", #{
     law: param("law", "nonlinear"),
-    mesh: param("mesh", [4, 2]),
+    mesh: param("mesh", [6, 3]),
     rate: param("rate", 100*mm_s),
     push: param("push", 8*mm),
     vertical: param("vertical", "hold"),

@@ -96,7 +96,7 @@ fn tu_eindhoven_geometry(variant, law, size) {
 
 /// The TU Eindhoven test: pre-compression over 10 ms, held, then the top beam is pushed
 /// horizontally with its rotation prevented. Options (all optional): law ("nonlinear"),
-/// mesh ([4, 2] per unit, or an element size in m), rate (m/s, 0.1), push (m, 8 mm),
+/// mesh ([6, 3] per unit, the coarsest grid on which J4D's peak has settled; or an element size in m), rate (m/s, 0.1), push (m, 8 mm),
 /// vertical ("hold": the top beam cannot move vertically, as in the test; "free": the
 /// pre-compression stays constant; a number: the vertical stiffness of the rig in N/m,
 /// an elastic layer between the beam and a held top), damping (mass damping of the push, 1/s, 20),
@@ -104,9 +104,9 @@ fn tu_eindhoven_geometry(variant, law, size) {
 /// stay elastic; default all), unit_cracks ("everywhere", or "middle": only the vertical
 /// middle line of each unit, Lourenço's potential cracks), peak_strain (k: the units'
 /// peak compressive strains k fc/E, default 2, assumed), numerics (a map for s.numerics; here
-/// penalty defaults to 40 and selective_mass to 15, from the penalty study and the selective
-/// mass section of docs/validation.md (F(2 mm) 2.6 % below its stiff limit, Δt set by the
-/// triangles), and dt_safety to 0.8 and mass_scaling to 2, both from the speed–accuracy
+/// penalty defaults to 40 and selective_mass to "auto", from the penalty study and the selective
+/// mass section of docs/validation.md (F(2 mm) 2.6 % below its stiff limit, the smallest β
+/// of 3, 7, 15, 31, … with which the triangles set Δt: 31 on the [6, 3] grid), and dt_safety to 0.8 and mass_scaling to 2, both from the speed–accuracy
 /// sweep of docs/speed-accuracy.md (the steel–steel contact penalty is lowered so that
 /// contact does not set Δt; J4D's peak moved by under 0.5 % between dt_safety 0.3 and 0.8,
 /// and by 2 % without the mass scaling); insert_cracks keeps the lumped mass and 10 E
@@ -120,10 +120,11 @@ fn tu_eindhoven_test(s, variant, o) {
                   ["law", "mesh", "rate", "push", "vertical", "damping", "fracturable", "numerics", "works",
                    "unit_cracks", "peak_strain"]);
     // joint penalty 40 E: the plateau lies within about 3 % of its stiff limit
-    // (docs/validation.md, "Joint penalty"); selective mass β = 15: the node copies'
-    // relative motion carries 16 × its mass, so the triangles, not that penalty, set Δt
-    // (docs/method.md, docs/validation.md, "Selective mass scaling")
-    let numerics = #{ dt_safety: 0.8, mass_scaling: 2.0, penalty: 40.0, selective_mass: 15.0 };
+    // (docs/validation.md, "Joint penalty"); selective mass "auto": the node copies'
+    // relative motion carries (1 + β) × its mass with the smallest β of the ladder that lets
+    // the triangles, not that penalty, set Δt (docs/method.md, docs/validation.md,
+    // "Selective mass scaling")
+    let numerics = #{ dt_safety: 0.8, mass_scaling: 2.0, penalty: 40.0, selective_mass: "auto" };
     if "numerics" in o {
         numerics += o.numerics;
         // inserted cracks tie the node copies instead, with the lumped mass, and keep the
@@ -135,7 +136,9 @@ fn tu_eindhoven_test(s, variant, o) {
     }
     s.numerics(numerics);
     let law = if "law" in o { o.law } else { "nonlinear" };
-    let mesh = if "mesh" in o { o.mesh } else { [4, 2] };
+    // [6, 3]: the coarsest structured grid on which the held J4D peak has settled
+    // (docs/validation.md, "Mesh convergence"; [4, 2] until 17 December 2026)
+    let mesh = if "mesh" in o { o.mesh } else { [6, 3] };
     let rate = if "rate" in o { o.rate } else { 0.1 };
     let push = if "push" in o { o.push } else { 0.008 };
     let vertical = if "vertical" in o { o.vertical } else { "hold" };

@@ -40,6 +40,8 @@ pub struct Outcome {
     pub warnings: Vec<String>,
     /// Crack elements broken by the end of the run (summary.json).
     pub broken: u64,
+    /// β that `selective_mass: "auto"` chose, if it did (summary.json).
+    pub beta_chosen: Option<f64>,
 }
 
 impl Outcome {
@@ -60,6 +62,7 @@ impl Outcome {
             dt_crit: summary["dt_crit_s"].as_f64().unwrap_or(f64::NAN),
             dt_limited_by: summary["dt_limited_by"].as_str().unwrap_or("").to_string(),
             broken: summary["broken_crack_elements"].as_u64().unwrap_or(0),
+            beta_chosen: summary["time_step"]["selective_mass_chosen"].as_f64(),
             warnings: summary["warnings"]
                 .as_array()
                 .map(|a| {
@@ -238,6 +241,7 @@ mod tests {
             dt_limited_by: String::new(),
             warnings: vec![],
             broken: 0,
+            beta_chosen: None,
         }
     }
 

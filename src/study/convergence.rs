@@ -22,8 +22,8 @@ const CHART_MM: f64 = 8.0;
 /// The meshes of every series, in the order of its runs; the insertion runs use the first
 /// five.
 pub(super) const MESHES: [&str; 7] = [
-    "[4, 2] grid per unit (default)",
-    "[6, 3] grid per unit",
+    "[4, 2] grid per unit",
+    "[6, 3] grid per unit (default)",
     "[8, 4] grid per unit",
     "Delaunay, 40 mm",
     "Delaunay, 30 mm",
@@ -48,8 +48,8 @@ const SERIES: [Series; 3] = [
     Series {
         title: "J4D, top beam held",
         ids: [
+            "j4d_4x2",
             "j4d",
-            "j4d_6x3",
             "j4d_8x4",
             "j4d_delaunay",
             "j4d_delaunay_30",
@@ -60,8 +60,8 @@ const SERIES: [Series; 3] = [
     Series {
         title: "J4D, rig of 3e8 N/m",
         ids: [
+            "j4d_rig_3e8_4x2",
             "j4d_rig_3e8",
-            "j4d_rig_3e8_6x3",
             "j4d_rig_3e8_8x4",
             "j4d_rig_3e8_delaunay",
             "j4d_rig_3e8_delaunay_30",
@@ -72,8 +72,8 @@ const SERIES: [Series; 3] = [
     Series {
         title: "J7D, top beam held",
         ids: [
+            "j7d_4x2",
             "j7d",
-            "j7d_6x3",
             "j7d_8x4",
             "j7d_delaunay",
             "j7d_delaunay_30",

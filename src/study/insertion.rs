@@ -5,25 +5,25 @@ use super::convergence::{band, plateau_force, MESHES, PLATEAU_MM};
 use std::fmt::Write as _;
 
 /// J4D and J7D with insertion on the five meshes of the mesh convergence, in its order,
-/// and the intrinsic J4D runs of the same meshes pushed as far (none for the default mesh,
-/// whose intrinsic run goes to collapse with recording).
+/// and the intrinsic J4D runs of the same meshes pushed as far (none for the default
+/// [6, 3] mesh, whose intrinsic run goes to collapse with recording).
 const J4D: [&str; 5] = [
+    "j4d_ins_4x2",
     "j4d_ins",
-    "j4d_ins_6x3",
     "j4d_ins_8x4",
     "j4d_ins_delaunay",
     "j4d_ins_delaunay_30",
 ];
 const J7D: [&str; 5] = [
+    "j7d_ins_4x2",
     "j7d_ins",
-    "j7d_ins_6x3",
     "j7d_ins_8x4",
     "j7d_ins_delaunay",
     "j7d_ins_delaunay_30",
 ];
 const J4D_INTRINSIC: [Option<&str>; 5] = [
+    Some("j4d_4x2"),
     None,
-    Some("j4d_6x3"),
     Some("j4d_8x4"),
     Some("j4d_delaunay"),
     Some("j4d_delaunay_30"),

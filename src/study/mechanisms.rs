@@ -136,6 +136,7 @@ mod tests {
             dt_limited_by: String::new(),
             warnings: vec![],
             broken: 0,
+            beta_chosen: None,
         };
         let m = at_peak(&o).unwrap();
         // row 2: bottom 6, top 8, bed 10 → interior −4 (a synthetic table), head 12

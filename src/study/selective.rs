@@ -3,19 +3,20 @@ use super::cases::{peak, Case, Outcome};
 use super::convergence::{plateau_force, PLATEAU_MM};
 use std::fmt::Write as _;
 
-/// The rows: run id, wall, joint penalty, β, what the run is.
+/// The rows: run id, wall, grid, β, what the run is (joint penalty 40 E throughout); the
+/// β that `"auto"` chose is read from the run's summary.
 const ROWS: [(&str, &str, &str, &str, &str); 7] = [
-    ("j4d_lumped", "J4D", "40 E", "0 (lumped)", "to 24 mm"),
-    ("j4d_beta3", "J4D", "40 E", "3", "to 8 mm"),
-    ("j4d_selective", "J4D", "40 E", "15 (default)", "to 24 mm"),
-    ("j4d_beta31", "J4D", "40 E", "31", "to 8 mm"),
-    ("j7d_lumped", "J7D", "40 E", "0 (lumped)", "to 8 mm"),
-    ("j7d_selective", "J7D", "40 E", "15 (default)", "to 8 mm"),
+    ("j4d_lumped", "J4D", "[6, 3]", "0 (lumped)", "to 24 mm"),
+    ("j4d_beta3", "J4D", "[6, 3]", "3", "to 8 mm"),
+    ("j4d_beta15", "J4D", "[6, 3]", "15", "to 8 mm"),
+    ("j4d_selective", "J4D", "[6, 3]", "auto (default)", "to 24 mm"),
+    ("j7d_lumped", "J7D", "[6, 3]", "0 (lumped)", "to 8 mm"),
+    ("j7d_selective", "J7D", "[6, 3]", "auto (default)", "to 8 mm"),
     (
-        "j4d_p10_beta3",
+        "j4d_4x2_beta15",
         "J4D",
-        "10 E",
-        "3 (the default until 16 Dec 2026)",
+        "[4, 2]",
+        "15 (the default until 17 Dec 2026, with this grid)",
         "to 24 mm",
     ),
 ];
@@ -29,13 +30,17 @@ fn step_of(r: &Outcome) -> f64 {
 pub fn section(results: &[(&Case, Outcome)]) -> String {
     let get = |id: &str| super::validate::get(results, id);
     let mut md = String::new();
-    let _ = writeln!(md, "## Selective mass scaling: the step that the penalty sets\n\nWith the lumped mass the crack elements' penalty, not the triangles, sets the time step of these walls: the node copies that a crack element joins vibrate against each other on its stiff spring. Selective mass scaling (`numerics: #{{ selective_mass: β }}`, `docs/method.md`) gives that relative motion (1 + β) times its mass and leaves the copies' motion together, the wall's own deformation, with the lumped mass; groups split as elements break, and the copies joined to the held base and beam share their groups with those nodes. The walls' default is β = 15 at the joint penalty 40 E (the runs of this page); the rows below compare it with other β on the default mesh, 2 threads, none of them recorded (the wall times of runs run one after the other on this VM scatter by 10–30 %).\n\n| wall | penalty | β | run | Δt (s) | limited by | steps | wall time (s) | F({PLATEAU_MM} mm) (kN) | peak (kN at mm) |\n|---|---|---|---|---|---|---|---|---|---|");
-    for (id, wall, penalty, beta, what) in ROWS {
+    let _ = writeln!(md, "## Selective mass scaling: the step that the penalty sets\n\nWith the lumped mass the crack elements' penalty, not the triangles, sets the time step of these walls: the node copies that a crack element joins vibrate against each other on its stiff spring. Selective mass scaling (`numerics: #{{ selective_mass: β }}`, `docs/method.md`) gives that relative motion (1 + β) times its mass and leaves the copies' motion together, the wall's own deformation, with the lumped mass; groups split as elements break, and the copies joined to the held base and beam share their groups with those nodes. The walls' default is `\"auto\"` at the joint penalty 40 E (the runs of this page): the smallest β of 3, 7, 15, 31, … with which the triangles, not the crack elements, set Δt (`docs/method.md`). The rows below compare it with fixed β, at 40 E, 2 threads, none of them recorded (the wall times of runs run one after the other on this VM scatter by 10–30 %).\n\n| wall | grid | β | run | Δt (s) | limited by | steps | wall time (s) | F({PLATEAU_MM} mm) (kN) | peak (kN at mm) |\n|---|---|---|---|---|---|---|---|---|---|");
+    for (id, wall, grid, beta, what) in ROWS {
         let r = get(id);
         let (p, d) = peak(r);
+        let beta = match r.beta_chosen {
+            Some(b) => format!("{beta}: {b:.0}"),
+            None => beta.to_string(),
+        };
         let _ = writeln!(
             md,
-            "| {wall} | {penalty} | {beta} | {what} | {:.3e} | {} | {} | {:.1} | {:.1} | {p:.1} at {d:.2} |",
+            "| {wall} | {grid} | {beta} | {what} | {:.3e} | {} | {} | {:.1} | {:.1} | {p:.1} at {d:.2} |",
             step_of(r),
             r.dt_limited_by,
             r.steps,
@@ -45,12 +50,13 @@ pub fn section(results: &[(&Case, Outcome)]) -> String {
     }
     let (j4, j4l) = (get("j4d_selective"), get("j4d_lumped"));
     let (j7, j7l) = (get("j7d_selective"), get("j7d_lumped"));
-    let old = get("j4d_p10_beta3");
+    let old = get("j4d_4x2_beta15");
+    let chosen = j4.beta_chosen.map_or("the default β".to_string(), |b| format!("the β = {b:.0} that \"auto\" chose"));
     let pct = |a: f64, b: f64| 100.0 * (a / b - 1.0);
     let (p4, p4l) = (peak(j4).0, peak(j4l).0);
     let _ = writeln!(
         md,
-        "\n- **Cost.** At 40 E, β = 15 lengthens J4D's step {:.2} × and J7D's {:.2} × over the lumped mass; J4D to collapse takes {:.1} s instead of {:.1} s and J7D {:.1} s instead of {:.1} s (each step costs a little more: every node's forces are gathered before the groups' sums). The previous default, 10 E with β = 3, took J4D to collapse in {:.1} s with a step of {:.3e} s: the penalty that the section \"Joint penalty\" shows within about 3 % of its stiff limit now costs what 10 E did.",
+        "\n- **Cost.** On the [6, 3] grid at 40 E, {chosen} lengthens J4D's step {:.2} × and J7D's {:.2} × over the lumped mass; J4D to collapse takes {:.1} s instead of {:.1} s and J7D {:.1} s instead of {:.1} s (each step costs a little more: every node's forces are gathered before the groups' sums). The previous default, the [4, 2] grid with β = 15, took J4D to collapse in {:.1} s with a step of {:.3e} s: the grid on which the held peak has settled (section \"Mesh convergence\") costs about {:.1} times as much.",
         step_of(j4) / step_of(j4l),
         step_of(j7) / step_of(j7l),
         j4.wall_time,
@@ -59,6 +65,7 @@ pub fn section(results: &[(&Case, Outcome)]) -> String {
         j7l.wall_time,
         old.wall_time,
         step_of(old),
+        j4.wall_time / old.wall_time,
     );
     let _ = writeln!(
         md,

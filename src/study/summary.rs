@@ -10,7 +10,7 @@ pub(super) fn in_short(results: &[(&Case, Outcome)], toe: Option<f64>) -> String
     let pk = |id: &str| peak(get(results, id)).0;
     let (j4, j7) = (pk("j4d"), pk("j7d"));
     let pct = |v: f64, r: f64| format!("{:+.0} %", 100.0 * (v / r - 1.0));
-    let j7_grids = ["j7d", "j7d_8x4", "j7d_16x8"].map(pk);
+    let j7_grids = ["j7d_4x2", "j7d_8x4", "j7d_16x8"].map(pk);
     let j7_limit = format!(
         "peaks at {:.1}, {:.1} and {:.1} kN on the [4, 2], [8, 4] and [16, 8] grids{}",
         j7_grids[0],
@@ -22,7 +22,7 @@ pub(super) fn in_short(results: &[(&Case, Outcome)], toe: Option<f64>) -> String
         )
     );
     let rig = [
-        "j4d_rig_3e8_6x3",
+        "j4d_rig_3e8",
         "j4d_rig_3e8_8x4",
         "j4d_rig_3e8_12x6",
         "j4d_rig_3e8_16x8",
@@ -34,20 +34,20 @@ pub(super) fn in_short(results: &[(&Case, Outcome)], toe: Option<f64>) -> String
     );
     // a peak settles if the finer grids agree within ±3 % of their middle
     let within = |lo: f64, hi: f64| hi - lo <= 0.06 * 0.5 * (hi + lo);
-    let (rig_default, rig_at) = peak(get(results, "j4d_rig_3e8"));
+    let (rig_coarse, rig_at) = peak(get(results, "j4d_rig_3e8_4x2"));
     let rig_line = format!(
-        "On a rig of 3e8 N/m the four finer grids peak at {rig_lo:.1}–{rig_hi:.1} kN ({} ±3 %), the default grid at {rig_default:.1} kN at {rig_at:.2} mm.",
+        "On a rig of 3e8 N/m the default grid and the three finer ones peak at {rig_lo:.1}–{rig_hi:.1} kN ({} ±3 %), the coarser [4, 2] grid at {rig_coarse:.1} kN at {rig_at:.2} mm.",
         if within(rig_lo, rig_hi) { "within" } else { "not within" }
     );
-    let held = ["j4d_8x4", "j4d_12x6", "j4d_16x8"].map(pk);
+    let held = ["j4d", "j4d_8x4", "j4d_12x6", "j4d_16x8"].map(pk);
     let (held_lo, held_hi) = (
         held.iter().copied().fold(f64::INFINITY, f64::min),
         held.iter().copied().fold(0.0, f64::max),
     );
     let held_line = if within(held_lo, held_hi) {
-        format!("J4D's peak with the top beam held settles on the three finest grids ({:.1}, {:.1} and {:.1} kN, within ±3 %), below the default grid's {j4:.1} kN.", held[0], held[1], held[2])
+        format!("J4D's peak with the top beam held has settled on the default grid: it and the three finer grids give {:.1}, {:.1}, {:.1} and {:.1} kN, within ±3 %, against {:.1} kN on the coarser [4, 2] grid.", held[0], held[1], held[2], held[3], pk("j4d_4x2"))
     } else {
-        format!("J4D's peak with the top beam held does not converge: {:.1}, {:.1} and {:.1} kN on the three finest grids.", held[0], held[1], held[2])
+        format!("J4D's peak with the top beam held does not converge: {:.1}, {:.1}, {:.1} and {:.1} kN on the default grid and the three finer ones.", held[0], held[1], held[2], held[3])
     };
     let (lin4, lin7) = (pk("j4d_linear") / j4, pk("j7d_linear") / j7);
     let linear = if (1.15..=1.35).contains(&lin4) && (0.95..=1.05).contains(&lin7) {

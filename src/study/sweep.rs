@@ -9,6 +9,11 @@ use std::path::Path;
 
 const J4D: &str = "scripts/j4d.rhai";
 const PUSH: (&str, &str) = ("push", "6*mm");
+/// The sweep's base grid: [4, 2], the walls' default until 17 December 2026 and the
+/// cheapest grid of the front; a row's own mesh replaces it (a later `--set` wins). Rows
+/// that set `numerics` give β = 15 unless they study it, so that `"auto"` (which takes 15
+/// on this grid at 40 E) cannot change with their penalty.
+const BASE_MESH: (&str, &str) = ("mesh", "[4, 2]");
 
 /// A case of `script` pushed as `push`, with `--set` values.
 macro_rules! case_of {
@@ -21,51 +26,63 @@ macro_rules! case {
     ($($t:tt)*) => { case_of!(J4D, PUSH, $($t)*) };
 }
 
-/// The reference (finest) run first, then one change at a time from the defaults.
+/// A J4D case on the base grid.
+macro_rules! j4d {
+    ($id:expr, $label:expr $(, $k:expr => $v:expr)* $(,)?) => {
+        case!($id, $label, "mesh" => BASE_MESH.1 $(, $k => $v)*)
+    };
+}
+
+/// The reference (finest) run first, then one change at a time from the sweep's base.
 const CASES: &[Case] = &[
     case!("mesh_6x3", "reference: [6, 3] grid per unit, joint penalty 40 E, dt_safety 0.8, 100 mm/s, no mass scaling, lumped mass", "mesh" => "[6, 3]", "numerics" => "#{ mass_scaling: 1.0, selective_mass: 0.0 }"),
-    case!(
+    j4d!(
         "default",
-        "defaults: [4, 2] grid, dt_safety 0.8, mass scaling 2, joint penalty 40 E, selective mass 15, 100 mm/s, contact 1",
+        "sweep base: [4, 2] grid, dt_safety 0.8, mass scaling 2, joint penalty 40 E, selective mass 15 (the defaults until 17 Dec 2026), 100 mm/s, contact 1",
     ),
-    case!("mesh_2x1", "mesh: [2, 1] grid per unit", "mesh" => "[2, 1]"),
-    case!("mesh_delaunay_60", "mesh: Delaunay 60 mm", "mesh" => "60*mm"),
-    case!("mesh_delaunay", "mesh: Delaunay 40 mm", "mesh" => "40*mm"),
-    case!("mesh_delaunay_27", "mesh: Delaunay 27 mm", "mesh" => "27*mm"),
-    case!("rate_50", "loading rate 50 mm/s", "rate" => "50*mm_s"),
-    case!("rate_200", "loading rate 200 mm/s", "rate" => "200*mm_s"),
-    case!("rate_400", "loading rate 400 mm/s", "rate" => "400*mm_s"),
-    case!("safety_0.3", "dt_safety 0.3", "numerics" => "#{ dt_safety: 0.3 }"),
-    case!("safety_0.5", "dt_safety 0.5", "numerics" => "#{ dt_safety: 0.5 }"),
-    case!("safety_1.0", "dt_safety 1.0", "numerics" => "#{ dt_safety: 1.0 }"),
+    case!("mesh_2x1", "mesh: [2, 1] grid per unit", "mesh" => "[2, 1]", "numerics" => "#{ selective_mass: 15.0 }"),
+    case!("mesh_delaunay_60", "mesh: Delaunay 60 mm", "mesh" => "60*mm", "numerics" => "#{ selective_mass: 15.0 }"),
+    case!("mesh_delaunay", "mesh: Delaunay 40 mm", "mesh" => "40*mm", "numerics" => "#{ selective_mass: 15.0 }"),
+    case!("mesh_delaunay_27", "mesh: Delaunay 27 mm", "mesh" => "27*mm", "numerics" => "#{ selective_mass: 15.0 }"),
+    j4d!("rate_50", "loading rate 50 mm/s", "rate" => "50*mm_s"),
+    j4d!("rate_200", "loading rate 200 mm/s", "rate" => "200*mm_s"),
+    j4d!("rate_400", "loading rate 400 mm/s", "rate" => "400*mm_s"),
+    j4d!("safety_0.3", "dt_safety 0.3", "numerics" => "#{ dt_safety: 0.3, selective_mass: 15.0 }"),
+    j4d!("safety_0.5", "dt_safety 0.5", "numerics" => "#{ dt_safety: 0.5, selective_mass: 15.0 }"),
+    j4d!("safety_1.0", "dt_safety 1.0", "numerics" => "#{ dt_safety: 1.0, selective_mass: 15.0 }"),
     // their Δt is set when the sweep reaches them, from the default run's Δt_crit (FORCED_DT)
-    case!("dt_2x", "Δt forced (label set from FORCED_DT)",),
-    case!("dt_4x", "Δt forced (label set from FORCED_DT)",),
-    case!("rate_800", "loading rate 800 mm/s", "rate" => "800*mm_s"),
-    case!("penalty_5", "joint penalty 5 E", "numerics" => "#{ penalty: 5.0 }"),
-    case!("penalty_10", "joint penalty 10 E", "numerics" => "#{ penalty: 10.0 }"),
-    case!("penalty_20", "joint penalty 20 E", "numerics" => "#{ penalty: 20.0 }"),
-    case!("penalty_80", "joint penalty 80 E", "numerics" => "#{ penalty: 80.0 }"),
-    case!("inserted", "unit cracks inserted on demand (insert_cracks; lumped mass, joint penalty 10 E)", "numerics" => "#{ insert_cracks: true }"),
-    case!("inserted_penalty_40", "unit cracks inserted on demand, joint penalty 40 E", "numerics" => "#{ insert_cracks: true, penalty: 40.0 }"),
-    case!("contact_0.3", "contact penalty 0.3 E", "numerics" => "#{ contact_penalty: 0.3 }"),
-    case!("contact_10", "contact penalty 10 E", "numerics" => "#{ contact_penalty: 10.0 }"),
-    case!("elastic_units", "fidelity: every unit elastic (only mortar joints crack)", "fracturable" => "[]"),
-    case!("mass_1", "no mass scaling (Δt / 1.41)", "numerics" => "#{ mass_scaling: 1.0 }"),
-    case!("selective_0", "lumped mass (selective mass 0)", "numerics" => "#{ selective_mass: 0.0 }"),
-    case!("selective_3", "selective mass 3", "numerics" => "#{ selective_mass: 3.0 }"),
-    case!("penalty_10_selective_3", "joint penalty 10 E, selective mass 3 (the defaults until 16 Dec 2026)", "numerics" => "#{ penalty: 10.0, selective_mass: 3.0 }"),
-    case!("penalty_10_lumped", "joint penalty 10 E, lumped mass (the defaults until 15 Dec 2026)", "numerics" => "#{ penalty: 10.0, selective_mass: 0.0 }"),
-    case!("mass_4", "mass scaling 4 (Δt × 1.41)", "numerics" => "#{ mass_scaling: 4.0 }"),
-    case!("mass_16", "mass scaling 16 (Δt × 2.83)", "numerics" => "#{ mass_scaling: 16.0 }"),
-    case!("damping_0", "no mass damping in the push (default 20 /s)", "damping" => "0.0"),
-    case!("damping_5", "mass damping 5 /s", "damping" => "5.0"),
-    case!("damping_100", "mass damping 100 /s", "damping" => "100.0"),
-    case!("damping_400", "mass damping 400 /s", "damping" => "400.0"),
+    j4d!("dt_2x", "Δt forced (label set from FORCED_DT)",),
+    j4d!("dt_4x", "Δt forced (label set from FORCED_DT)",),
+    j4d!("rate_800", "loading rate 800 mm/s", "rate" => "800*mm_s"),
+    j4d!("penalty_5", "joint penalty 5 E", "numerics" => "#{ penalty: 5.0, selective_mass: 15.0 }"),
+    j4d!("penalty_10", "joint penalty 10 E", "numerics" => "#{ penalty: 10.0, selective_mass: 15.0 }"),
+    j4d!("penalty_20", "joint penalty 20 E", "numerics" => "#{ penalty: 20.0, selective_mass: 15.0 }"),
+    j4d!("penalty_80", "joint penalty 80 E", "numerics" => "#{ penalty: 80.0, selective_mass: 15.0 }"),
+    j4d!("inserted", "unit cracks inserted on demand (insert_cracks; lumped mass, joint penalty 10 E)", "numerics" => "#{ insert_cracks: true }"),
+    j4d!("inserted_penalty_40", "unit cracks inserted on demand, joint penalty 40 E", "numerics" => "#{ insert_cracks: true, penalty: 40.0 }"),
+    j4d!("contact_0.3", "contact penalty 0.3 E", "numerics" => "#{ contact_penalty: 0.3, selective_mass: 15.0 }"),
+    j4d!("contact_10", "contact penalty 10 E", "numerics" => "#{ contact_penalty: 10.0, selective_mass: 15.0 }"),
+    j4d!("elastic_units", "fidelity: every unit elastic (only mortar joints crack)", "fracturable" => "[]", "numerics" => "#{ selective_mass: 15.0 }"),
+    j4d!("mass_1", "no mass scaling (Δt / 1.41)", "numerics" => "#{ mass_scaling: 1.0, selective_mass: 15.0 }"),
+    j4d!("selective_0", "lumped mass (selective mass 0)", "numerics" => "#{ selective_mass: 0.0 }"),
+    j4d!("selective_3", "selective mass 3", "numerics" => "#{ selective_mass: 3.0 }"),
+    j4d!("penalty_10_selective_3", "joint penalty 10 E, selective mass 3 (the defaults until 16 Dec 2026)", "numerics" => "#{ penalty: 10.0, selective_mass: 3.0 }"),
+    j4d!("penalty_10_lumped", "joint penalty 10 E, lumped mass (the defaults until 15 Dec 2026)", "numerics" => "#{ penalty: 10.0, selective_mass: 0.0 }"),
+    j4d!("mass_4", "mass scaling 4 (Δt × 1.41)", "numerics" => "#{ mass_scaling: 4.0, selective_mass: 15.0 }"),
+    j4d!("mass_16", "mass scaling 16 (Δt × 2.83)", "numerics" => "#{ mass_scaling: 16.0, selective_mass: 15.0 }"),
+    j4d!("damping_0", "no mass damping in the push (default 20 /s)", "damping" => "0.0"),
+    j4d!("damping_5", "mass damping 5 /s", "damping" => "5.0"),
+    j4d!("damping_100", "mass damping 100 /s", "damping" => "100.0"),
+    j4d!("damping_400", "mass damping 400 /s", "damping" => "400.0"),
     Case {
         id: "screened_0.8",
         script: "scripts/j4d_screened.rhai",
-        sets: &[PUSH, ("threshold", "0.8")],
+        sets: &[
+            PUSH,
+            BASE_MESH,
+            ("numerics", "#{ selective_mass: 15.0 }"),
+            ("threshold", "0.8"),
+        ],
         label: "fidelity: fracturable only where an elastic screening run reached 0.8 × the strength (time includes the screening run)",
         record: false,
         analysis: Some("analysis"),
@@ -104,8 +121,11 @@ const FORCED_DT: &[(&str, f64)] = &[("dt_2x", 2.0), ("dt_4x", 4.0)];
 /// `c` with its Δt forced to `k` × `dt_crit` (s), made when the sweep reaches it so that the
 /// factor in its label stays true whatever Δt_crit the defaults give.
 fn forced(c: &Case, k: f64, dt_crit: f64) -> &'static Case {
-    let numerics: &'static str = Box::leak(format!("#{{ dt: {:e} }}", k * dt_crit).into());
-    let sets: &'static [(&str, &str)] = Box::leak(vec![PUSH, ("numerics", numerics)].into());
+    let numerics: &'static str = Box::leak(
+        format!("#{{ dt: {:e}, selective_mass: 15.0 }}", k * dt_crit).into(),
+    );
+    let sets: &'static [(&str, &str)] =
+        Box::leak(vec![PUSH, BASE_MESH, ("numerics", numerics)].into());
     let label: &'static str = Box::leak(format!("Δt = {k} × Δt_crit (forced)").into());
     Box::leak(Box::new(Case { sets, label, ..*c }))
 }
@@ -276,7 +296,7 @@ pub fn run(root: &Path, out: &Path, reuse: bool, to_docs: bool) -> Result<()> {
         )),
     )?;
     let mut md = String::new();
-    let _ = writeln!(md, "# Speed against accuracy (J4D)\n\nGenerated by `fdem sweep --docs` (it reruns every analysis, about {:.0} minutes on the 2-core VM; `--reuse` only redraws). Each run is `scripts/j4d.rhai` pushed to 6 mm (past the peak) with one setting changed from the defaults. The error is that of the peak (force averaged over ±0.125 mm of displacement, as on the validation page) against the reference run, the finest mesh; the error against the experiment (50 kN, see `docs/validation.md`) is given too. Wall times are single runs on 2 threads and vary by about ±10 % from run to run on this VM.\n", results.iter().map(|r| r.1.wall_time).sum::<f64>() / 60.0);
+    let _ = writeln!(md, "# Speed against accuracy (J4D)\n\nGenerated by `fdem sweep --docs` (it reruns every analysis, about {:.0} minutes on the 2-core VM; `--reuse` only redraws). Each run is `scripts/j4d.rhai` pushed to 6 mm (past the peak) with one setting changed from the sweep's base: the [4, 2] grid per unit with the selective mass β = 15, the walls' defaults until 17 December 2026, and otherwise the walls' defaults (the scripts now default to the [6, 3] grid with `selective_mass: \"auto\"`, on which the held peak has settled, `docs/validation.md`; the base stays on the cheaper grid, so that each row's cost and error read against it). The error is that of the peak (force averaged over ±0.125 mm of displacement, as on the validation page) against the reference run, the finest mesh; the error against the experiment (50 kN, see `docs/validation.md`) is given too. Wall times are single runs on 2 threads and vary by about ±10 % from run to run on this VM.\n", results.iter().map(|r| r.1.wall_time).sum::<f64>() / 60.0);
     let _ = writeln!(md, "![speed against accuracy](img/speed_accuracy.png)\n\nRed line and labels: the Pareto front (no other run is both faster and closer to the reference). Runs that did not complete, or that carry a warning (inertia), are left off the chart: their peak is not a quasi-static one, however close it lands.\n");
     write_table(
         &mut md,

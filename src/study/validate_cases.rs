@@ -204,10 +204,10 @@ pub(super) const CASES: &[Case] = &[
     },
     // mesh convergence (src/study/convergence.rs): J4D rigid and on a 3e8 N/m rig, J7D
     variant(
-        "j4d_6x3",
+        "j4d_4x2",
         J4D,
-        &[("mesh", "[6, 3]"), ("push", "6*mm")],
-        "[6, 3] grid per unit",
+        &[("mesh", "[4, 2]"), ("push", "6*mm")],
+        "[4, 2] grid per unit (the default until 17 December 2026)",
     ),
     variant(
         "j4d_8x4",
@@ -222,10 +222,10 @@ pub(super) const CASES: &[Case] = &[
         "Delaunay mesh, 30 mm elements",
     ),
     variant(
-        "j4d_rig_3e8_6x3",
+        "j4d_rig_3e8_4x2",
         J4D,
-        &[("vertical", "3e8"), ("mesh", "[6, 3]"), ("push", "5*mm")],
-        "rig 3e8 N/m, [6, 3] grid per unit",
+        &[("vertical", "3e8"), ("mesh", "[4, 2]"), ("push", "5*mm")],
+        "rig 3e8 N/m, [4, 2] grid per unit",
     ),
     variant(
         "j4d_rig_3e8_8x4",
@@ -246,10 +246,10 @@ pub(super) const CASES: &[Case] = &[
         "rig 3e8 N/m, Delaunay 30 mm",
     ),
     variant(
-        "j7d_6x3",
+        "j7d_4x2",
         J7D,
-        &[("mesh", "[6, 3]"), ("push", "4*mm")],
-        "[6, 3] grid per unit",
+        &[("mesh", "[4, 2]"), ("push", "4*mm")],
+        "[4, 2] grid per unit (the default until 17 December 2026)",
     ),
     variant(
         "j7d_8x4",
@@ -357,10 +357,10 @@ pub(super) const CASES: &[Case] = &[
         "unit cracks inserted on demand",
     ),
     variant(
-        "j4d_ins_6x3",
+        "j4d_ins_4x2",
         J4D,
-        &[("numerics", INSERT), ("mesh", "[6, 3]"), ("push", "6*mm")],
-        "inserted, [6, 3] grid per unit",
+        &[("numerics", INSERT), ("mesh", "[4, 2]"), ("push", "6*mm")],
+        "inserted, [4, 2] grid per unit",
     ),
     variant(
         "j4d_ins_8x4",
@@ -387,10 +387,10 @@ pub(super) const CASES: &[Case] = &[
         "unit cracks inserted on demand",
     ),
     variant(
-        "j7d_ins_6x3",
+        "j7d_ins_4x2",
         J7D,
-        &[("numerics", INSERT), ("mesh", "[6, 3]"), ("push", "4*mm")],
-        "inserted, [6, 3] grid per unit",
+        &[("numerics", INSERT), ("mesh", "[4, 2]"), ("push", "4*mm")],
+        "inserted, [4, 2] grid per unit",
     ),
     variant(
         "j7d_ins_8x4",
@@ -464,7 +464,7 @@ pub(super) const CASES: &[Case] = &[
         ],
         "inserted, joint penalty 40 E",
     ),
-    // selective mass scaling (src/study/selective.rs): the default β = 3 against others
+    // selective mass scaling (src/study/selective.rs): the default "auto" against fixed β
     variant(
         "j4d_lumped",
         J4D,
@@ -475,7 +475,7 @@ pub(super) const CASES: &[Case] = &[
         "j4d_selective",
         J4D,
         &[],
-        "the default β = 15 without recording or work measures, to 24 mm",
+        "the default β (\"auto\") without recording or work measures, to 24 mm",
     ),
     variant(
         "j4d_beta3",
@@ -484,10 +484,10 @@ pub(super) const CASES: &[Case] = &[
         "selective mass β = 3, to 8 mm",
     ),
     variant(
-        "j4d_beta31",
+        "j4d_beta15",
         J4D,
-        &[("numerics", "#{ selective_mass: 31.0 }"), ("push", "8*mm")],
-        "selective mass β = 31, to 8 mm",
+        &[("numerics", "#{ selective_mass: 15.0 }"), ("push", "8*mm")],
+        "selective mass β = 15, to 8 mm",
     ),
     variant(
         "j7d_lumped",
@@ -499,12 +499,12 @@ pub(super) const CASES: &[Case] = &[
         "j7d_selective",
         J7D,
         &[],
-        "the default β = 15 without recording",
+        "the default β (\"auto\") without recording",
     ),
     variant(
-        "j4d_p10_beta3",
+        "j4d_4x2_beta15",
         J4D,
-        &[("numerics", "#{ penalty: 10.0, selective_mass: 3.0 }")],
-        "joint penalty 10 E with selective mass β = 3 (the default until 16 December 2026), to 24 mm",
+        &[("mesh", "[4, 2]"), ("numerics", "#{ selective_mass: 15.0 }")],
+        "the [4, 2] grid with β = 15 (the defaults until 17 December 2026), to 24 mm",
     ),
 ];
