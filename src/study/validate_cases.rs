@@ -224,7 +224,8 @@ pub(super) const CASES: &[Case] = &[
     variant(
         "j4d_rig_3e8_4x2",
         J4D,
-        &[("vertical", "3e8"), ("mesh", "[4, 2]"), ("push", "5*mm")],
+        // 8 mm like the default row: this grid's rig peak came at 7 mm before 17 December 2026
+        &[("vertical", "3e8"), ("mesh", "[4, 2]"), ("push", "8*mm")],
         "rig 3e8 N/m, [4, 2] grid per unit",
     ),
     variant(

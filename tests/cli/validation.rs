@@ -217,8 +217,9 @@ fn elastic_units_keep_only_mortar_joints() {
     };
     let (all, nodes_all) = count(&[]);
     let (elastic, nodes_elastic) = count(&["fracturable=[]"]);
-    // the [4, 2] grid: 16 triangles per whole unit, 24 interior edges; 434 bonded joints
-    assert_eq!(elastic, 434, "bonded joints only");
+    // the default [6, 3] grid: 36 triangles and 45 interior edges per whole unit; 651
+    // crack elements in the bonded joints (434 on the [4, 2] grid)
+    assert_eq!(elastic, 651, "bonded joints only");
     assert!(
         all > elastic + 1000,
         "{all} crack elements with fracturable units"
