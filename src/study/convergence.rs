@@ -143,7 +143,7 @@ pub fn section(
     );
     let limit = |v: &[f64]| {
         extrapolated(HALVINGS.map(|k| v[k]))
-            .map_or("none (the changes do not shrink)".to_string(), |(l, u)| {
+            .map_or("none (the changes do not shrink fast enough)".to_string(), |(l, u)| {
                 format!("{l:.1} ± {u:.1}")
             })
     };
@@ -199,13 +199,19 @@ const DEFAULT_PENALTY: usize = 3;
 const J4D_PENALTY: [&str; 5] = ["j4d_p5", "j4d_p10", "j4d_p20", "j4d_p40", "j4d_p80"];
 const J7D_PENALTY: [&str; 5] = ["j7d_p5", "j7d_p10", "j7d_p20", "j7d", "j7d_p80"];
 
+/// Largest ratio of successive steps that [`extrapolated`] extrapolates: the correction
+/// is then at most nine times the last step.
+pub const MAX_AITKEN_RATIO: f64 = 0.9;
+
 /// The limit of a sequence whose steps shrink geometrically, from its last three values
 /// (Aitken): `v∞ = v3 + d2 r / (1 − r)` with `d1 = v2 − v1`, `d2 = v3 − v2`, `r = d2/d1`,
-/// and the correction `|d2 r / (1 − r)|` as its uncertainty; `None` unless `0 < r < 1`.
+/// and the correction `|d2 r / (1 − r)|` as its uncertainty; `None` unless
+/// `0 < r ≤ MAX_AITKEN_RATIO`: steps that shrink more slowly put the limit at many times
+/// the last step, on a ratio that two rounded values cannot pin down.
 pub fn extrapolated([v1, v2, v3]: [f64; 3]) -> Option<(f64, f64)> {
     let (d1, d2) = (v2 - v1, v3 - v2);
     let r = d2 / d1;
-    (r > 0.0 && r < 1.0).then(|| {
+    (r > 0.0 && r <= MAX_AITKEN_RATIO).then(|| {
         let c = d2 * r / (1.0 - r);
         (v3 + c, c.abs())
     })
@@ -222,7 +228,7 @@ pub(super) fn limit_line(
 ) -> String {
     match extrapolated(v) {
         Some((lim, u)) => format!("- {what} tends to {lim:.1} kN ± {u:.1} kN as α grows (Aitken's extrapolation over {over}); the default {default} E lies {:.1} % below that limit.", 100.0 * (1.0 - value / lim)),
-        None => format!("- {what}: the changes over {over} do not shrink steadily, so no limit is extrapolated."),
+        None => format!("- {what}: the changes over {over} do not shrink fast enough (their ratio lies outside 0–{MAX_AITKEN_RATIO}), so no limit is extrapolated."),
     }
 }
 
@@ -292,6 +298,9 @@ mod tests {
         assert!((lim - 1.0).abs() < 1e-12 && (u - 0.125).abs() < 1e-12);
         assert_eq!(extrapolated([1.0, 2.0, 4.0]), None);
         assert_eq!(extrapolated([1.0, 2.0, 1.5]), None);
+        // a ratio of 0.95 would put the limit 19 last steps further: not extrapolated
+        assert_eq!(extrapolated([1.0, 2.0, 2.95]), None);
+        assert!(extrapolated([1.0, 2.0, 2.85]).is_some());
     }
 
     #[test]

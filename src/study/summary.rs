@@ -17,7 +17,7 @@ pub(super) fn in_short(results: &[(&Case, Outcome)], toe: Option<f64>) -> String
         j7_grids[1],
         j7_grids[2],
         extrapolated(j7_grids).map_or(
-            " (the changes do not shrink steadily, so no limit is extrapolated)".to_string(),
+            " (the changes do not shrink fast enough, so no limit is extrapolated)".to_string(),
             |(l, u)| format!(", tending to {l:.1} ± {u:.1} kN as the element size halves")
         )
     );

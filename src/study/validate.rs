@@ -310,6 +310,13 @@ fn write_page(
         .fold(0.0_f64, |a, b| a.max(-b))
         / 1e3;
     let _ = writeln!(md, "## Linear against nonlinear units\n\nThe paper finds about +25 % peak for J4D/J5D with linear-elastic units and no significant difference for J7D.\n\n| wall | nonlinear (kN) | linear (kN) | linear / nonlinear | paper |\n|---|---|---|---|---|\n| J4D/J5D | {pj:.1} | {pl:.1} | {:+.0} % | about +25 % |\n| J7D | {p7:.1} | {p7l:.1} | {:+.0} % | no significant difference |\n", 100.0 * (pl / pj - 1.0), 100.0 * (p7l / p7 - 1.0));
+    let grids = [("[4, 2]", "j4d_4x2", "j4d_linear_4x2"), ("[6, 3] (default)", "j4d", "j4d_linear"), ("[8, 4]", "j4d_8x4", "j4d_linear_8x4")];
+    let _ = writeln!(md, "The J4D ratio on three grids (linear units pushed 8 mm, the nonlinear runs of \"Mesh convergence\"): the linear peak comes after the plateau too, and moves with the mesh more than the nonlinear one.\n\n| grid | nonlinear (kN) | linear (kN) | linear / nonlinear |\n|---|---|---|---|");
+    for (grid, n, l) in grids {
+        let (pn, pl) = (pk(n), pk(l));
+        let _ = writeln!(md, "| {grid} | {pn:.1} | {pl:.1} | {:.2} |", pl / pn);
+    }
+    md.push('\n');
     let _ = writeln!(md, "## Loading rate, mesh and boundary condition (J4D)\n\n| change | peak (kN) | against the default run |\n|---|---|---|\n| default: 100 mm/s, [6, 3] grid per unit, mass scaling 2, top beam held vertically | {pj:.1} | – |\n| half the loading rate, 50 mm/s | {ps:.1} | {} |\n| no mass scaling (half the inertia) | {pm:.1} | {} |\n| Delaunay mesh, 40 mm | {pc:.1} | {} |\n| top beam free vertically, pre-compression constant | {pf:.1} (at {df:.2} mm) | {} |\n", err_pct(ps, pj), err_pct(pm, pj), err_pct(pc, pj), err_pct(pf, pj));
     let _ = writeln!(md, "- **Loading rate and inertia.** Halving the rate changes the peak by {}, and halving the inertia (no mass scaling) by {}: inertia is not what sets the peak at 100 mm/s with the default mass scaling 2, so the default is quasi-static enough for the peak (the post-peak drops are dynamic either way).", err_pct(ps, pj), err_pct(pm, pj));
     let _ = writeln!(md, "- **Mesh.** The structured [6, 3] grid per unit and a 40 mm Delaunay mesh differ by {} at the peak: cracks through units can only follow element edges, so the unit mesh changes the crack path and the peak. Over seven meshes the peak spreads more than that, while the curve before it does not (section \"Mesh convergence\" below): this is the largest numerical uncertainty of these runs.", err_pct(pc, pj));

@@ -46,6 +46,18 @@ pub(super) const CASES: &[Case] = &[
         "linear units",
     ),
     variant(
+        "j4d_linear_4x2",
+        J4D,
+        &[("law", "linear"), ("mesh", "[4, 2]"), ("push", "8*mm")],
+        "linear units, [4, 2] grid per unit",
+    ),
+    variant(
+        "j4d_linear_8x4",
+        J4D,
+        &[("law", "linear"), ("mesh", "[8, 4]"), ("push", "8*mm")],
+        "linear units, [8, 4] grid per unit",
+    ),
+    variant(
         "j4d_slow",
         J4D,
         &[("rate", "50*mm_s"), ("push", "8*mm")],
