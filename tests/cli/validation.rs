@@ -75,10 +75,11 @@ fn kind(rec: &fdem::record::Recording, j: usize) -> u8 {
 fn j4d_coarse_peak_and_crack_sequence() {
     let (peak, at, rec, warnings) = wall("j4d.rhai", &["mesh=[2, 1]", "push=3*mm"]);
     assert!(warnings.is_empty(), "{warnings:?}");
-    // 75.4 kN with the Hill-type crushing surface at the walls' 40 E and β = 15
+    // 75.1 kN with the Hill-type crushing surface at the walls' 40 E and `selective_mass:
+    // "auto"` (β = 7 on this grid; 75.4 kN with β = 15)
     // (docs/validation.md has the full runs); ±8 %
     assert!(
-        (peak / 75.4 - 1.0).abs() < 0.08,
+        (peak / 75.1 - 1.0).abs() < 0.08,
         "J4D coarse peak {peak:.1} kN at {at:.2} mm"
     );
     let mut first = [None; 3];
@@ -102,33 +103,34 @@ fn j4d_coarse_peak_and_crack_sequence() {
 #[test]
 fn j7d_coarse_peak() {
     let (peak, at, _, _) = wall("j7d.rhai", &["mesh=[2, 1]", "push=3*mm"]);
-    // 135.0 kN with the Hill-type crushing surface at 40 E and β = 15; ±8 %
+    // 134.7 kN with the Hill-type crushing surface at 40 E and "auto" (β = 7; 135.0 kN with
+    // β = 15); ±8 %
     assert!(
-        (peak / 135.0 - 1.0).abs() < 0.08,
+        (peak / 134.7 - 1.0).abs() < 0.08,
         "J7D coarse peak {peak:.1} kN at {at:.2} mm"
     );
 }
 
 /// J7D at the default mesh lies in the band of the converged study (docs/validation.md,
-/// "Mesh convergence", joint penalty 40 E, selective mass β = 15): the smoothed peaks of
-/// the seven meshes span 118.5–120.8 kN (the default [4, 2] grid 120.8 kN); the band is
-/// their middle, 119.7 kN, ± 3 %.
+/// "Mesh convergence", joint penalty 40 E, selective mass "auto"): the smoothed peaks of
+/// the seven meshes span 118.3–120.8 kN (the default [6, 3] grid 120.3 kN); the band is
+/// their middle, 119.6 kN, ± 3 %.
 #[test]
 fn j7d_default_mesh_peak_in_the_converged_band() {
     let (peak, at, _, _) = wall("j7d.rhai", &["push=3*mm"]);
     assert!(
-        (peak / 119.7 - 1.0).abs() < 0.03,
+        (peak / 119.6 - 1.0).abs() < 0.03,
         "J7D peak {peak:.1} kN at {at:.2} mm"
     );
 }
 
 /// J4D at the default mesh, on the plateau before its first diagonal crack: the force at
 /// 2 mm (averaged over ±0.125 mm) is that of the default-mesh run pushed 3 mm in the
-/// penalty series of docs/validation.md ("Joint penalty", 40 E with β = 15: 65.2 kN),
-/// ± 3 %. The seven meshes of "Mesh convergence" span 60.9–64.6 kN; the default grid lies
-/// at the top of that band, about 6 % above the finest grid, so this band is the
-/// default's value, not the converged one. (The peak after that crack depends on the
-/// mesh and is not asserted here.)
+/// penalty series of docs/validation.md ("Joint penalty", 40 E with "auto": 64.3 kN),
+/// ± 3 %. The seven meshes of "Mesh convergence" span 61.1–65.1 kN; the default [6, 3]
+/// grid lies 4 % above the finest grid, so this band is the default's value, not the
+/// converged one. (The peak after that crack depends on the mesh and is not asserted
+/// here.)
 #[test]
 fn j4d_default_mesh_force_at_2_mm_in_the_converged_band() {
     let (_, _, rec, warnings) = wall("j4d.rhai", &["push=2.5*mm"]);
@@ -140,7 +142,7 @@ fn j4d_default_mesh_force_at_2_mm_in_the_converged_band() {
     let d_mm: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
     let f2 = fdem::output::peak::moving_magnitude_at(&f, &d_mm, 0.125, 2.0).unwrap() / 1e3;
     assert!(
-        (f2 / 65.2 - 1.0).abs() < 0.03,
+        (f2 / 64.3 - 1.0).abs() < 0.03,
         "J4D force at 2 mm {f2:.1} kN"
     );
 }
