@@ -104,9 +104,11 @@ fn tu_eindhoven_geometry(variant, law, size) {
 /// stay elastic; default all), unit_cracks ("everywhere", or "middle": only the vertical
 /// middle line of each unit, Lourenço's potential cracks), peak_strain (k: the units'
 /// peak compressive strains k fc/E, default 2, assumed), numerics (a map for s.numerics; here
-/// penalty defaults to 40 and selective_mass to "auto", from the penalty study and the selective
-/// mass section of docs/validation.md (F(2 mm) 2.6 % below its stiff limit, the smallest β
-/// of 3, 7, 15, 31, … with which the triangles set Δt: 31 on the [6, 3] grid), and dt_safety to 0.8 and mass_scaling to 2, both from the speed–accuracy
+/// penalty defaults to 40 and selective_mass to "auto", from the penalty study and the
+/// selective mass section of docs/validation.md (F(2 mm) 2.6 % below its stiff limit on
+/// the [4, 2] grid, a few per cent on [6, 3]; "auto" takes the smallest β of 3, 7, 15,
+/// 31, … with which the triangles set Δt: 31 on the [6, 3] grid), and dt_safety to 0.8
+/// and mass_scaling to 2, both from the speed–accuracy
 /// sweep of docs/speed-accuracy.md (the steel–steel contact penalty is lowered so that
 /// contact does not set Δt; J4D's peak moved by under 0.5 % between dt_safety 0.3 and 0.8,
 /// and by 2 % without the mass scaling); insert_cracks keeps the lumped mass and 10 E
@@ -119,7 +121,7 @@ fn tu_eindhoven_test(s, variant, o) {
     check_options(o, "typologies::tu_eindhoven_test", [],
                   ["law", "mesh", "rate", "push", "vertical", "damping", "fracturable", "numerics", "works",
                    "unit_cracks", "peak_strain"]);
-    // joint penalty 40 E: the plateau lies within about 3 % of its stiff limit
+    // joint penalty 40 E: the plateau lies within a few per cent of its stiff limit
     // (docs/validation.md, "Joint penalty"); selective mass "auto": the node copies'
     // relative motion carries (1 + β) × its mass with the smallest β of the ladder that lets
     // the triangles, not that penalty, set Δt (docs/method.md, docs/validation.md,
