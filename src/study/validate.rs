@@ -310,8 +310,14 @@ fn write_page(
         .fold(0.0_f64, |a, b| a.max(-b))
         / 1e3;
     let _ = writeln!(md, "## Linear against nonlinear units\n\nThe paper finds about +25 % peak for J4D/J5D with linear-elastic units and no significant difference for J7D.\n\n| wall | nonlinear (kN) | linear (kN) | linear / nonlinear | paper |\n|---|---|---|---|---|\n| J4D/J5D | {pj:.1} | {pl:.1} | {:+.0} % | about +25 % |\n| J7D | {p7:.1} | {p7l:.1} | {:+.0} % | no significant difference |\n", 100.0 * (pl / pj - 1.0), 100.0 * (p7l / p7 - 1.0));
-    let grids = [("[4, 2]", "j4d_4x2", "j4d_linear_4x2"), ("[6, 3] (default)", "j4d", "j4d_linear"), ("[8, 4]", "j4d_8x4", "j4d_linear_8x4")];
-    let _ = writeln!(md, "The J4D ratio on three grids (linear units pushed 8 mm, the nonlinear runs of \"Mesh convergence\"): the linear peak comes after the plateau too, and moves with the mesh more than the nonlinear one.\n\n| grid | nonlinear (kN) | linear (kN) | linear / nonlinear |\n|---|---|---|---|");
+    let grids = [
+        ("[4, 2]", "j4d_4x2", "j4d_linear_4x2"),
+        ("[6, 3] (default)", "j4d", "j4d_linear"),
+        ("[8, 4]", "j4d_8x4", "j4d_linear_8x4"),
+        ("[12, 6]", "j4d_12x6", "j4d_linear_12x6"),
+        ("[16, 8]", "j4d_16x8", "j4d_linear_16x8"),
+    ];
+    let _ = writeln!(md, "The J4D ratio on five grids (linear units pushed 8 mm, the nonlinear runs of \"Mesh convergence\"): the linear peak comes after the plateau too, and moves with the mesh more than the nonlinear one.\n\n| grid | nonlinear (kN) | linear (kN) | linear / nonlinear |\n|---|---|---|---|");
     for (grid, n, l) in grids {
         let (pn, pl) = (pk(n), pk(l));
         let _ = writeln!(md, "| {grid} | {pn:.1} | {pl:.1} | {:.2} |", pl / pn);

@@ -58,6 +58,18 @@ pub(super) const CASES: &[Case] = &[
         "linear units, [8, 4] grid per unit",
     ),
     variant(
+        "j4d_linear_12x6",
+        J4D,
+        &[("law", "linear"), ("mesh", "[12, 6]"), ("push", "8*mm")],
+        "linear units, [12, 6] grid per unit",
+    ),
+    variant(
+        "j4d_linear_16x8",
+        J4D,
+        &[("law", "linear"), ("mesh", "[16, 8]"), ("push", "8*mm")],
+        "linear units, [16, 8] grid per unit",
+    ),
+    variant(
         "j4d_slow",
         J4D,
         &[("rate", "50*mm_s"), ("push", "8*mm")],
