@@ -142,10 +142,10 @@ pub fn section(
         "| limit as the element size halves, [4, 2] → [8, 4] → [16, 8] (Aitken) |".to_string(),
     );
     let limit = |v: &[f64]| {
-        extrapolated(HALVINGS.map(|k| v[k]))
-            .map_or("none (the changes do not shrink fast enough)".to_string(), |(l, u)| {
-                format!("{l:.1} ± {u:.1}")
-            })
+        extrapolated(HALVINGS.map(|k| v[k])).map_or(
+            "none (the changes do not shrink fast enough)".to_string(),
+            |(l, u)| format!("{l:.1} ± {u:.1}"),
+        )
     };
     for s in &SERIES {
         let f: Vec<f64> = s.ids.iter().map(|id| at(id)).collect();
@@ -205,15 +205,17 @@ pub const MAX_AITKEN_RATIO: f64 = 0.9;
 
 /// The limit of a sequence whose steps shrink geometrically, from its last three values
 /// (Aitken): `v∞ = v3 + d2 r / (1 − r)` with `d1 = v2 − v1`, `d2 = v3 − v2`, `r = d2/d1`,
-/// and the correction `|d2 r / (1 − r)|` as its uncertainty; `None` unless
-/// `0 < r ≤ MAX_AITKEN_RATIO`: steps that shrink more slowly put the limit at many times
-/// the last step, on a ratio that two rounded values cannot pin down.
+/// and as its uncertainty the larger of the correction `|d2 r / (1 − r)|` and the last step
+/// `|d2|` (three values cannot show that the steps go on shrinking as fast as the first
+/// pair suggests); `None` unless `0 < r ≤ MAX_AITKEN_RATIO`: steps that shrink more
+/// slowly put the limit at many times the last step, on a ratio that two rounded values
+/// cannot pin down.
 pub fn extrapolated([v1, v2, v3]: [f64; 3]) -> Option<(f64, f64)> {
     let (d1, d2) = (v2 - v1, v3 - v2);
     let r = d2 / d1;
     (r > 0.0 && r <= MAX_AITKEN_RATIO).then(|| {
         let c = d2 * r / (1.0 - r);
-        (v3 + c, c.abs())
+        (v3 + c, c.abs().max(d2.abs()))
     })
 }
 
@@ -291,11 +293,14 @@ Every crack element, in the mortar joints and inside the units, is elastic with 
 mod tests {
     use super::*;
 
-    /// 1 − 2⁻ⁿ: steps halve, the limit is 1 and the last correction 0.125.
+    /// 1 − 2⁻ⁿ: steps halve, the limit is 1 and the last correction 0.125; steps that
+    /// shrink tenfold keep the last step, not the smaller correction, as the uncertainty.
     #[test]
     fn aitken_finds_the_limit_of_halving_steps() {
         let (lim, u) = extrapolated([0.5, 0.75, 0.875]).unwrap();
         assert!((lim - 1.0).abs() < 1e-12 && (u - 0.125).abs() < 1e-12);
+        let (lim, u) = extrapolated([0.0, 1.0, 1.1]).unwrap();
+        assert!((lim - 1.1 - 0.1 / 9.0).abs() < 1e-12 && (u - 0.1).abs() < 1e-12);
         assert_eq!(extrapolated([1.0, 2.0, 4.0]), None);
         assert_eq!(extrapolated([1.0, 2.0, 1.5]), None);
         // a ratio of 0.95 would put the limit 19 last steps further: not extrapolated

@@ -9,9 +9,21 @@ const ROWS: [(&str, &str, &str, &str, &str); 7] = [
     ("j4d_lumped", "J4D", "[6, 3]", "0 (lumped)", "to 24 mm"),
     ("j4d_beta3", "J4D", "[6, 3]", "3", "to 8 mm"),
     ("j4d_beta15", "J4D", "[6, 3]", "15", "to 8 mm"),
-    ("j4d_selective", "J4D", "[6, 3]", "auto (default)", "to 24 mm"),
+    (
+        "j4d_selective",
+        "J4D",
+        "[6, 3]",
+        "auto (default)",
+        "to 24 mm",
+    ),
     ("j7d_lumped", "J7D", "[6, 3]", "0 (lumped)", "to 8 mm"),
-    ("j7d_selective", "J7D", "[6, 3]", "auto (default)", "to 8 mm"),
+    (
+        "j7d_selective",
+        "J7D",
+        "[6, 3]",
+        "auto (default)",
+        "to 8 mm",
+    ),
     (
         "j4d_4x2_beta15",
         "J4D",
@@ -51,7 +63,9 @@ pub fn section(results: &[(&Case, Outcome)]) -> String {
     let (j4, j4l) = (get("j4d_selective"), get("j4d_lumped"));
     let (j7, j7l) = (get("j7d_selective"), get("j7d_lumped"));
     let old = get("j4d_4x2_beta15");
-    let chosen = j4.beta_chosen.map_or("the default β".to_string(), |b| format!("the β = {b:.0} that \"auto\" chose"));
+    let chosen = j4.beta_chosen.map_or("the default β".to_string(), |b| {
+        format!("the β = {b:.0} that \"auto\" chose")
+    });
     let pct = |a: f64, b: f64| 100.0 * (a / b - 1.0);
     let (p4, p4l) = (peak(j4).0, peak(j4l).0);
     let _ = writeln!(

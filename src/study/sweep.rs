@@ -121,9 +121,8 @@ const FORCED_DT: &[(&str, f64)] = &[("dt_2x", 2.0), ("dt_4x", 4.0)];
 /// `c` with its Δt forced to `k` × `dt_crit` (s), made when the sweep reaches it so that the
 /// factor in its label stays true whatever Δt_crit the defaults give.
 fn forced(c: &Case, k: f64, dt_crit: f64) -> &'static Case {
-    let numerics: &'static str = Box::leak(
-        format!("#{{ dt: {:e}, selective_mass: 15.0 }}", k * dt_crit).into(),
-    );
+    let numerics: &'static str =
+        Box::leak(format!("#{{ dt: {:e}, selective_mass: 15.0 }}", k * dt_crit).into());
     let sets: &'static [(&str, &str)] =
         Box::leak(vec![PUSH, BASE_MESH, ("numerics", numerics)].into());
     let label: &'static str = Box::leak(format!("Δt = {k} × Δt_crit (forced)").into());

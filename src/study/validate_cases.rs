@@ -529,7 +529,10 @@ pub(super) const CASES: &[Case] = &[
     variant(
         "j4d_4x2_beta15",
         J4D,
-        &[("mesh", "[4, 2]"), ("numerics", "#{ selective_mass: 15.0 }")],
+        &[
+            ("mesh", "[4, 2]"),
+            ("numerics", "#{ selective_mass: 15.0 }"),
+        ],
         "the [4, 2] grid with β = 15 (the defaults until 17 December 2026), to 24 mm",
     ),
 ];
