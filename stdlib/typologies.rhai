@@ -139,7 +139,7 @@ fn tu_eindhoven_test(s, variant, o) {
     s.numerics(numerics);
     let law = if "law" in o { o.law } else { "nonlinear" };
     // [6, 3]: the coarsest structured grid on which the held J4D peak has settled
-    // (docs/validation.md, "Mesh convergence"; [4, 2] until 17 December 2026)
+    // (docs/validation.md, "Mesh convergence"; [4, 2] before 16 December 2026)
     let mesh = if "mesh" in o { o.mesh } else { [6, 3] };
     let rate = if "rate" in o { o.rate } else { 0.1 };
     let push = if "push" in o { o.push } else { 0.008 };

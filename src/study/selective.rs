@@ -28,7 +28,7 @@ const ROWS: [(&str, &str, &str, &str, &str); 7] = [
         "j4d_4x2_beta15",
         "J4D",
         "[4, 2]",
-        "15 (the default until 17 Dec 2026, with this grid)",
+        "15 (the default until the [6, 3] switch of 16 Dec 2026, with this grid)",
         "to 24 mm",
     ),
 ];

@@ -231,7 +231,7 @@ pub(super) const CASES: &[Case] = &[
         "j4d_4x2",
         J4D,
         &[("mesh", "[4, 2]"), ("push", "6*mm")],
-        "[4, 2] grid per unit (the default until 17 December 2026)",
+        "[4, 2] grid per unit (the default until the [6, 3] switch of 16 December 2026)",
     ),
     variant(
         "j4d_8x4",
@@ -248,7 +248,8 @@ pub(super) const CASES: &[Case] = &[
     variant(
         "j4d_rig_3e8_4x2",
         J4D,
-        // 8 mm like the default row: this grid's rig peak came at 7 mm before 17 December 2026
+        // 8 mm like the default row: this grid's rig peak came at 7 mm before the [6, 3]
+        // switch of 16 December 2026
         &[("vertical", "3e8"), ("mesh", "[4, 2]"), ("push", "8*mm")],
         "rig 3e8 N/m, [4, 2] grid per unit",
     ),
@@ -274,7 +275,7 @@ pub(super) const CASES: &[Case] = &[
         "j7d_4x2",
         J7D,
         &[("mesh", "[4, 2]"), ("push", "4*mm")],
-        "[4, 2] grid per unit (the default until 17 December 2026)",
+        "[4, 2] grid per unit (the default until the [6, 3] switch of 16 December 2026)",
     ),
     variant(
         "j7d_8x4",
@@ -533,6 +534,6 @@ pub(super) const CASES: &[Case] = &[
             ("mesh", "[4, 2]"),
             ("numerics", "#{ selective_mass: 15.0 }"),
         ],
-        "the [4, 2] grid with β = 15 (the defaults until 17 December 2026), to 24 mm",
+        "the [4, 2] grid with β = 15 (the defaults until the [6, 3] switch of 16 December 2026), to 24 mm",
     ),
 ];
