@@ -114,7 +114,7 @@ pub fn section(
 ) -> Result<String> {
     let get = |id: &str| super::validate::get(results, id);
     let mut md = String::new();
-    let _ = writeln!(md, "## Mesh convergence: the curve to {PLATEAU_MM} mm, and the peak after it\n\nEvery wall on seven meshes, with everything else at its default (J4D pushed 6 to 8 mm, J4D on the rig 5 to 8 mm, J7D 4 to 8 mm). F({PLATEAU_MM} mm) is the force at {PLATEAU_MM} mm of top displacement, averaged over ±0.125 mm like the peaks: a point of the curve where J4D is on its plateau, before its force first drops as head joints, interior bed joints and units begin to break. The peak is the page's smoothed peak.\n");
+    let _ = writeln!(md, "## Mesh convergence: the curve to {PLATEAU_MM} mm, and the peak after it\n\nEvery wall on seven meshes, with everything else at its default (J4D pushed 6 to 8 mm, J4D on the rig 8 mm, J7D 4 to 8 mm). F({PLATEAU_MM} mm) is the force at {PLATEAU_MM} mm of top displacement, averaged over ±0.125 mm like the peaks: a point of the curve where J4D is on its plateau, before its force first drops as head joints, interior bed joints and units begin to break. The peak is the page's smoothed peak.\n");
     let mut head = String::from("| mesh |");
     let mut rule = String::from("|---|");
     for s in &SERIES {

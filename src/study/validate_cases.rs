@@ -226,7 +226,8 @@ pub(super) const CASES: &[Case] = &[
         record: false,
         analysis: None,
     },
-    // mesh convergence (src/study/convergence.rs): J4D rigid and on a 3e8 N/m rig, J7D
+    // mesh convergence (src/study/convergence.rs): J4D rigid and on a 3e8 N/m rig, J7D;
+    // the rig runs go to 8 mm, since their second rise can peak past 5 mm
     variant(
         "j4d_4x2",
         J4D,
@@ -248,27 +249,25 @@ pub(super) const CASES: &[Case] = &[
     variant(
         "j4d_rig_3e8_4x2",
         J4D,
-        // 8 mm like the default row: this grid's rig peak came at 7 mm before the [6, 3]
-        // switch of 16 December 2026
         &[("vertical", "3e8"), ("mesh", "[4, 2]"), ("push", "8*mm")],
         "rig 3e8 N/m, [4, 2] grid per unit",
     ),
     variant(
         "j4d_rig_3e8_8x4",
         J4D,
-        &[("vertical", "3e8"), ("mesh", "[8, 4]"), ("push", "5*mm")],
+        &[("vertical", "3e8"), ("mesh", "[8, 4]"), ("push", "8*mm")],
         "rig 3e8 N/m, [8, 4] grid per unit",
     ),
     variant(
         "j4d_rig_3e8_delaunay",
         J4D,
-        &[("vertical", "3e8"), ("mesh", "40*mm"), ("push", "5*mm")],
+        &[("vertical", "3e8"), ("mesh", "40*mm"), ("push", "8*mm")],
         "rig 3e8 N/m, Delaunay 40 mm",
     ),
     variant(
         "j4d_rig_3e8_delaunay_30",
         J4D,
-        &[("vertical", "3e8"), ("mesh", "30*mm"), ("push", "5*mm")],
+        &[("vertical", "3e8"), ("mesh", "30*mm"), ("push", "8*mm")],
         "rig 3e8 N/m, Delaunay 30 mm",
     ),
     variant(
@@ -305,7 +304,7 @@ pub(super) const CASES: &[Case] = &[
     variant(
         "j4d_rig_3e8_12x6",
         J4D,
-        &[("vertical", "3e8"), ("mesh", "[12, 6]"), ("push", "5*mm")],
+        &[("vertical", "3e8"), ("mesh", "[12, 6]"), ("push", "8*mm")],
         "rig 3e8 N/m, [12, 6] grid per unit",
     ),
     variant(
@@ -323,7 +322,7 @@ pub(super) const CASES: &[Case] = &[
     variant(
         "j4d_rig_3e8_16x8",
         J4D,
-        &[("vertical", "3e8"), ("mesh", "[16, 8]"), ("push", "5*mm")],
+        &[("vertical", "3e8"), ("mesh", "[16, 8]"), ("push", "8*mm")],
         "rig 3e8 N/m, [16, 8] grid per unit",
     ),
     variant(
