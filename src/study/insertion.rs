@@ -43,8 +43,8 @@ pub fn section(results: &[(&Case, Outcome)]) -> String {
     let get = |id: &str| super::validate::get(results, id);
     let at = |id: &str| plateau_force(get(id));
     let mut md = String::new();
-    let _ = writeln!(md, "## Crack elements inserted on demand\n\nThe same walls with `--set 'numerics=#{{ insert_cracks: true }}'` (`docs/method.md`): each unit is a continuum until the stress of two triangles on an edge reaches the crack law's strength, and only then does a crack element take part there, so the units have neither the penalty's compliance nor crack elements that soften all over before one crack forms. The mortar joints are unchanged. Pushed like the mesh convergence runs (J4D 6 mm, J7D 4 mm), J4D on the default mesh to collapse and J7D on it 6 mm.\n");
-    let _ = writeln!(md, "| mesh | J4D: F({PLATEAU_MM} mm) (kN) | J4D: peak (kN at mm) | J7D: F({PLATEAU_MM} mm) (kN) | J7D: peak (kN at mm) | J4D wall time (s), inserted / intrinsic |\n|---|---|---|---|---|---|");
+    let _ = writeln!(md, "## Crack elements inserted on demand\n\nThe same walls with `--set 'numerics=#{{ insert_cracks: true }}'` (`docs/method.md`): each unit is a continuum until the stress of two triangles on an edge reaches the crack law's strength, and only then does a crack element take part there, so the units have neither the penalty's compliance nor crack elements that soften all over before one crack forms. The mortar joints are unchanged. J4D is pushed 8 mm (with insertion its peak comes as late as 7 mm) and J7D 4 mm, J4D on the default mesh to collapse and J7D on it 6 mm; the intrinsic J4D runs whose times the last column compares are those of \"Mesh convergence\", pushed 6 mm.\n");
+    let _ = writeln!(md, "| mesh | J4D: F({PLATEAU_MM} mm) (kN) | J4D: peak (kN at mm) | J7D: F({PLATEAU_MM} mm) (kN) | J7D: peak (kN at mm) | J4D wall time (s), inserted (8 mm) / intrinsic (6 mm) |\n|---|---|---|---|---|---|");
     for (k, mesh) in MESHES.iter().take(J4D.len()).enumerate() {
         let ((p4, d4), (p7, d7)) = (peak(get(J4D[k])), peak(get(J7D[k])));
         let time = match J4D_INTRINSIC[k] {

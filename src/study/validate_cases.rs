@@ -374,7 +374,8 @@ pub(super) const CASES: &[Case] = &[
         &[("numerics", "#{ penalty: 80.0 }"), ("push", "3*mm")],
         "joint penalty 80 E",
     ),
-    // crack elements inserted on demand (src/study/insertion.rs): the same meshes and penalties
+    // crack elements inserted on demand (src/study/insertion.rs): the same meshes and
+    // penalties; J4D to 8 mm, since its peaks with insertion come as late as 7 mm
     variant(
         "j4d_ins",
         J4D,
@@ -384,25 +385,25 @@ pub(super) const CASES: &[Case] = &[
     variant(
         "j4d_ins_4x2",
         J4D,
-        &[("numerics", INSERT), ("mesh", "[4, 2]"), ("push", "6*mm")],
+        &[("numerics", INSERT), ("mesh", "[4, 2]"), ("push", "8*mm")],
         "inserted, [4, 2] grid per unit",
     ),
     variant(
         "j4d_ins_8x4",
         J4D,
-        &[("numerics", INSERT), ("mesh", "[8, 4]"), ("push", "6*mm")],
+        &[("numerics", INSERT), ("mesh", "[8, 4]"), ("push", "8*mm")],
         "inserted, [8, 4] grid per unit",
     ),
     variant(
         "j4d_ins_delaunay",
         J4D,
-        &[("numerics", INSERT), ("mesh", "40*mm"), ("push", "6*mm")],
+        &[("numerics", INSERT), ("mesh", "40*mm"), ("push", "8*mm")],
         "inserted, Delaunay 40 mm",
     ),
     variant(
         "j4d_ins_delaunay_30",
         J4D,
-        &[("numerics", INSERT), ("mesh", "30*mm"), ("push", "6*mm")],
+        &[("numerics", INSERT), ("mesh", "30*mm"), ("push", "8*mm")],
         "inserted, Delaunay 30 mm",
     ),
     variant(
