@@ -5,8 +5,9 @@ use super::convergence::{band, plateau_force, MESHES, PLATEAU_MM};
 use std::fmt::Write as _;
 
 /// J4D and J7D with insertion on the five meshes of the mesh convergence, in its order,
-/// and the intrinsic J4D runs of the same meshes pushed as far (none for the default
-/// [6, 3] mesh, whose intrinsic run goes to collapse with recording).
+/// and the intrinsic J4D runs of the same meshes, those of the mesh convergence (pushed
+/// 6 mm, the inserted ones 8 mm; none for the default [6, 3] mesh, whose intrinsic run goes
+/// to collapse with recording).
 const J4D: [&str; 5] = [
     "j4d_ins_4x2",
     "j4d_ins",
