@@ -96,7 +96,8 @@ fn tu_eindhoven_geometry(variant, law, size) {
 
 /// The TU Eindhoven test: pre-compression over 10 ms, held, then the top beam is pushed
 /// horizontally with its rotation prevented. Options (all optional): law ("nonlinear"),
-/// mesh ([6, 3] per unit, the coarsest grid on which J4D's peak has settled; or an element size in m), rate (m/s, 0.1), push (m, 8 mm),
+/// mesh ([6, 3] per unit, the coarsest grid on which J4D's peak has settled; or an
+/// element size in m), rate (m/s, 0.1), push (m, 8 mm),
 /// vertical ("hold": the top beam cannot move vertically, as in the test; "free": the
 /// pre-compression stays constant; a number: the vertical stiffness of the rig in N/m,
 /// an elastic layer between the beam and a held top), damping (mass damping of the push, 1/s, 20),

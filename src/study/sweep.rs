@@ -10,10 +10,26 @@ use std::path::Path;
 const J4D: &str = "scripts/j4d.rhai";
 const PUSH: (&str, &str) = ("push", "6*mm");
 /// The sweep's base grid: [4, 2], the walls' default until the [6, 3] switch of
-/// 16 December 2026 and the cheapest grid of the front; a row's own mesh replaces it (a later `--set` wins). Rows
-/// that set `numerics` give β = 15 unless they study it, so that `"auto"` (which takes 15
-/// on this grid at 40 E) cannot change with their penalty.
+/// 16 December 2026 and the cheapest grid of the front; a row's own mesh replaces it (a
+/// later `--set` wins).
 const BASE_MESH: (&str, &str) = ("mesh", "[4, 2]");
+
+/// The base's selective mass, β = 15: rows that set `numerics` carry it unless they study
+/// β, so that `"auto"` (which takes 15 on the base grid at 40 E) cannot change with their
+/// other settings. `numerics!()` is the map of β alone, `numerics!("k: v")` adds entries.
+macro_rules! base_beta {
+    () => {
+        "selective_mass: 15.0"
+    };
+}
+macro_rules! numerics {
+    () => {
+        concat!("#{ ", base_beta!(), " }")
+    };
+    ($entries:literal) => {
+        concat!("#{ ", $entries, ", ", base_beta!(), " }")
+    };
+}
 
 /// A case of `script` pushed as `push`, with `--set` values.
 macro_rules! case_of {
@@ -40,36 +56,36 @@ const CASES: &[Case] = &[
         "default",
         "sweep base: [4, 2] grid, dt_safety 0.8, mass scaling 2, joint penalty 40 E, selective mass 15 (the defaults until the [6, 3] switch of 16 Dec 2026), 100 mm/s, contact 1",
     ),
-    case!("mesh_2x1", "mesh: [2, 1] grid per unit", "mesh" => "[2, 1]", "numerics" => "#{ selective_mass: 15.0 }"),
-    case!("mesh_delaunay_60", "mesh: Delaunay 60 mm", "mesh" => "60*mm", "numerics" => "#{ selective_mass: 15.0 }"),
-    case!("mesh_delaunay", "mesh: Delaunay 40 mm", "mesh" => "40*mm", "numerics" => "#{ selective_mass: 15.0 }"),
-    case!("mesh_delaunay_27", "mesh: Delaunay 27 mm", "mesh" => "27*mm", "numerics" => "#{ selective_mass: 15.0 }"),
+    case!("mesh_2x1", "mesh: [2, 1] grid per unit", "mesh" => "[2, 1]", "numerics" => numerics!()),
+    case!("mesh_delaunay_60", "mesh: Delaunay 60 mm", "mesh" => "60*mm", "numerics" => numerics!()),
+    case!("mesh_delaunay", "mesh: Delaunay 40 mm", "mesh" => "40*mm", "numerics" => numerics!()),
+    case!("mesh_delaunay_27", "mesh: Delaunay 27 mm", "mesh" => "27*mm", "numerics" => numerics!()),
     j4d!("rate_50", "loading rate 50 mm/s", "rate" => "50*mm_s"),
     j4d!("rate_200", "loading rate 200 mm/s", "rate" => "200*mm_s"),
     j4d!("rate_400", "loading rate 400 mm/s", "rate" => "400*mm_s"),
-    j4d!("safety_0.3", "dt_safety 0.3", "numerics" => "#{ dt_safety: 0.3, selective_mass: 15.0 }"),
-    j4d!("safety_0.5", "dt_safety 0.5", "numerics" => "#{ dt_safety: 0.5, selective_mass: 15.0 }"),
-    j4d!("safety_1.0", "dt_safety 1.0", "numerics" => "#{ dt_safety: 1.0, selective_mass: 15.0 }"),
+    j4d!("safety_0.3", "dt_safety 0.3", "numerics" => numerics!("dt_safety: 0.3")),
+    j4d!("safety_0.5", "dt_safety 0.5", "numerics" => numerics!("dt_safety: 0.5")),
+    j4d!("safety_1.0", "dt_safety 1.0", "numerics" => numerics!("dt_safety: 1.0")),
     // their Δt is set when the sweep reaches them, from the default run's Δt_crit (FORCED_DT)
     j4d!("dt_2x", "Δt forced (label set from FORCED_DT)",),
     j4d!("dt_4x", "Δt forced (label set from FORCED_DT)",),
     j4d!("rate_800", "loading rate 800 mm/s", "rate" => "800*mm_s"),
-    j4d!("penalty_5", "joint penalty 5 E", "numerics" => "#{ penalty: 5.0, selective_mass: 15.0 }"),
-    j4d!("penalty_10", "joint penalty 10 E", "numerics" => "#{ penalty: 10.0, selective_mass: 15.0 }"),
-    j4d!("penalty_20", "joint penalty 20 E", "numerics" => "#{ penalty: 20.0, selective_mass: 15.0 }"),
-    j4d!("penalty_80", "joint penalty 80 E", "numerics" => "#{ penalty: 80.0, selective_mass: 15.0 }"),
+    j4d!("penalty_5", "joint penalty 5 E", "numerics" => numerics!("penalty: 5.0")),
+    j4d!("penalty_10", "joint penalty 10 E", "numerics" => numerics!("penalty: 10.0")),
+    j4d!("penalty_20", "joint penalty 20 E", "numerics" => numerics!("penalty: 20.0")),
+    j4d!("penalty_80", "joint penalty 80 E", "numerics" => numerics!("penalty: 80.0")),
     j4d!("inserted", "unit cracks inserted on demand (insert_cracks; lumped mass, joint penalty 10 E)", "numerics" => "#{ insert_cracks: true }"),
     j4d!("inserted_penalty_40", "unit cracks inserted on demand, joint penalty 40 E", "numerics" => "#{ insert_cracks: true, penalty: 40.0 }"),
-    j4d!("contact_0.3", "contact penalty 0.3 E", "numerics" => "#{ contact_penalty: 0.3, selective_mass: 15.0 }"),
-    j4d!("contact_10", "contact penalty 10 E", "numerics" => "#{ contact_penalty: 10.0, selective_mass: 15.0 }"),
-    j4d!("elastic_units", "fidelity: every unit elastic (only mortar joints crack)", "fracturable" => "[]", "numerics" => "#{ selective_mass: 15.0 }"),
-    j4d!("mass_1", "no mass scaling (Δt / 1.41)", "numerics" => "#{ mass_scaling: 1.0, selective_mass: 15.0 }"),
+    j4d!("contact_0.3", "contact penalty 0.3 E", "numerics" => numerics!("contact_penalty: 0.3")),
+    j4d!("contact_10", "contact penalty 10 E", "numerics" => numerics!("contact_penalty: 10.0")),
+    j4d!("elastic_units", "fidelity: every unit elastic (only mortar joints crack)", "fracturable" => "[]", "numerics" => numerics!()),
+    j4d!("mass_1", "no mass scaling (Δt / 1.41)", "numerics" => numerics!("mass_scaling: 1.0")),
     j4d!("selective_0", "lumped mass (selective mass 0)", "numerics" => "#{ selective_mass: 0.0 }"),
     j4d!("selective_3", "selective mass 3", "numerics" => "#{ selective_mass: 3.0 }"),
     j4d!("penalty_10_selective_3", "joint penalty 10 E, selective mass 3 (the defaults until 16 Dec 2026)", "numerics" => "#{ penalty: 10.0, selective_mass: 3.0 }"),
     j4d!("penalty_10_lumped", "joint penalty 10 E, lumped mass (the defaults until 15 Dec 2026)", "numerics" => "#{ penalty: 10.0, selective_mass: 0.0 }"),
-    j4d!("mass_4", "mass scaling 4 (Δt × 1.41)", "numerics" => "#{ mass_scaling: 4.0, selective_mass: 15.0 }"),
-    j4d!("mass_16", "mass scaling 16 (Δt × 2.83)", "numerics" => "#{ mass_scaling: 16.0, selective_mass: 15.0 }"),
+    j4d!("mass_4", "mass scaling 4 (Δt × 1.41)", "numerics" => numerics!("mass_scaling: 4.0")),
+    j4d!("mass_16", "mass scaling 16 (Δt × 2.83)", "numerics" => numerics!("mass_scaling: 16.0")),
     j4d!("damping_0", "no mass damping in the push (default 20 /s)", "damping" => "0.0"),
     j4d!("damping_5", "mass damping 5 /s", "damping" => "5.0"),
     j4d!("damping_100", "mass damping 100 /s", "damping" => "100.0"),
@@ -80,7 +96,7 @@ const CASES: &[Case] = &[
         sets: &[
             PUSH,
             BASE_MESH,
-            ("numerics", "#{ selective_mass: 15.0 }"),
+            ("numerics", numerics!()),
             ("threshold", "0.8"),
         ],
         label: "fidelity: fracturable only where an elastic screening run reached 0.8 × the strength (time includes the screening run)",
@@ -122,7 +138,7 @@ const FORCED_DT: &[(&str, f64)] = &[("dt_2x", 2.0), ("dt_4x", 4.0)];
 /// factor in its label stays true whatever Δt_crit the defaults give.
 fn forced(c: &Case, k: f64, dt_crit: f64) -> &'static Case {
     let numerics: &'static str =
-        Box::leak(format!("#{{ dt: {:e}, selective_mass: 15.0 }}", k * dt_crit).into());
+        Box::leak(format!("#{{ dt: {:e}, {} }}", k * dt_crit, base_beta!()).into());
     let sets: &'static [(&str, &str)] =
         Box::leak(vec![PUSH, BASE_MESH, ("numerics", numerics)].into());
     let label: &'static str = Box::leak(format!("Δt = {k} × Δt_crit (forced)").into());
