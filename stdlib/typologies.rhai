@@ -127,7 +127,7 @@ fn tu_eindhoven_test(s, variant, o) {
     // relative motion carries (1 + β) × its mass with the smallest β of the ladder that lets
     // the triangles, not that penalty, set Δt (docs/method.md, docs/validation.md,
     // "Selective mass scaling")
-    let numerics = #{ dt_safety: 0.8, mass_scaling: 2.0, penalty: 40.0, selective_mass: "auto" };
+    let numerics = #{ dt_safety: 0.8, mass_scaling: 2.0, penalty: 40.0, selective_mass: "auto", contact_floor: 0.1 };
     if "numerics" in o {
         numerics += o.numerics;
         // inserted cracks tie the node copies instead, with the lumped mass, and keep the

@@ -414,6 +414,11 @@ impl ModelBuilder {
                 n.selective_mass
             ));
         }
+        if let Some(f) = n.contact_floor.filter(|f| !(*f > 0.0 && *f <= 1.0)) {
+            return bad(format!(
+                "numerics contact_floor {f} must lie in (0, 1]: the fraction of the contact penalty a pair may be lowered to"
+            ));
+        }
         if !(n.insert_at > 0.0 && n.insert_at <= 1.0) {
             return bad(format!(
                 "numerics insert_at {} must lie in (0, 1]: the fraction of the strength at which a crack element is inserted",

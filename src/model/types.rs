@@ -168,6 +168,12 @@ pub struct Numerics {
     /// elements' critical step to the value that bound allows, instead of shrinking Δt
     /// (the run reports each lowered pair). Off: the contact bound sets Δt.
     pub cap_contact_penalty: bool,
+    /// With `cap_contact_penalty`: the fraction of the requested contact penalty that a
+    /// pair may be lowered to, and is lowered to when it would need less (its bound at
+    /// that penalty then sets Δt). `None`: 0.1 for a pair whose free faces touch at the
+    /// start (dry joints) and 0.02 for the others, and a pair that would need less keeps
+    /// its penalty and sets Δt.
+    pub contact_floor: Option<f64>,
     /// Tangential contact stiffness as a fraction of the normal penalty.
     pub tangential_factor: f64,
     /// Damping ratio of the normal contact spring.
@@ -217,6 +223,7 @@ impl Default for Numerics {
             penalty_factor: 10.0,
             contact_penalty_factor: 1.0,
             cap_contact_penalty: true,
+            contact_floor: None,
             tangential_factor: 0.5,
             contact_damping: 0.2,
             contact_buffer: None,

@@ -45,7 +45,7 @@ pub fn check_report(name: &str, sim: &Simulation, timed: Option<(f64, u64)>) -> 
     let m = &sim.model;
     let (inside, between) = m.joint_counts();
     let duration: f64 = m.phases.iter().map(|p| p.duration).sum();
-    let steps = (duration / sim.dt).ceil();
+    let steps = sim.planned_steps();
     let threads = rayon::current_num_threads();
     let (seconds, basis) = match timed {
         Some((per_step, n)) => (
@@ -60,7 +60,7 @@ pub fn check_report(name: &str, sim: &Simulation, timed: Option<(f64, u64)>) -> 
     let l = &sim.limit;
     format!(
         "{name}: {} blocks, {} nodes, {} triangles, {inside} crack elements in units, {between} bonded joints\n\
-         {name}: dt = {:.3e} s = {:.2} dt_crit (triangles {:.3e} s, with crack elements {:.3e} s, contact {:.3e} s; limited by {}{})\n\
+         {name}: dt = {:.3e} s = {:.2} dt_crit (triangles {:.3e} s, with crack elements {:.3e} s, contact {:.3e} s; limited by {}{}{})\n\
          {name}: {} phases, {:.4} s simulated = {:.3e} steps; about {:.0} s on {} threads ({basis}, and a script that stops the push at collapse shorter)",
         m.bodies.len(),
         m.nodes.len(),
@@ -72,6 +72,7 @@ pub fn check_report(name: &str, sim: &Simulation, timed: Option<(f64, u64)>) -> 
         l.dt_contact,
         l.limited_by,
         l.capped_note(),
+        sim.later_phase_steps(),
         m.phases.len(),
         duration,
         steps,

@@ -428,6 +428,7 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
             n.penalty_factor = num_or(&m, "penalty", n.penalty_factor)?;
             n.contact_penalty_factor = num_or(&m, "contact_penalty", n.contact_penalty_factor)?;
             n.cap_contact_penalty = bool_or(&m, "cap_contact_penalty", n.cap_contact_penalty)?;
+            n.contact_floor = get_num(&m, "contact_floor")?.or(n.contact_floor);
             n.tangential_factor = num_or(&m, "tangential", n.tangential_factor)?;
             n.contact_damping = num_or(&m, "contact_damping", n.contact_damping)?;
             n.contact_buffer = get_num(&m, "buffer")?.or(n.contact_buffer);

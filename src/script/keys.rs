@@ -167,6 +167,12 @@ pub const NUMERICS: &[Key] = &[
     k("penalty", "number", "× E", "10"),
     k("contact_penalty", "number", "× E", "1"),
     k("cap_contact_penalty", "bool", "", "true"),
+    k(
+        "contact_floor",
+        "number",
+        "× contact penalty",
+        "none: 0.1 (touching at the start) or 0.02, not clamped",
+    ),
     k("tangential", "number", "× normal contact penalty", "0.5"),
     k("contact_damping", "number", "fraction of critical", "0.2"),
     k("buffer", "number", "m", "0.1 × the smallest element"),

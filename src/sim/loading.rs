@@ -26,6 +26,28 @@ pub(crate) struct Loading {
     pub history_dofs: Vec<(u32, usize, usize)>,
 }
 
+/// The directions that each phase holds, as [`Loading`] will have them once the phase
+/// has started: the phases' motions replayed in order (a direction keeps what the last
+/// phase that named it set; a prescribed velocity holds it as a support does).
+pub(crate) fn held_by_phase(m: &Model) -> Vec<Vec<[bool; 2]>> {
+    let mut held = vec![[false; 2]; m.nodes.len()];
+    m.phases
+        .iter()
+        .map(|p| {
+            for mo in &p.motions {
+                for &n in &mo.nodes {
+                    for (d, dof) in mo.dof.iter().enumerate() {
+                        if let Some(dof) = dof {
+                            held[n as usize][d] = *dof != Dof::Free;
+                        }
+                    }
+                }
+            }
+            held.clone()
+        })
+        .collect()
+}
+
 impl Loading {
     /// Nothing prescribed, the model's initial load factors.
     pub fn new(m: &Model) -> Self {

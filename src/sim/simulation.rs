@@ -51,7 +51,10 @@ pub struct Simulation {
     pub(crate) contacts: Contacts,
     pub ledger: Ledger,
     pub dt: f64,
+    /// The step limit of the current phase (its `dt` is [`Self::dt`]).
     pub limit: StepLimit,
+    /// The step limit of every phase, from the directions each holds.
+    pub phase_limits: Vec<StepLimit>,
     /// Per-stage wall time, off unless [`Simulation::time_stages`] turned it on.
     pub(crate) clock: Option<StageClock>,
     /// Tied node groups of the crack elements inserted on demand.
@@ -84,22 +87,13 @@ impl Simulation {
             arrays,
             dt: 0.0,
             limit: Default::default(),
+            phase_limits: vec![],
             clock: None,
             model: model.clone(),
         };
-        let (chosen, steps) = if m.numerics.selective_auto {
-            let (beta, steps) = sim.choose_selective_mass();
-            (Some(beta), steps)
-        } else {
-            (None, sim.element_steps())
-        };
-        sim.limit = sim.critical_step(steps);
-        sim.limit.selective_mass_chosen = chosen;
-        sim.dt = m
-            .numerics
-            .dt
-            .unwrap_or(m.numerics.dt_safety * sim.limit.dt_crit);
-        sim.limit.dt = sim.dt;
+        sim.phase_limits = sim.phase_limits();
+        sim.limit = sim.phase_limits[0].clone();
+        sim.dt = sim.limit.dt;
         let steps = sim.planned_steps();
         if !(steps <= MAX_STEPS) {
             return Err(crate::FdemError::Invalid(format!(
@@ -116,8 +110,28 @@ impl Simulation {
         self.model
             .phases
             .iter()
-            .map(|p| (p.duration / self.dt).ceil())
+            .zip(&self.phase_limits)
+            .map(|(p, l)| (p.duration / l.dt).ceil())
             .sum()
+    }
+
+    /// "; phase `push`: dt = 1.373e-5 s (limited by triangles)" for every phase whose
+    /// step differs from the first phase's by more than 0.1 % (the directions it holds
+    /// differ), or "".
+    pub fn later_phase_steps(&self) -> String {
+        let first = self.phase_limits.first().map_or(0.0, |l| l.dt);
+        self.model
+            .phases
+            .iter()
+            .zip(&self.phase_limits)
+            .filter(|(_, l)| (l.dt - first).abs() > 1e-3 * first)
+            .map(|(p, l)| {
+                format!(
+                    "; phase `{}`: dt = {:.3e} s (limited by {})",
+                    p.name, l.dt, l.limited_by
+                )
+            })
+            .collect()
     }
 
     /// Internal forces per node (N): triangles and crack elements, without damping.

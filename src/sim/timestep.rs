@@ -1,5 +1,6 @@
 //! The critical time step: power iteration on the linearised system plus a contact bound.
 use super::arrays::gather;
+use super::loading::held_by_phase;
 use super::Simulation;
 use crate::model::MAX_AUTO_SELECTIVE_MASS;
 
@@ -72,6 +73,96 @@ fn crack_limited(dt_triangles: f64, dt_elements: f64) -> bool {
 }
 
 impl Simulation {
+    /// The step limit of every phase, each from the directions that phase holds (a held
+    /// direction cannot vibrate, so a stiff steel beam that a phase moves or holds as a
+    /// whole does not set that phase's step), with one β and one set of contact penalties
+    /// for the whole run: `selective_mass: "auto"` takes the largest β that any phase
+    /// needs, and contact is capped against the longest step, so the penalties do not
+    /// change between phases. Each limit's `dt` is `numerics.dt` or `dt_safety · dt_crit`.
+    pub(crate) fn phase_limits(&mut self) -> Vec<StepLimit> {
+        let m = self.model.clone();
+        let nn = m.nodes.len();
+        let mut sets: Vec<Vec<[bool; 2]>> = vec![];
+        let mut set_of_phase = vec![];
+        for h in held_by_phase(&m) {
+            let k = sets.iter().position(|s| *s == h).unwrap_or_else(|| {
+                sets.push(h);
+                sets.len() - 1
+            });
+            set_of_phase.push(k);
+        }
+        if sets.is_empty() {
+            sets.push(vec![[false; 2]; nn]);
+        }
+        let auto = m.numerics.selective_auto;
+        let mut steps = vec![];
+        for held in &sets {
+            self.loading.prescribed.clone_from(held);
+            let st = if auto {
+                self.choose_selective_mass().1
+            } else {
+                self.element_steps()
+            };
+            steps.push((self.selective.beta, st));
+        }
+        // a later phase may have raised β: the earlier ones are bounded again with it
+        let beta = self.selective.beta;
+        for (held, st) in sets.iter().zip(steps.iter_mut()) {
+            if st.0 != beta {
+                self.loading.prescribed.clone_from(held);
+                *st = (beta, self.element_steps());
+            }
+        }
+        let mut order: Vec<usize> = (0..sets.len()).collect();
+        order.sort_by(|&a, &b| steps[b].1 .1.total_cmp(&steps[a].1 .1));
+        let mut limits = vec![StepLimit::default(); sets.len()];
+        let mut capped = vec![];
+        for &k in &order {
+            self.loading.prescribed.clone_from(&sets[k]);
+            limits[k] = self.critical_step(steps[k].1);
+            // a later phase may lower a pair further: the factors multiply
+            for c in limits[k].capped.drain(..) {
+                match capped
+                    .iter_mut()
+                    .find(|p: &&mut CappedContact| p.solids == c.solids)
+                {
+                    Some(p) => p.factor *= c.factor,
+                    None => capped.push(c),
+                }
+            }
+        }
+        // a phase in which nothing free feels a stiffness takes the shortest step of the
+        // others, or the bound with nothing held if none has one
+        let shortest = limits
+            .iter()
+            .map(|l| l.dt_crit)
+            .fold(f64::INFINITY, f64::min);
+        if limits.iter().any(|l| !l.dt_crit.is_finite()) {
+            let fallback = if shortest.is_finite() {
+                limits.iter().find(|l| l.dt_crit == shortest).cloned()
+            } else {
+                self.loading.prescribed = vec![[false; 2]; nn];
+                let st = self.element_steps();
+                Some(self.critical_step(st))
+            };
+            for l in limits.iter_mut().filter(|l| !l.dt_crit.is_finite()) {
+                *l = fallback.clone().unwrap_or_default();
+            }
+        }
+        self.loading.prescribed = vec![[false; 2]; nn];
+        for l in &mut limits {
+            l.capped.clone_from(&capped);
+            l.selective_mass_chosen = auto.then_some(beta);
+            l.dt = m.numerics.dt.unwrap_or(m.numerics.dt_safety * l.dt_crit);
+        }
+        let of_phase: Vec<StepLimit> = set_of_phase.iter().map(|&k| limits[k].clone()).collect();
+        if of_phase.is_empty() {
+            limits
+        } else {
+            of_phase
+        }
+    }
+
     /// Estimates the critical step. `ω_max²` is the largest eigenvalue of `M⁻¹K`, found by
     /// power iteration with the Rayleigh quotient on finite differences of the internal
     /// forces at the reference state (supported directions held). Contact is bounded per
@@ -91,11 +182,8 @@ impl Simulation {
             for (k, b) in bounds.iter_mut().enumerate() {
                 // the bound goes as 1/sqrt(p): p · (b/Δt)² puts it at Δt
                 let factor = (*b / dt_elements).powi(2);
-                let floor = if touching[k] {
-                    MIN_CONTACT_CAP
-                } else {
-                    MIN_CONTACT_CAP_APART
-                };
+                let (floor, clamp) = self.contact_floor(touching[k]);
+                let factor = if clamp { factor.max(floor) } else { factor };
                 if (floor..1.0).contains(&factor) {
                     self.contacts.scale_penalty(k, factor);
                     let (a, c) = (k / ns, k % ns);
@@ -106,7 +194,12 @@ impl Simulation {
                             factor,
                         });
                     }
-                    *b = dt_elements;
+                    // a pair clamped at the floor sets Δt at its bound there
+                    *b = if factor > floor {
+                        dt_elements
+                    } else {
+                        *b / factor.sqrt()
+                    };
                 }
             }
         }
@@ -131,6 +224,30 @@ impl Simulation {
         }
     }
 
+    /// With `numerics.contact_floor`, the longest step up to `aim` that contact allows
+    /// once [`Self::critical_step`] has lowered every pair's penalty to that floor; `aim`
+    /// itself without it (a pair that would need less than the default floor keeps its
+    /// penalty, and β then aims at the triangles as it always did).
+    fn contact_floor_step(&self, aim: f64) -> f64 {
+        match self.model.numerics.contact_floor {
+            Some(floor) if self.model.numerics.cap_contact_penalty => self
+                .contact_bounds()
+                .iter()
+                .fold(aim, |a, b| a.min(b / floor.sqrt())),
+            _ => aim,
+        }
+    }
+
+    /// The floor of the contact cap for a pair that touches at the start or not, and
+    /// whether a pair that would need less is clamped there (`numerics.contact_floor`).
+    fn contact_floor(&self, touching: bool) -> (f64, bool) {
+        match self.model.numerics.contact_floor {
+            Some(f) => (f, true),
+            None if touching => (MIN_CONTACT_CAP, false),
+            None => (MIN_CONTACT_CAP_APART, false),
+        }
+    }
+
     /// Per pair of solids `(a, b)`, indexed `a · n + b`, whether the broad phase at the
     /// reference state finds a pair of their triangles that may touch (bonded faces do
     /// not count: they interact through their crack elements).
@@ -152,29 +269,40 @@ impl Simulation {
 
     /// `2/ω_max` of the triangles alone and with the crack elements (s).
     pub(crate) fn element_steps(&mut self) -> (f64, f64) {
-        let dt_triangles = 2.0 / self.omega_max(false).sqrt();
+        // ∞ where no free direction feels any stiffness (everything held, or rigid)
+        let step = |lambda: f64| {
+            if lambda > f64::MIN_POSITIVE {
+                2.0 / lambda.sqrt()
+            } else {
+                f64::INFINITY
+            }
+        };
+        let dt_triangles = step(self.omega_max(false));
         let dt_elements = if self.state.joint_f.is_empty() {
             dt_triangles
         } else {
-            2.0 / self.omega_max(true).sqrt()
+            step(self.omega_max(true))
         };
         (dt_triangles, dt_elements)
     }
 
     /// For `selective_mass: "auto"`: from the model's β, raises β along 3, 7, 15, 31, …
     /// (`2β + 1`, at most [`MAX_AUTO_SELECTIVE_MASS`]) until the crack elements no longer
-    /// set the step, and returns the β chosen with the elements' steps there. The step of
-    /// the copies' relative motion grows as `√(1 + β)`, so each try skips to the first β
-    /// of the ladder with `1 + β ≥ (1 + β_now) (dt_triangles / dt_elements)²`; each try
-    /// costs two power iterations.
+    /// set the step, and returns the β chosen with the elements' steps there. The step
+    /// aimed at is the triangles', or with `numerics.contact_floor` contact's if contact
+    /// would set a shorter one even at that floor ([`Self::contact_floor_step`]): more β
+    /// would add inertia and no step. The step of the copies' relative motion grows as
+    /// `√(1 + β)`, so each try skips to the first β of the ladder with
+    /// `1 + β ≥ (1 + β_now) (dt_aim / dt_elements)²`; each try costs two power iterations.
     pub(crate) fn choose_selective_mass(&mut self) -> (f64, (f64, f64)) {
         loop {
             let (dt_triangles, dt_elements) = self.element_steps();
+            let aim = self.contact_floor_step(dt_triangles);
             let beta = self.selective.beta;
-            if !crack_limited(dt_triangles, dt_elements) || beta >= MAX_AUTO_SELECTIVE_MASS {
+            if !crack_limited(aim, dt_elements) || beta >= MAX_AUTO_SELECTIVE_MASS {
                 return (beta, (dt_triangles, dt_elements));
             }
-            let wanted = (1.0 + beta) * (dt_triangles / dt_elements).powi(2) - 1.0;
+            let wanted = (1.0 + beta) * (aim / dt_elements).powi(2) - 1.0;
             let mut next = 2.0 * beta + 1.0;
             while next < wanted && next < MAX_AUTO_SELECTIVE_MASS {
                 next = 2.0 * next + 1.0;
@@ -193,20 +321,31 @@ impl Simulation {
     /// candidate. For `a = b` it is the bound `0.35 h √(ρ/p)` of the stack test.
     fn contact_bounds(&self) -> Vec<f64> {
         let (a, ns) = (&self.arrays, self.model.solids.len());
-        let mut h_rho = vec![f64::INFINITY; ns];
+        let held = &self.loading.prescribed;
+        // per solid, over its candidates that can move, and whether it has any
+        let (mut h_free, mut h_all) = (vec![f64::INFINITY; ns], vec![f64::INFINITY; ns]);
         for (t, &c) in self.contacts.candidate.iter().enumerate() {
             if c {
                 let s = a.tri_solid[t] as usize;
                 let rho = self.model.solids[s].density * self.model.numerics.mass_scaling;
-                let h = a.tri_size(&self.model.tris, t as u32);
-                h_rho[s] = h_rho[s].min(h * rho.sqrt());
+                let h = a.tri_size(&self.model.tris, t as u32) * rho.sqrt();
+                h_all[s] = h_all[s].min(h);
+                // a triangle whose nodes are all held cannot vibrate on a contact spring
+                if !self.model.tris[t]
+                    .iter()
+                    .all(|&n| held[n as usize] == [true; 2])
+                {
+                    h_free[s] = h_free[s].min(h);
+                }
             }
         }
         (0..ns * ns)
             .map(|k| {
-                let (ha, hb) = (h_rho[k / ns], h_rho[k % ns]);
-                if ha.is_finite() && hb.is_finite() {
-                    0.35 * ha.min(hb) / self.contacts.laws[k].penalty.sqrt()
+                let (a, b) = (k / ns, k % ns);
+                // a pair of which neither side can move sets no step
+                let h = h_free[a].min(h_free[b]);
+                if h_all[a].is_finite() && h_all[b].is_finite() && h.is_finite() {
+                    0.35 * h / self.contacts.laws[k].penalty.sqrt()
                 } else {
                     f64::INFINITY
                 }
