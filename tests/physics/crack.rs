@@ -397,6 +397,8 @@ fn a_node_prescribed_later_constrains_its_group_like_a_phase() {
             Mesher::Grid { nx: 8, ny: 2 },
         ));
         b.numerics.selective_mass = 3.0;
+        // one Δt for both: the phase's own bound would hold its pulled end
+        b.numerics.dt = Some(2e-7);
         b.support(hold(side("bar", Side::Left)));
         let mut pull = PhaseSpec::new("pull", 1.0);
         if pull_in_phase {
