@@ -108,7 +108,10 @@ fn tu_eindhoven_geometry(variant, law, size) {
 /// penalty defaults to 40 and selective_mass to "auto", from the penalty study and the
 /// selective mass section of docs/validation.md (F(2 mm) 2.6 % below its stiff limit on
 /// the [4, 2] grid, a few per cent on [6, 3]; "auto" takes the smallest β of 3, 7, 15,
-/// 31, … with which the triangles set Δt: 31 on the [6, 3] grid), and dt_safety to 0.8
+/// 31, … with which the triangles, or contact at its floor, set Δt: 63 on the [6, 3] grid),
+/// contact_floor to 0.1 (contact between units may be lowered to a tenth of its penalty,
+/// so that the push, whose step the held beams no longer set, runs at 1.1e-5 s; see
+/// docs/performance.md), and dt_safety to 0.8
 /// and mass_scaling to 2, both from the speed–accuracy
 /// sweep of docs/speed-accuracy.md (the steel–steel contact penalty is lowered so that
 /// contact does not set Δt; J4D's peak moved by under 0.5 % between dt_safety 0.3 and 0.8,
@@ -126,7 +129,8 @@ fn tu_eindhoven_test(s, variant, o) {
     // (docs/validation.md, "Joint penalty"); selective mass "auto": the node copies'
     // relative motion carries (1 + β) × its mass with the smallest β of the ladder that lets
     // the triangles, not that penalty, set Δt (docs/method.md, docs/validation.md,
-    // "Selective mass scaling")
+    // "Selective mass scaling"); contact_floor 0.1: the push's step is the units' once the
+    // held beams no longer set it, and brick contact would need a tenth (docs/method.md)
     let numerics = #{ dt_safety: 0.8, mass_scaling: 2.0, penalty: 40.0, selective_mass: "auto", contact_floor: 0.1 };
     if "numerics" in o {
         numerics += o.numerics;

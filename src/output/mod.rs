@@ -78,6 +78,7 @@ pub fn summary(r: &RunResult) -> serde_json::Value {
         "contact_detections": r.detections,
         "steps": r.steps,
         "dt_s": r.limit.dt,
+        "dt_per_phase_s": r.phase_dt,
         "dt_crit_s": r.limit.dt_crit,
         "dt_over_dt_crit": r.limit.dt / r.limit.dt_crit,
         "dt_limited_by": r.limit.limited_by,

@@ -45,7 +45,10 @@ pub struct RunResult {
     pub end: EndState,
     pub steps: u64,
     pub wall_time: f64,
+    /// The step limit of the last phase run.
     pub limit: StepLimit,
+    /// Δt of every phase (s): each phase is bounded with the directions it holds.
+    pub phase_dt: Vec<f64>,
     /// `(nodes, triangles, crack elements)`; the crack elements split into those inside
     /// units and the mortar joints between blocks in `joint_counts`.
     pub counts: (usize, usize, usize),
