@@ -212,8 +212,10 @@ pub struct Numerics {
     pub selective_auto: bool,
 }
 
-/// The largest β that `selective_mass: "auto"` takes.
-pub const MAX_AUTO_SELECTIVE_MASS: f64 = 255.0;
+/// The largest β that `selective_mass: "auto"` takes: past it the extra inertia moves the
+/// answer (J4D on the 40 mm Delaunay mesh, F(2 mm) at 2.5 mm: 62.2 kN with β = 31,
+/// 65.4 kN with 127), and the crack elements set Δt instead.
+pub const MAX_AUTO_SELECTIVE_MASS: f64 = 63.0;
 
 impl Default for Numerics {
     fn default() -> Self {
