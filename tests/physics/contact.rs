@@ -1,7 +1,7 @@
 //! Contact: a block sliding to rest, blocks resting without drift, energy balance.
 use super::common::*;
 use fdem::geometry::{Mesher, Polygon};
-use fdem::model::builder::{LoadSpec, PhaseSpec};
+use fdem::model::builder::{LoadSpec, PhaseSpec, Side};
 use fdem::model::{Fidelity, ModelBuilder};
 
 fn on_base(mu: f64, blocks: &[(&str, [f64; 4])]) -> ModelBuilder {
@@ -285,4 +285,47 @@ fn spinning_rigid_block_keeps_momentum_and_shape() {
     );
     assert!((edge(&s) - e0).abs() < 1e-12);
     assert!(l0.abs() > 0.0);
+}
+
+/// With `contact_floor`, a pair that would need a lower contact penalty than the floor is
+/// lowered to the floor and sets Δt at its bound there; without it, the pair keeps its
+/// penalty (the dry joints' rule) and its own bound sets Δt.
+#[test]
+fn a_contact_floor_clamps_the_penalty_and_lets_the_bound_set_the_step() {
+    let limit = |floor: Option<f64>| {
+        let mut b = ModelBuilder::new();
+        b.solid(solid("s", 10e9, 0.2, 2000.0));
+        let mesh = || Mesher::Grid { nx: 4, ny: 2 };
+        b.block(block(
+            "a",
+            Polygon::rectangle(0.0, 0.0, 0.2, 0.1),
+            "s",
+            Fidelity::Elastic,
+            mesh(),
+        ));
+        b.block(block(
+            "b",
+            Polygon::rectangle(0.0, 0.1, 0.2, 0.1),
+            "s",
+            Fidelity::Elastic,
+            mesh(),
+        ));
+        b.support(hold(side("a", Side::Bottom)));
+        b.numerics.contact_penalty_factor = 1000.0;
+        b.numerics.contact_floor = floor;
+        b.phase(PhaseSpec::new("rest", 0.001));
+        sim(&b).limit
+    };
+    let (kept, clamped) = (limit(None), limit(Some(0.1)));
+    assert_eq!(kept.limited_by, "contact");
+    assert!(kept.capped.is_empty(), "{:?}", kept.capped);
+    // the bound goes as 1/√p: at a tenth of the penalty it is √10 times longer
+    assert_eq!(clamped.limited_by, "contact");
+    assert!(
+        (clamped.capped[0].factor - 0.1).abs() < 1e-12,
+        "{:?}",
+        clamped.capped
+    );
+    let ratio = clamped.dt_contact / kept.dt_contact;
+    assert!((ratio - 10f64.sqrt()).abs() < 1e-9, "ratio {ratio}");
 }

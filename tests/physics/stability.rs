@@ -436,3 +436,71 @@ fn a_nan_names_the_element_it_came_from() {
         "{msg}"
     );
 }
+
+/// A soft block on a stiff plate: the first phase holds only the plate's bottom, the
+/// second the whole plate. Each phase is bounded with what it holds, so the second runs
+/// at the soft block's own step, the one a model that holds the plate from the start
+/// gets, and stays stable there.
+#[test]
+fn a_phase_that_holds_a_stiff_part_takes_the_step_of_the_rest() {
+    let model = |plate_held_from_start: bool| {
+        let mut b = ModelBuilder::new();
+        b.solid(solid("soft", 10e9, 0.2, 2000.0));
+        b.solid(solid("stiff", 200e9, 0.2, 2000.0));
+        let mesh = || Mesher::Grid { nx: 4, ny: 2 };
+        b.block(block(
+            "plate",
+            Polygon::rectangle(0.0, -0.05, 0.2, 0.05),
+            "stiff",
+            Fidelity::Elastic,
+            mesh(),
+        ));
+        b.block(block(
+            "w",
+            Polygon::rectangle(0.0, 0.0, 0.2, 0.1),
+            "soft",
+            Fidelity::Elastic,
+            mesh(),
+        ));
+        b.load(LoadSpec::Gravity([0.0, -9.81]), 1.0);
+        let held = if plate_held_from_start {
+            on("plate")
+        } else {
+            side("plate", Side::Bottom)
+        };
+        b.support(hold(held));
+        b.phase(PhaseSpec::new("settle", 0.002));
+        let mut push = PhaseSpec::new("hold", 0.002);
+        push.motions.push(hold(on("plate")));
+        b.phase(push);
+        sim(&b)
+    };
+    let (s, held) = (model(false), model(true));
+    let (first, second) = (s.phase_limits[0].clone(), s.phase_limits[1].clone());
+    eprintln!(
+        "triangles' step: {:.3e} s with the plate free, {:.3e} s held",
+        first.dt_triangles, second.dt_triangles
+    );
+    // the plate's wave speed is √20 = 4.5 × the block's: it sets the first phase's step
+    assert!(
+        second.dt_triangles > 3.0 * first.dt_triangles,
+        "{:.3e} s against {:.3e} s",
+        second.dt_triangles,
+        first.dt_triangles
+    );
+    let rel = (second.dt_triangles / held.phase_limits[0].dt_triangles - 1.0).abs();
+    assert!(
+        rel < 1e-6,
+        "{:.3e} s against {:.3e} s",
+        second.dt_triangles,
+        held.phase_limits[0].dt_triangles
+    );
+    let mut s = s;
+    let r = s.run(&mut ());
+    assert!(
+        matches!(r.end, fdem::sim::EndState::Completed),
+        "{:?}",
+        r.end
+    );
+    assert_eq!(r.phase_dt, vec![first.dt, second.dt]);
+}
