@@ -316,20 +316,21 @@ impl Simulation {
     /// ```text
     /// Δt_ab = 0.35 min(h_a √ρ_a, h_b √ρ_b) / √p_ab
     /// ```
-    /// with `h_s √ρ_s` the smallest over the candidate triangles of solid `s` (inertial
-    /// density) and `p_ab` the pair's penalty; ∞ for a pair of which a solid has no
-    /// candidate. For `a = b` it is the bound `0.35 h √(ρ/p)` of the stack test.
+    /// with `h_s √ρ_s` the smallest over the candidate triangles of solid `s` that the
+    /// current prescribed directions do not hold entirely (inertial density) and `p_ab`
+    /// the pair's penalty; ∞ for a pair of which a solid has no candidate or neither side
+    /// can move. For `a = b` it is the bound `0.35 h √(ρ/p)` of the stack test.
     fn contact_bounds(&self) -> Vec<f64> {
         let (a, ns) = (&self.arrays, self.model.solids.len());
         let held = &self.loading.prescribed;
         // per solid, over its candidates that can move, and whether it has any
-        let (mut h_free, mut h_all) = (vec![f64::INFINITY; ns], vec![f64::INFINITY; ns]);
+        let (mut h_free, mut candidates) = (vec![f64::INFINITY; ns], vec![false; ns]);
         for (t, &c) in self.contacts.candidate.iter().enumerate() {
             if c {
                 let s = a.tri_solid[t] as usize;
                 let rho = self.model.solids[s].density * self.model.numerics.mass_scaling;
                 let h = a.tri_size(&self.model.tris, t as u32) * rho.sqrt();
-                h_all[s] = h_all[s].min(h);
+                candidates[s] = true;
                 // a triangle whose nodes are all held cannot vibrate on a contact spring
                 if !self.model.tris[t]
                     .iter()
@@ -344,7 +345,7 @@ impl Simulation {
                 let (a, b) = (k / ns, k % ns);
                 // a pair of which neither side can move sets no step
                 let h = h_free[a].min(h_free[b]);
-                if h_all[a].is_finite() && h_all[b].is_finite() && h.is_finite() {
+                if candidates[a] && candidates[b] && h.is_finite() {
                     0.35 * h / self.contacts.laws[k].penalty.sqrt()
                 } else {
                     f64::INFINITY
