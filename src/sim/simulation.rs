@@ -12,12 +12,13 @@ pub const MAX_STEPS: f64 = 1e10;
 pub struct StageClock {
     pub(crate) last: std::time::Instant,
     /// Seconds per stage, in the order of [`StageClock::NAMES`].
-    pub seconds: [f64; 7],
+    pub seconds: [f64; 8],
 }
 
 impl StageClock {
     /// The stages of one step, in order.
-    pub const NAMES: [&str; 7] = [
+    pub const NAMES: [&str; 8] = [
+        "between steps (loads, curve rows)",
         "contact detection",
         "triangles",
         "crack elements",
@@ -33,7 +34,7 @@ impl StageClock {
         Self::NAMES
             .iter()
             .zip(self.seconds)
-            .map(|(name, t)| format!("  {name:<26} {t:>8.3} s {:>5.1} %\n", 100.0 * t / total))
+            .map(|(name, t)| format!("  {name:<34} {t:>8.3} s {:>5.1} %\n", 100.0 * t / total))
             .collect()
     }
 }
@@ -166,7 +167,7 @@ impl Simulation {
     pub fn time_stages(&mut self) {
         self.clock = Some(StageClock {
             last: std::time::Instant::now(),
-            seconds: [0.0; 7],
+            seconds: [0.0; 8],
         });
     }
 

@@ -16,16 +16,17 @@ impl Simulation {
     /// Advances one time step (central difference). Returns the node that moved too
     /// far, if the step went unstable.
     pub fn step(&mut self) -> Result<(), String> {
+        self.lap(0);
         self.contacts
             .update(&self.model, &self.state.x, &self.state.joint_broken);
-        self.lap(0);
-        self.triangle_forces(true);
         self.lap(1);
+        self.triangle_forces(true);
+        self.lap(2);
         self.joint_forces();
         self.insert_cracks();
-        self.lap(2);
-        self.contact_forces();
         self.lap(3);
+        self.contact_forces();
+        self.lap(4);
         if self.arrays.keeps_previous() {
             let st = &mut self.state;
             st.x_prev.copy_from_slice(&st.x);
@@ -33,13 +34,13 @@ impl Simulation {
         }
         let coefficients = self.update_coefficients();
         self.gather_for_groups_or_ties(coefficients);
-        self.lap(4);
+        self.lap(5);
         self.integrate(coefficients);
         self.move_rigid_bodies();
         self.book_joint_work();
-        self.lap(5);
-        let r = self.account_step();
         self.lap(6);
+        let r = self.account_step();
+        self.lap(7);
         r
     }
 

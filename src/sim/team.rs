@@ -114,19 +114,26 @@ impl Team {
         self.members.load(Ordering::Acquire).min(self.blocks.len())
     }
 
-    /// Runs tasks of the current stage, from block `me` first and then from the others.
+    /// Runs tasks of the current stage, from block `me` first and then from the others,
+    /// and then counts them done at once: one write to the shared counter per member and
+    /// stage instead of one per task, whose cache line would cross cores every time.
     fn work(&self, me: usize) {
         let n = self.size();
+        let mut ran = 0;
         for k in 0..n {
             let block = &self.blocks[(me + k) % n].0;
             while let Some(t) = claim(block) {
-                // SAFETY: the stage that published `job` cannot end before this task is done
+                // SAFETY: the stage that published `job` cannot end before this task is
+                // counted done, which is after the loop
                 let job = unsafe { *self.job.get() }.expect("a stage with tasks has a job");
                 if let Err(p) = catch_unwind(AssertUnwindSafe(|| job(t))) {
                     *self.panic.lock().unwrap_or_else(|e| e.into_inner()) = Some(p);
                 }
-                self.done.0.fetch_add(1, Ordering::Release);
+                ran += 1;
             }
+        }
+        if ran > 0 {
+            self.done.0.fetch_add(ran, Ordering::Release);
         }
     }
 }
