@@ -158,24 +158,31 @@ pub fn strength_ratio(stress: [f64; 3], ft: f64, fc: Option<f64>) -> f64 {
 
 impl Simulation {
     /// Elastic energy held by the undamaged points of the unbroken crack elements (J).
+    /// Evaluated in chunks on the run's team, summed in element order (a broken element
+    /// adds 0), so the sum does not depend on the thread count.
     pub(crate) fn joint_elastic_energy(&self) -> f64 {
-        self.model
-            .joints
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| !self.state.joint_broken[*i])
-            .map(|(i, j)| {
-                let n = j.nodes.map(|k| self.state.x[k as usize]);
-                crate::joint::crack_stored_energy(
-                    n,
-                    self.state.joint_state[i],
+        let (m, st, a) = (&*self.model, &self.state, &self.arrays);
+        let size = super::simulation::SAMPLE_CHUNK;
+        let mut energy = vec![0.0; m.joints.len()];
+        let chunks = (super::team::Chunks::new(&mut energy, size),);
+        super::team::for_each_chunk(chunks, |c, (out,)| {
+            for (k, e) in out.iter_mut().enumerate() {
+                let i = c * size + k;
+                if st.joint_broken[i] {
+                    continue;
+                }
+                let j = &m.joints[i];
+                *e = crate::joint::crack_stored_energy(
+                    j.nodes.map(|n| st.x[n as usize]),
+                    st.joint_state[i],
                     j.length,
-                    &self.arrays.joint_points[i],
-                    self.arrays.joint_thick[i],
-                    &self.arrays.crack_laws[j.solid as usize],
-                )
-            })
-            .sum()
+                    &a.joint_points[i],
+                    a.joint_thick[i],
+                    &a.crack_laws[j.solid as usize],
+                );
+            }
+        });
+        energy.iter().sum()
     }
 
     /// Crack elements and contacts are passive: the work they absorb is their stored energy

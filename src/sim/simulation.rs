@@ -7,6 +7,9 @@ use std::sync::Arc;
 /// for 1,000 triangles is about 1e9): more is refused before the run starts.
 pub const MAX_STEPS: f64 = 1e10;
 
+/// Elements per task of the evaluations of a curve row (stresses, stored energies).
+pub(crate) const SAMPLE_CHUNK: usize = 256;
+
 /// Wall time spent in each stage of the step, when [`Simulation::time_stages`] is on.
 #[derive(Clone, Debug)]
 pub struct StageClock {
@@ -218,17 +221,19 @@ impl Simulation {
     }
 
     /// Current Biot stress `[σx, σy, τxy]` of every triangle (Pa) and its elastic energy (J).
+    /// Computed in chunks on the run's team of threads (rayon outside a run).
     pub fn triangle_stress(&self) -> Vec<([f64; 3], f64)> {
-        use rayon::prelude::*;
         let m = &self.model;
-        (0..self.arrays.tri_ref.len())
-            .into_par_iter()
-            .map(|i| {
-                let t = m.tris[i];
-                let x = t.map(|n| self.state.x[n as usize]);
-                let o = self.triangle_at(i, x);
-                (o.stress, o.strain_energy)
-            })
-            .collect()
+        let mut out = vec![([0.0; 3], 0.0); self.arrays.tri_ref.len()];
+        let chunks = (super::team::Chunks::new(&mut out, SAMPLE_CHUNK),);
+        super::team::for_each_chunk(chunks, |c, (out,)| {
+            for (k, o) in out.iter_mut().enumerate() {
+                let i = c * SAMPLE_CHUNK + k;
+                let x = m.tris[i].map(|n| self.state.x[n as usize]);
+                let r = self.triangle_at(i, x);
+                *o = (r.stress, r.strain_energy);
+            }
+        });
+        out
     }
 }
