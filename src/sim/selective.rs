@@ -32,7 +32,7 @@
 //! ```
 //! (`m_P = 0` gives the formula above), and a prescribed member's reaction gains the
 //! coupling `β m_p (ã_p − ā_g)`, `ā_g = Σ m ã / m_g`, so that the energy balance holds.
-use super::arrays::prescribed_in_a_phase;
+use super::arrays::{prescribed_in_a_phase, CHUNK};
 use super::Arrays;
 use crate::model::Model;
 
@@ -70,6 +70,10 @@ pub(crate) struct SelectiveMass {
     pub inv_group_mass: Vec<f64>,
     /// Whether a group holds a node that some phase prescribes.
     pub constrained: Vec<bool>,
+    /// The groups whose smallest node lies in node chunk `c` are
+    /// `chunk_groups[c]..chunk_groups[c + 1]`: a stage over groups cuts its tasks where
+    /// the node stages cut theirs, so each thread sums the groups of its own nodes.
+    pub chunk_groups: Vec<u32>,
     /// Whether a node may join a group at all, and whether some phase prescribes it.
     eligible: Vec<bool>,
     anchored: Vec<bool>,
@@ -212,6 +216,15 @@ impl SelectiveMass {
             }
         }
         let (start, members) = (&self.start, &self.members);
+        self.chunk_groups.clear();
+        let mut g = 0;
+        for c in 0..nn.div_ceil(CHUNK) {
+            while g < ng && (members[start[g] as usize] as usize) < c * CHUNK {
+                g += 1;
+            }
+            self.chunk_groups.push(g as u32);
+        }
+        self.chunk_groups.push(ng as u32);
         self.inv_group_mass.clear();
         self.inv_group_mass.extend((0..ng).map(|g| {
             let of = &members[start[g] as usize..start[g + 1] as usize];

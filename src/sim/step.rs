@@ -2,15 +2,12 @@
 use super::arrays::{any_slot, gather, CHUNK};
 use super::ledger::Partial;
 use super::selective::{Prescribed, ALONE};
-use super::team::{for_each_chunk, Chunks};
+use super::team::{for_each_chunk, Chunks, Cuts};
 use super::Simulation;
 
 /// Largest fraction of its element size a node may move in one step before the run
 /// is declared unstable.
 pub(crate) const MAX_STEP_MOTION: f64 = 0.05;
-
-/// Node groups of the selective mass per chunk of the group sums.
-const GROUP_TASK: usize = 128;
 
 impl Simulation {
     /// Advances one time step (central difference). Returns the node that moved too
@@ -253,6 +250,7 @@ impl Simulation {
         gather_all(parts, g, out);
         let mut sums = s.sums_scratch();
         let (sel, v, mass) = (&*s, &self.state.v, &self.arrays.mass);
+        let cuts = &sel.chunk_groups[..];
         let load = &self.loading;
         let p = Prescribed {
             on: &load.prescribed,
@@ -260,13 +258,13 @@ impl Simulation {
             factor: load.velocity_factor,
         };
         let chunks = (
-            Chunks::new(&mut sums.0, GROUP_TASK),
-            Chunks::new(&mut sums.1, GROUP_TASK),
-            Chunks::new(&mut sums.2, GROUP_TASK),
-            Chunks::new(&mut sums.3, GROUP_TASK),
+            Cuts::new(&mut sums.0, cuts),
+            Cuts::new(&mut sums.1, cuts),
+            Cuts::new(&mut sums.2, cuts),
+            Cuts::new(&mut sums.3, cuts),
         );
         for_each_chunk(chunks, |ch, out| {
-            sel.sum_groups(ch * GROUP_TASK, (&sel.f, v, mass, p), c, out)
+            sel.sum_groups(cuts[ch] as usize, (&sel.f, v, mass, p), c, out)
         });
         (
             s.shift,

@@ -249,16 +249,62 @@ impl<'a, T> Chunks<'a, T> {
             _borrow: PhantomData,
         }
     }
+}
 
+/// A mutable slice cut at given bounds: task `c` takes `bounds[c]..bounds[c + 1]`.
+pub(crate) struct Cuts<'a, T> {
+    ptr: *mut T,
+    bounds: &'a [u32],
+    _borrow: PhantomData<&'a mut [T]>,
+}
+
+// SAFETY: as for `Chunks`; the bounds never decrease, so the pieces do not overlap
+unsafe impl<T: Send> Sync for Cuts<'_, T> {}
+
+impl<'a, T> Cuts<'a, T> {
+    /// Panics unless `bounds` run from 0 to the slice's length without decreasing.
+    pub(crate) fn new(slice: &'a mut [T], bounds: &'a [u32]) -> Self {
+        let whole = bounds.first() == Some(&0) && bounds.last() == Some(&(slice.len() as u32));
+        assert!(
+            whole && bounds.is_sorted(),
+            "cuts that do not cover the slice"
+        );
+        Cuts {
+            ptr: slice.as_mut_ptr(),
+            bounds,
+            _borrow: PhantomData,
+        }
+    }
+}
+
+/// One slice's share of a stage's tasks.
+pub(crate) trait Cut: Sync {
+    type Item;
+    fn count(&self) -> usize;
+    /// Piece `c`. SAFETY: no two live results for the same `c`.
+    unsafe fn get(&self, c: usize) -> Self::Item;
+}
+
+impl<'a, T: Send> Cut for Chunks<'a, T> {
+    type Item = &'a mut [T];
     fn count(&self) -> usize {
         self.len.div_ceil(self.size)
     }
-
-    /// Chunk `c`. SAFETY: no two live results for the same `c`.
     unsafe fn get(&self, c: usize) -> &'a mut [T] {
         let start = c * self.size;
         let n = self.size.min(self.len - start);
         unsafe { std::slice::from_raw_parts_mut(self.ptr.add(start), n) }
+    }
+}
+
+impl<'a, T: Send> Cut for Cuts<'a, T> {
+    type Item = &'a mut [T];
+    fn count(&self) -> usize {
+        self.bounds.len() - 1
+    }
+    unsafe fn get(&self, c: usize) -> &'a mut [T] {
+        let (start, end) = (self.bounds[c] as usize, self.bounds[c + 1] as usize);
+        unsafe { std::slice::from_raw_parts_mut(self.ptr.add(start), end - start) }
     }
 }
 
@@ -273,8 +319,8 @@ pub(crate) trait Parts: Sync {
 
 macro_rules! parts_for_tuple {
     ($($t:ident $i:tt),+) => {
-        impl<'a, $($t: Send),+> Parts for ($(Chunks<'a, $t>,)+) {
-            type Item = ($(&'a mut [$t],)+);
+        impl<$($t: Cut),+> Parts for ($($t,)+) {
+            type Item = ($($t::Item,)+);
             fn count(&self) -> usize {
                 [$(self.$i.count()),+].into_iter().min().unwrap_or(0)
             }
@@ -325,6 +371,28 @@ mod tests {
             pool.install(|| if on_team { with_team(body) } else { body() });
             assert!(a.iter().all(|&v| v == 50));
             assert!(b.iter().enumerate().all(|(c, &v)| v == 50 * c as u64));
+        }
+    }
+
+    #[test]
+    fn cuts_hand_out_uneven_and_empty_pieces_and_refuse_bad_bounds() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let bounds = [0, 0, 3, 3, 10];
+        let mut a = vec![u32::MAX; 10];
+        pool.install(|| {
+            with_team(|| {
+                for_each_chunk((Cuts::new(&mut a, &bounds),), |c, (piece,)| {
+                    piece.iter_mut().for_each(|v| *v = c as u32)
+                })
+            })
+        });
+        assert_eq!(a, [1, 1, 1, 3, 3, 3, 3, 3, 3, 3]);
+        for bad in [&[0, 4, 3, 10][..], &[0, 9], &[1, 10]] {
+            let r = catch_unwind(AssertUnwindSafe(|| Cuts::new(&mut a, bad).count()));
+            assert!(r.is_err(), "bounds {bad:?} accepted");
         }
     }
 
