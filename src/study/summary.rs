@@ -69,7 +69,7 @@ pub(super) fn in_short(results: &[(&Case, Outcome)], toe: Option<f64>) -> String
         "## In short\n\n\
          - **The peaks miss their targets.** On the default mesh J4D peaks at {j4:.1} kN ({} against the recalled 50 kN) and J7D at {j7:.1} kN ({} against 145 kN), so J7D/J4D is {:.2} against the tests' 2.5–3.3. Linear units raise J4D by {:.2} × and J7D by {:.2} ×, which {linear} the targets drawn from the paper (1.15–1.35 and 0.95–1.05).\n\
          - **What the mesh does.** J7D {j7_limit}. J4D's force at 2 mm, on its plateau, is {:.1} kN on the finest grid ([16, 8]; {:.1} kN on the default one). {held_line} {rig_line}\n\
-         - **Why J4D is high.** The held beam adds {:.0} kN of compression by J4D's peak, {:.1} times the pre-compression of 29.7 kN, and {toe} (sections \"Stiffness of the vertical restraint\" and \"Compressive stress at the corners\"). The rig's real stiffness is not known here.\n\
+         - **Why J4D is high.** The held beam adds {:.0} kN of compression by J4D's peak, {:.1} times the pre-compression of 29.7 kN, and {toe} (sections \"Stiffness of the vertical restraint\" and \"Compressive stress at the corners\"). The rig's real stiffness is not known here. The paper's FDEM, with the vertical movements of the beams prevented (its section 3), agreed with the test and with Lourenço's micro-model: the restraint explains how fdem's excess arises, but not why the paper's model did not show it, which is not found yet.\n\
          - **Why J7D is low.** Once the head joints fail, the cracks run on through the units beside them, in vertical shear and then tension. Units that cannot crack carry about {uncracked:.0} kN, {below} the test (section \"What the numbers say\").\n",
         pct(j4, 50.0),
         pct(j7, 145.0),
