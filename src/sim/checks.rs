@@ -163,24 +163,19 @@ impl Simulation {
     pub(crate) fn joint_elastic_energy(&self) -> f64 {
         let (m, st, a) = (&*self.model, &self.state, &self.arrays);
         let size = super::simulation::SAMPLE_CHUNK;
-        let mut energy = vec![0.0; m.joints.len()];
-        let chunks = (super::team::Chunks::new(&mut energy, size),);
-        super::team::for_each_chunk(chunks, |c, (out,)| {
-            for (k, e) in out.iter_mut().enumerate() {
-                let i = c * size + k;
-                if st.joint_broken[i] {
-                    continue;
-                }
-                let j = &m.joints[i];
-                *e = crate::joint::crack_stored_energy(
-                    j.nodes.map(|n| st.x[n as usize]),
-                    st.joint_state[i],
-                    j.length,
-                    &a.joint_points[i],
-                    a.joint_thick[i],
-                    &a.crack_laws[j.solid as usize],
-                );
+        let energy = super::team::map_indices(m.joints.len(), size, |i| {
+            if st.joint_broken[i] {
+                return 0.0;
             }
+            let j = &m.joints[i];
+            crate::joint::crack_stored_energy(
+                j.nodes.map(|n| st.x[n as usize]),
+                st.joint_state[i],
+                j.length,
+                &a.joint_points[i],
+                a.joint_thick[i],
+                &a.crack_laws[j.solid as usize],
+            )
         });
         energy.iter().sum()
     }

@@ -224,16 +224,9 @@ impl Simulation {
     /// Computed in chunks on the run's team of threads (rayon outside a run).
     pub fn triangle_stress(&self) -> Vec<([f64; 3], f64)> {
         let m = &self.model;
-        let mut out = vec![([0.0; 3], 0.0); self.arrays.tri_ref.len()];
-        let chunks = (super::team::Chunks::new(&mut out, SAMPLE_CHUNK),);
-        super::team::for_each_chunk(chunks, |c, (out,)| {
-            for (k, o) in out.iter_mut().enumerate() {
-                let i = c * SAMPLE_CHUNK + k;
-                let x = m.tris[i].map(|n| self.state.x[n as usize]);
-                let r = self.triangle_at(i, x);
-                *o = (r.stress, r.strain_energy);
-            }
-        });
-        out
+        super::team::map_indices(self.arrays.tri_ref.len(), SAMPLE_CHUNK, |i| {
+            let r = self.triangle_at(i, m.tris[i].map(|n| self.state.x[n as usize]));
+            (r.stress, r.strain_energy)
+        })
     }
 }

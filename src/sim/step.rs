@@ -274,7 +274,7 @@ impl Simulation {
         ) = sums;
     }
 
-    /// Elastic energy stored in the triangles (J), summed in fixed chunks.
+    /// Elastic energy stored in the triangles (J), summed in triangle order.
     pub fn strain_energy(&self) -> f64 {
         self.strain_energy_of(&self.triangle_stress())
     }

@@ -345,6 +345,22 @@ pub(crate) fn for_each_chunk<P: Parts>(parts: P, f: impl Fn(usize, P::Item) + Sy
     for_each_task(n, &|c| f(c, unsafe { parts.get(c) }));
 }
 
+/// `[f(0), f(1), …, f(n − 1)]`, evaluated in chunks of `size` indices on the team (or
+/// rayon) through [`for_each_chunk`]; each value depends only on its index.
+pub(crate) fn map_indices<T: Send + Default + Clone>(
+    n: usize,
+    size: usize,
+    f: impl Fn(usize) -> T + Sync,
+) -> Vec<T> {
+    let mut out = vec![T::default(); n];
+    for_each_chunk((Chunks::new(&mut out, size),), |c, (out,)| {
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = f(c * size + k);
+        }
+    });
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
