@@ -12,7 +12,7 @@ use super::intact_crack_forces;
 use super::{CrackLaw, CrackPoint};
 
 /// Number of crack elements evaluated together.
-pub const LANES: usize = 8;
+pub const LANES: usize = 4;
 
 type Lanes = [f64; LANES];
 

@@ -20,7 +20,7 @@ use crate::model::Joint;
 /// threads.
 const TRI_TASK: usize = 64;
 /// Crack elements per chunk (whole groups of [`LANES`]).
-const JOINT_TASK: usize = 8 * LANES;
+const JOINT_TASK: usize = 16 * LANES;
 /// Contact pairs per chunk: a pair costs about ten triangles (≈ 100 ns).
 const PAIR_TASK: usize = 16;
 
