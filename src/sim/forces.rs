@@ -19,8 +19,9 @@ use crate::model::Joint;
 /// Triangles per chunk: small chunks let J4D's 1,224 triangles split evenly over two
 /// threads.
 const TRI_TASK: usize = 64;
-/// Crack elements per chunk (whole groups of [`LANES`]).
-const JOINT_TASK: usize = 16 * LANES;
+/// Crack elements per chunk, whatever the lane width (whole groups of [`LANES`]).
+const JOINT_TASK: usize = 64;
+const _: () = assert!(JOINT_TASK.is_multiple_of(LANES));
 /// Contact pairs per chunk: a pair costs about ten triangles (≈ 100 ns).
 const PAIR_TASK: usize = 16;
 
