@@ -34,6 +34,9 @@ pub enum FdemError {
         col: usize,
         message: String,
     },
+    /// A study that cannot run as declared (its file and what is wrong).
+    #[error("{0}")]
+    Study(String),
     #[error("{path}: {source}")]
     Io {
         path: String,

@@ -132,6 +132,29 @@ enum Command {
         #[command(flatten)]
         script: ScriptArgs,
     },
+    /// Runs a study file: its declared cases (in parallel, each in OUT/cases/<id>), then
+    /// results.csv and the file's `reduce(r)`.
+    Study {
+        file: PathBuf,
+        /// Output folder (default: out/<study stem>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Cases at once (default 1; each gets its share of the threads).
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+        jobs: u32,
+        /// Read back the cases that finished in an earlier run; run only the others.
+        #[arg(long)]
+        reuse: bool,
+        /// A value for the study file's `param(name, default)`, as name=value (repeatable).
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+        /// Allow more than 10,000 cases.
+        #[arg(long)]
+        yes: bool,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Prints the reference of the scene language (docs/dsl.md) as markdown.
     Api,
     /// Draws the stress paths of the material laws (compression.png, crack.png).
@@ -364,6 +387,51 @@ fn main() -> ExitCode {
             fdem::verify::run(&out, docs.then(project_root).as_deref(), &only),
             1,
         ),
+        Command::Study {
+            file,
+            out,
+            jobs,
+            reuse,
+            set,
+            yes,
+            quiet,
+        } => {
+            let _ = ctrlc::set_handler(|| {
+                fdem::script::INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed)
+            });
+            let mut params = vec![];
+            for s in &set {
+                let Some((k, v)) = s.split_once('=') else {
+                    eprintln!("error: --set {s}: give name=value");
+                    return ExitCode::from(2);
+                };
+                params.push((k.to_string(), v.to_string()));
+            }
+            let stem = file
+                .file_stem()
+                .unwrap_or_default()
+                .to_string_lossy()
+                .to_string();
+            let opts = fdem::study::engine::StudyOptions {
+                out: out.unwrap_or_else(|| PathBuf::from("out").join(stem)),
+                exec: fdem::study::engine::ExecOptions {
+                    jobs: jobs as usize,
+                    reuse,
+                    quiet,
+                },
+                params,
+                yes,
+            };
+            let r = fdem::study::engine::run_study(&file, &opts).map(|r| {
+                let failed = r.results.iter().filter(|c| c.state == "error").count();
+                println!(
+                    "{} cases ({failed} failed): {}",
+                    r.results.len(),
+                    r.out.join("results.csv").display()
+                );
+            });
+            exit(r, 2)
+        }
         Command::Api => {
             print!("{}", fdem::script::api_markdown());
             ExitCode::SUCCESS
@@ -428,6 +496,9 @@ fn script(
         max_steps,
         record,
         params,
+        strict_params: false,
+        build_only: false,
+        silent: false,
     };
     match run_script(&file, opts) {
         Err(_) if fdem::script::INTERRUPTED.load(std::sync::atomic::Ordering::Relaxed) => {

@@ -10,7 +10,7 @@ use std::rc::Rc;
 /// Registers `f` as the script function `name` with its parameters named for the
 /// reference: `"x: m"` per parameter (the receiver included), then the return type when
 /// there is one, so that `fdem api` reads `rect(x: m, y: m, width: m, height: m) -> Shape`.
-pub(super) fn named<A: 'static, const N: usize, const X: bool, R, const F: bool, FUNC>(
+pub(crate) fn named<A: 'static, const N: usize, const X: bool, R, const F: bool, FUNC>(
     engine: &mut Engine,
     name: &str,
     params: &[&str],

@@ -32,6 +32,12 @@ pub struct ScriptOptions {
     /// `--set name=value`: values the script reads with `param(name, default)`. A value
     /// is a Rhai expression (`0.5*MPa`, `[4, 2]`, `"linear"`), or else a bare word string.
     pub params: Vec<(String, String)>,
+    /// A `--set` value the script never reads is an error, not a warning (studies).
+    pub strict_params: bool,
+    /// With `check`: only build the models (no report, timing or mesh.png).
+    pub build_only: bool,
+    /// No warnings on stderr (they stay in each run's summary.json).
+    pub silent: bool,
 }
 
 impl ScriptOptions {
@@ -47,6 +53,9 @@ impl ScriptOptions {
             max_steps: None,
             record: RecordSpec::default(),
             params: vec![],
+            strict_params: false,
+            build_only: false,
+            silent: false,
         }
     }
 }
@@ -259,6 +268,15 @@ impl Context {
         }
         let mut sim = Simulation::new(Arc::new(model))?;
         let (n, t, j) = sim.counts();
+        if self.opts.check && self.opts.build_only {
+            let result = Rc::new(sim.unrun_result());
+            self.records.push(RunRecord {
+                name,
+                out,
+                result: result.clone(),
+            });
+            return Ok(result);
+        }
         if self.opts.check {
             crate::output::write_mesh_png(&out.join("mesh.png"), &sim)?;
             let timed = crate::output::timed_step_cost(&mut sim);
@@ -322,7 +340,7 @@ impl Context {
         );
         sinks.bar.finish_and_clear();
         crate::output::write_summary(&out, &result)?;
-        for w in &result.warnings {
+        for w in result.warnings.iter().filter(|_| !self.opts.silent) {
             eprintln!("warning: run `{name}`: {w}");
         }
         crate::output::write_curve_png(&out, &result, &sim.model)?;
@@ -356,7 +374,7 @@ impl Context {
 
 /// A script error in one line: the innermost message, then the lines of the function calls
 /// it went through (`typologies.rhai:34:7 in beam_wall`), the script's own line first.
-fn one_line(e: &rhai::EvalAltResult, file: &str) -> String {
+pub(crate) fn one_line(e: &rhai::EvalAltResult, file: &str) -> String {
     use rhai::EvalAltResult::ErrorInFunctionCall;
     let place = |src: &str, p: rhai::Position| super::convert::source_place(src, p, file);
     let (mut e, mut via, mut inside) = (e, Vec::new(), None::<(String, String)>);
@@ -464,6 +482,11 @@ pub fn run_script(
         .run_ast_with_scope(&mut scope, &ast)
         .map_err(script_error)?;
     for (name, (_, used)) in &ctx.borrow().params {
+        if !used && opts.strict_params {
+            return Err(FdemError::Study(format!(
+                "{file}: parameter `{name}` is given but the script never reads param(\"{name}\", …)"
+            )));
+        }
         if !used {
             eprintln!(
                 "warning: --set {name}=… was given but the script never reads param(\"{name}\", …)"

@@ -24,6 +24,7 @@ pub fn io(p: &Path) -> impl Fn(std::io::Error) -> FdemError + '_ {
 }
 
 /// What a run left in its folder: curve.csv columns and summary.json.
+#[derive(Clone, Debug)]
 pub struct Outcome {
     pub header: Vec<String>,
     pub rows: Vec<Vec<f64>>,

@@ -3,6 +3,7 @@
 pub mod cases;
 mod convergence;
 pub mod corners;
+pub mod engine;
 mod insertion;
 pub mod mechanisms;
 pub mod reference;

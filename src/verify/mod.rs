@@ -2,7 +2,7 @@
 //! arches) and the page that reports them (`fdem verify`).
 pub mod arch;
 mod arch_page;
-mod chart;
+pub mod chart;
 pub mod damping;
 pub mod housner;
 pub mod limit;

@@ -1,0 +1,224 @@
+//! Studies as scripts: a study file declares its cases, fdem runs them (in parallel, each
+//! in its own folder), writes `results.csv`, and hands the results to the file's
+//! `reduce(r)` for its tables, charts and page.
+mod declare;
+mod execute;
+mod reduce;
+
+pub use declare::{literal, CaseSpec, Study, StudyBuilder, StudySpec, MAX_CASES};
+pub use execute::{run_cases, write_results, CaseResult, ExecOptions};
+pub use reduce::{fit_line, markdown_table, Results};
+
+use crate::error::{FdemError, Result};
+use rhai::{Dynamic, Engine, Map, Scope, AST};
+use std::cell::RefCell;
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+
+/// How `fdem study` runs a study file.
+#[derive(Clone, Debug)]
+pub struct StudyOptions {
+    pub out: PathBuf,
+    pub exec: ExecOptions,
+    /// `--set name=value`: values the study file reads with `param(name, default)`.
+    pub params: Vec<(String, String)>,
+    /// Allow more than [`MAX_CASES`] cases.
+    pub yes: bool,
+}
+
+/// What a study left: its results in the declared order.
+pub struct StudyReport {
+    pub results: Vec<CaseResult>,
+    pub out: PathBuf,
+}
+
+/// A study file evaluated up to its declarations: the engine and AST (for `reduce`) and
+/// the declared cases.
+struct Declared {
+    engine: Engine,
+    scope: Scope<'static>,
+    ast: AST,
+    spec: StudySpec,
+    file: String,
+}
+
+fn script_error(file: &str) -> impl Fn(Box<rhai::EvalAltResult>) -> FdemError + '_ {
+    move |e| {
+        let pos = e.position();
+        FdemError::Script {
+            file: file.to_string(),
+            line: pos.line().unwrap_or(0),
+            col: pos.position().unwrap_or(0),
+            message: crate::script::one_line(&e, file),
+        }
+    }
+}
+
+/// The study functions: `study(scene)`, its `set`, `grid` and `add`, and `param`.
+fn register_declaring(
+    engine: &mut Engine,
+    dir: PathBuf,
+    studies: Rc<RefCell<Vec<Study>>>,
+    params: Rc<RefCell<Map>>,
+    limit: usize,
+) {
+    use crate::script::named;
+    type R<T> = std::result::Result<T, Box<rhai::EvalAltResult>>;
+    engine.register_type_with_name::<Study>("Study");
+    named(
+        engine,
+        "study",
+        &["scene: string", "Study"],
+        move |scene: &str| -> R<Study> {
+            let path = declare::scene_path(&dir, scene).map_err(|e| e.to_string())?;
+            let s = Study(Rc::new(RefCell::new(StudyBuilder::new(path))));
+            studies.borrow_mut().push(s.clone());
+            Ok(s)
+        },
+    );
+    named(
+        engine,
+        "set",
+        &["study: Study", "name: string", "value: value"],
+        |s: &mut Study, name: &str, v: Dynamic| -> R<()> { Ok(s.0.borrow_mut().set(name, &v)?) },
+    );
+    named(
+        engine,
+        "add",
+        &["study: Study", "values: map"],
+        |s: &mut Study, m: Map| -> R<()> { Ok(s.0.borrow_mut().case(&m)?) },
+    );
+    named(
+        engine,
+        "grid",
+        &["study: Study", "axes: map"],
+        move |s: &mut Study, m: Map| -> R<()> { Ok(s.0.borrow_mut().grid(&m, limit)?) },
+    );
+    named(
+        engine,
+        "param",
+        &["name: string", "default: value", "value"],
+        move |name: &str, d: Dynamic| -> Dynamic {
+            params.borrow().get(name).cloned().unwrap_or(d)
+        },
+    );
+}
+
+/// Evaluates the study file's top level: its declarations.
+fn declare(path: &Path, opts: &StudyOptions) -> Result<Declared> {
+    let file = path.display().to_string();
+    let source = std::fs::read_to_string(path).map_err(|source| FdemError::Io {
+        path: file.clone(),
+        source,
+    })?;
+    let mut engine = Engine::new();
+    engine.set_max_operations(
+        crate::script::MAX_OPERATIONS.load(std::sync::atomic::Ordering::Relaxed),
+    );
+    let studies = Rc::new(RefCell::new(vec![]));
+    let params = Rc::new(RefCell::new(Map::new()));
+    let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let limit = if opts.yes { usize::MAX } else { MAX_CASES };
+    register_declaring(&mut engine, dir, studies.clone(), params.clone(), limit);
+    reduce::register(&mut engine);
+    let mut scope = Scope::new();
+    for (name, v) in crate::script::UNITS {
+        scope.push_constant(*name, *v);
+    }
+    for (name, text) in &opts.params {
+        let v = engine
+            .eval_expression_with_scope::<Dynamic>(&mut scope, text)
+            .unwrap_or_else(|_| text.clone().into());
+        params.borrow_mut().insert(name.into(), v);
+    }
+    let ast = engine
+        .compile(&source)
+        .map_err(|e| script_error(&file)(e.into()))?;
+    engine
+        .run_ast_with_scope(&mut scope, &ast)
+        .map_err(script_error(&file))?;
+    let mut spec = StudySpec::default();
+    for s in studies.borrow().iter() {
+        let one = s.0.borrow().spec();
+        for p in one.parameters {
+            if !spec.parameters.contains(&p) {
+                spec.parameters.push(p);
+            }
+        }
+        spec.cases.extend(one.cases);
+    }
+    if spec.cases.is_empty() {
+        return Err(FdemError::Study(format!(
+            "{file}: the study declares no case (call study(\"scene.rhai\") and its grid, add or set)"
+        )));
+    }
+    let mut ids = std::collections::HashSet::new();
+    if let Some(c) = spec.cases.iter().find(|c| !ids.insert(c.id())) {
+        return Err(FdemError::Study(format!(
+            "{file}: the case {:?} of {} is declared twice",
+            c.params,
+            c.scene.display()
+        )));
+    }
+    Ok(Declared {
+        engine,
+        scope,
+        ast,
+        spec,
+        file,
+    })
+}
+
+/// Builds (without running) the first case of every scene with its parameters, so that
+/// a parameter the scene never reads is an error before any case runs.
+fn check_parameters(d: &Declared, out: &Path) -> Result<()> {
+    let mut seen = std::collections::HashSet::new();
+    for c in &d.spec.cases {
+        let names: std::collections::BTreeSet<&str> =
+            c.params.iter().map(|(k, _)| k.as_str()).collect();
+        if !seen.insert((c.scene.clone(), names)) {
+            continue;
+        }
+        let opts = crate::script::ScriptOptions {
+            check: true,
+            build_only: true,
+            strict_params: true,
+            params: c.params.clone(),
+            ..crate::script::ScriptOptions::new(out.join("check"))
+        };
+        crate::script::run_script(&c.scene, opts)
+            .map_err(|e| FdemError::Study(format!("{}: {e}", d.file)))?;
+    }
+    Ok(())
+}
+
+/// Runs a study file: declares, checks, runs (or reuses) the cases, writes results.csv,
+/// and calls the file's `reduce(r)` if it has one.
+pub fn run_study(path: &Path, opts: &StudyOptions) -> Result<StudyReport> {
+    let mut d = declare(path, opts)?;
+    std::fs::create_dir_all(&opts.out).map_err(|source| FdemError::Io {
+        path: opts.out.display().to_string(),
+        source,
+    })?;
+    check_parameters(&d, &opts.out)?;
+    let results = run_cases(&d.spec.cases, &opts.out, &opts.exec)?;
+    write_results(&opts.out, &d.spec.parameters, &results)?;
+    if d.ast
+        .iter_functions()
+        .any(|f| f.name == "reduce" && f.params.len() == 1)
+    {
+        let r = Results {
+            cases: Rc::new(results.clone()),
+            out: opts.out.clone(),
+        };
+        let file = d.file.clone();
+        let _: Dynamic = d
+            .engine
+            .call_fn::<Dynamic>(&mut d.scope, &d.ast, "reduce", (r,))
+            .map_err(script_error(&file))?;
+    }
+    Ok(StudyReport {
+        results,
+        out: opts.out.clone(),
+    })
+}

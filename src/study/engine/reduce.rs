@@ -1,0 +1,318 @@
+//! The reducing half of a study file: `fn reduce(r)` reads the cases' results through
+//! [`Results`] and writes tables, charts and a page with the helpers registered here.
+use super::execute::CaseResult;
+use crate::verify::chart::{lines_png, Series, Style};
+use rhai::{Array, Dynamic, Engine, EvalAltResult, Map};
+use std::path::PathBuf;
+use std::rc::Rc;
+
+type RResult<T> = std::result::Result<T, Box<EvalAltResult>>;
+
+/// The cases' results, in the order they were declared, and the study's output folder.
+#[derive(Clone)]
+pub struct Results {
+    pub cases: Rc<Vec<CaseResult>>,
+    pub out: PathBuf,
+}
+
+fn err<T>(msg: String) -> RResult<T> {
+    Err(msg.into())
+}
+
+fn floats(a: &Array, what: &str) -> RResult<Vec<f64>> {
+    a.iter()
+        .map(|v| {
+            v.as_float()
+                .or_else(|_| v.as_int().map(|i| i as f64))
+                .or_else(|_| err(format!("{what}: `{v}` is not a number")))
+        })
+        .collect()
+}
+
+fn to_array(v: impl IntoIterator<Item = f64>) -> Array {
+    v.into_iter().map(Dynamic::from_float).collect()
+}
+
+impl Results {
+    /// A curve column of every case (an empty list for a case without it).
+    fn columns(&self, name: &str) -> RResult<Vec<Vec<f64>>> {
+        let known = self.cases.iter().any(|c| {
+            c.outcome
+                .as_ref()
+                .is_some_and(|o| o.header.iter().any(|h| h == name))
+        });
+        if !known && self.cases.iter().any(|c| c.outcome.is_some()) {
+            let some = self.cases.iter().find_map(|c| c.outcome.as_ref());
+            let names = some.map(|o| o.header.join(", ")).unwrap_or_default();
+            return err(format!(
+                "no run wrote a column `{name}` (they wrote: {names})"
+            ));
+        }
+        Ok(self
+            .cases
+            .iter()
+            .map(|c| {
+                c.outcome
+                    .as_ref()
+                    .and_then(|o| o.column(name))
+                    .unwrap_or_default()
+            })
+            .collect())
+    }
+}
+
+/// A Markdown table from `[[header, values], …]`; numbers with four significant digits.
+pub fn markdown_table(columns: &Array) -> RResult<String> {
+    let mut heads = vec![];
+    let mut cells: Vec<Vec<String>> = vec![];
+    for c in columns {
+        let pair = c
+            .read_lock::<Array>()
+            .map(|a| a.clone())
+            .unwrap_or_default();
+        let (Some(h), Some(v)) = (pair.first(), pair.get(1)) else {
+            return err("table: give [[header, values], …]".into());
+        };
+        heads.push(h.to_string());
+        let values = v
+            .read_lock::<Array>()
+            .map(|a| a.clone())
+            .unwrap_or_default();
+        cells.push(
+            values
+                .iter()
+                .map(|x| match x.as_float() {
+                    Ok(f) if f.is_nan() => "–".to_string(),
+                    Ok(f) => four_digits(f),
+                    Err(_) => x.to_string(),
+                })
+                .collect(),
+        );
+    }
+    let rows = cells.iter().map(Vec::len).max().unwrap_or(0);
+    let mut out = format!(
+        "| {} |\n|{}\n",
+        heads.join(" | "),
+        "---|".repeat(heads.len())
+    );
+    for k in 0..rows {
+        let row: Vec<&str> = cells
+            .iter()
+            .map(|c| c.get(k).map_or("", |s| s.as_str()))
+            .collect();
+        out += &format!("| {} |\n", row.join(" | "));
+    }
+    Ok(out)
+}
+
+/// `f` with four significant digits, in scientific notation outside 10⁻³…10⁶.
+fn four_digits(f: f64) -> String {
+    let mag = f.abs();
+    if f == 0.0 {
+        "0".into()
+    } else if !(1e-3..1e6).contains(&mag) {
+        format!("{f:.3e}")
+    } else {
+        let decimals = (3 - mag.log10().floor() as i32).max(0) as usize;
+        format!("{f:.decimals$}")
+    }
+}
+
+/// The least-squares line through `(x, y)`: `#{ slope, intercept }`.
+pub fn fit_line(x: &[f64], y: &[f64]) -> Option<(f64, f64)> {
+    let n = x.len().min(y.len()) as f64;
+    if n < 2.0 {
+        return None;
+    }
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    (sxx > 0.0).then(|| (sxy / sxx, my - sxy / sxx * mx))
+}
+
+/// Registers the reduction's functions.
+pub fn register(engine: &mut Engine) {
+    use crate::script::named;
+    engine.register_type_with_name::<Results>("Results");
+    named(engine, "len", &["r: Results", "int"], |r: &mut Results| {
+        r.cases.len() as i64
+    });
+    named(
+        engine,
+        "param",
+        &["r: Results", "name: string", "array"],
+        |r: &mut Results, name: &str| -> RResult<Array> {
+            let e = Engine::new();
+            r.cases
+                .iter()
+                .map(|c| match c.case.params.iter().find(|(k, _)| k == name) {
+                    Some((_, v)) => e
+                        .eval_expression::<Dynamic>(v)
+                        .or_else(|_| Ok(v.clone().into())),
+                    None => err(format!("no case sets the parameter `{name}`")),
+                })
+                .collect()
+        },
+    );
+    named(
+        engine,
+        "state",
+        &["r: Results", "array"],
+        |r: &mut Results| -> Array {
+            r.cases
+                .iter()
+                .map(|c| Dynamic::from(c.state.clone()))
+                .collect()
+        },
+    );
+    named(
+        engine,
+        "wall_time",
+        &["r: Results", "array"],
+        |r: &mut Results| -> Array {
+            to_array(
+                r.cases
+                    .iter()
+                    .map(|c| c.outcome.as_ref().map_or(f64::NAN, |o| o.wall_time)),
+            )
+        },
+    );
+    named(
+        engine,
+        "peak",
+        &["r: Results", "column: string", "array"],
+        |r: &mut Results, name: &str| -> RResult<Array> {
+            let cols = r.columns(name)?;
+            Ok(to_array(cols.iter().map(|v| {
+                crate::sim::peak::largest(v).map_or(f64::NAN, |k| v[k])
+            })))
+        },
+    );
+    named(
+        engine,
+        "smoothed_peak",
+        &[
+            "r: Results",
+            "force: string",
+            "displacement_m: string",
+            "array",
+        ],
+        |r: &mut Results, force: &str, disp: &str| -> RResult<Array> {
+            let (f, d) = (r.columns(force)?, r.columns(disp)?);
+            Ok(to_array(f.iter().zip(&d).map(|(f, d)| {
+                let d_mm: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
+                crate::sim::peak::smoothed_peak(f, &d_mm, crate::study::SMOOTH_MM)
+                    .map_or(f64::NAN, |(_, m)| m)
+            })))
+        },
+    );
+    named(
+        engine,
+        "column",
+        &["r: Results", "case: int", "column: string", "array"],
+        |r: &mut Results, k: i64, name: &str| -> RResult<Array> {
+            let cols = r.columns(name)?;
+            match cols.get(k as usize) {
+                Some(v) => Ok(to_array(v.iter().copied())),
+                None => err(format!("case {k}: the study has {} cases", cols.len())),
+            }
+        },
+    );
+    named(
+        engine,
+        "table",
+        &["columns: array", "string"],
+        |c: Array| markdown_table(&c),
+    );
+    named(
+        engine,
+        "fit_line",
+        &["x: array", "y: array", "map"],
+        |x: Array, y: Array| -> RResult<Map> {
+            let (x, y) = (floats(&x, "fit_line x")?, floats(&y, "fit_line y")?);
+            let Some((slope, intercept)) = fit_line(&x, &y) else {
+                return err("fit_line: needs two points or more with distinct x".into());
+            };
+            let mut m = Map::new();
+            m.insert("slope".into(), slope.into());
+            m.insert("intercept".into(), intercept.into());
+            Ok(m)
+        },
+    );
+    named(
+        engine,
+        "write",
+        &["r: Results", "file: string", "text: string"],
+        |r: &mut Results, file: &str, text: &str| -> RResult<()> {
+            let p = r.out.join(file);
+            std::fs::write(&p, text).or_else(|e| err(format!("{}: {e}", p.display())))
+        },
+    );
+    named(
+        engine,
+        "chart",
+        &["r: Results", "file: string", "spec: map"],
+        |r: &mut Results, file: &str, spec: Map| -> RResult<()> {
+            let text = |k: &str| spec.get(k).map(|v| v.to_string()).unwrap_or_default();
+            let mut series = vec![];
+            let list = spec
+                .get("series")
+                .and_then(|v| v.read_lock::<Array>().map(|a| a.clone()));
+            for s in list.unwrap_or_default() {
+                let Some(m) = s.read_lock::<Map>().map(|m| m.clone()) else {
+                    return err("chart: each series is #{ label, x, y, style }".into());
+                };
+                let arr = |k: &str| -> RResult<Vec<f64>> {
+                    let a = m
+                        .get(k)
+                        .and_then(|v| v.read_lock::<Array>().map(|a| a.clone()));
+                    floats(&a.unwrap_or_default(), &format!("chart series {k}"))
+                };
+                let style = match m.get("style").map(|v| v.to_string()).as_deref() {
+                    Some("reference") => Style::Reference,
+                    Some("markers") => Style::Markers,
+                    _ => Style::Line,
+                };
+                let points = arr("x")?
+                    .into_iter()
+                    .zip(arr("y")?)
+                    .filter(|p| p.0.is_finite() && p.1.is_finite())
+                    .collect();
+                let label = m.get("label").map(|v| v.to_string()).unwrap_or_default();
+                series.push(Series::new(label, points, style));
+            }
+            let p = r.out.join(file);
+            lines_png(&p, &text("title"), (&text("x"), &text("y")), &series)
+                .or_else(|e| err(e.to_string()))
+        },
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_line_through_points_on_a_line() {
+        let x = [0.0, 1.0, 2.0, 4.0];
+        let y: Vec<f64> = x.iter().map(|x| 3.0 * x - 1.5).collect();
+        let (a, b) = fit_line(&x, &y).unwrap();
+        assert!((a - 3.0).abs() < 1e-12 && (b + 1.5).abs() < 1e-12);
+        assert!(fit_line(&[1.0, 1.0], &[0.0, 2.0]).is_none());
+    }
+
+    #[test]
+    fn a_markdown_table_of_columns() {
+        let col =
+            |h: &str, v: Vec<Dynamic>| Dynamic::from_array(vec![h.into(), Dynamic::from_array(v)]);
+        let t = markdown_table(&vec![
+            col("case", vec!["a".into(), "b".into()]),
+            col("peak (kN)", vec![70.04123.into(), f64::NAN.into()]),
+        ])
+        .unwrap();
+        assert_eq!(
+            t,
+            "| case | peak (kN) |\n|---|---|\n| a | 70.04 |\n| b | – |\n"
+        );
+    }
+}
