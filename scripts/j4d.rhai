@@ -5,6 +5,7 @@
 // Variants: fdem script scripts/j4d.rhai --set law=linear --set push=8*mm --set rate=50*mm_s
 //           --set mesh=40*mm --set vertical=free --set 'numerics=#{ dt_safety: 0.3 }'
 //           --set 'numerics=#{ selective_mass: 0.0 }' (lumped mass; the default is "auto", β = 63 on the [6, 3] grid at the penalty 40 E)
+//           --set precompression=1.2*MPa (instead of the test's 0.30 MPa)
 //           --set vertical=1.5e8 (a rig of finite vertical stiffness, N/m, instead of the held beam;
 //           the rig study of docs/validation.md: the test's rig stiffness is not known)
 //           (see docs/validation.md and docs/speed-accuracy.md)
@@ -22,7 +23,8 @@ walls::tu_eindhoven_test(s, "J4D", #{
     fracturable: param("fracturable", ()),
     unit_cracks: param("unit_cracks", "everywhere"),
     peak_strain: param("peak_strain", 2.0),
-    works: param("works", false)
+    works: param("works", false),
+    precompression: param("precompression", ())
 });
 let r = s.run();
 print(`J4D: ${r.state}, peak force ${r.peak("force_N") / 1000.0} kN`);

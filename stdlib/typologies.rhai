@@ -104,7 +104,8 @@ fn tu_eindhoven_geometry(variant, law, size) {
 /// fracturable (unit names that may split; the others
 /// stay elastic; default all), unit_cracks ("everywhere", or "middle": only the vertical
 /// middle line of each unit, Lourenço's potential cracks), peak_strain (k: the units'
-/// peak compressive strains k fc/E, default 2, assumed), numerics (a map for s.numerics; here
+/// peak compressive strains k fc/E, default 2, assumed), precompression (Pa, instead of
+/// the variant's 0.30 MPa, or 2.12 MPa for J7D), numerics (a map for s.numerics; here
 /// penalty defaults to 40 and selective_mass to "auto", from the penalty study and the
 /// selective mass section of docs/validation.md (F(2 mm) 2.6 % below its stiff limit on
 /// the [4, 2] grid, a few per cent on [6, 3]; "auto" takes the smallest β of 3, 7, 15,
@@ -124,7 +125,7 @@ fn tu_eindhoven_geometry(variant, law, size) {
 fn tu_eindhoven_test(s, variant, o) {
     check_options(o, "typologies::tu_eindhoven_test", [],
                   ["law", "mesh", "rate", "push", "vertical", "damping", "fracturable", "numerics", "works",
-                   "unit_cracks", "peak_strain"]);
+                   "unit_cracks", "peak_strain", "precompression"]);
     // joint penalty 40 E: the plateau lies within a few per cent of its stiff limit
     // (docs/validation.md, "Joint penalty"); selective mass "auto": the node copies'
     // relative motion carries (1 + β) × its mass with the smallest β of the ladder that lets
@@ -153,6 +154,7 @@ fn tu_eindhoven_test(s, variant, o) {
     let wall = tu_eindhoven_geometry(variant, law, mesh);
     if "fracturable" in o && type_of(o.fracturable) == "array" { wall.fracturable = o.fracturable; }
     if "unit_cracks" in o { wall.unit_cracks = o.unit_cracks; }
+    if "precompression" in o && type_of(o.precompression) != "()" { wall.precompression = o.precompression; }
     if type_of(vertical) != "string" { wall.rig = vertical; }
     let w = beam_wall(s, wall);
     if "peak_strain" in o {

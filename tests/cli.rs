@@ -29,5 +29,6 @@ mod cli {
     mod record;
     mod scripts;
     mod seismic;
+    mod study;
     mod validation;
 }

@@ -99,7 +99,7 @@ pub fn registered_names() -> Vec<String> {
 }
 
 /// A signature with Rust paths shortened for readers.
-fn readable(sig: &str) -> String {
+pub(crate) fn readable(sig: &str) -> String {
     let mut s = sig
         .replace("get$", "")
         .replace("fdem::script::api::", "")
@@ -149,6 +149,7 @@ pub fn api_markdown() -> String {
         out += &format!("\n{text}\n\nExample: {example}\n\n");
     }
     out += &super::keys::markdown();
+    out += &crate::study::engine::study_markdown();
     out += "## Stdlib modules\n\nImport by name: `import \"bonds\" as bonds;`.\n\n";
     let e = engine();
     for (stem, src) in super::stdlib::MODULES {

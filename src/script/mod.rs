@@ -12,8 +12,8 @@ mod specs;
 mod stdlib;
 
 pub use api::UNITS;
-pub(crate) use docs::named;
 pub use docs::{api_markdown, registered_names, API_DOCS};
+pub(crate) use docs::{named, readable};
 pub(crate) use runner::one_line;
 pub use runner::{run_script, RecordSpec, RunRecord, ScriptOptions, INTERRUPTED, MAX_OPERATIONS};
 pub use stdlib::{write_stdlib, EmbeddedStdlib, MODULES as STDLIB_MODULES};

@@ -36,7 +36,8 @@ pub struct ScriptOptions {
     pub strict_params: bool,
     /// With `check`: only build the models (no report, timing or mesh.png).
     pub build_only: bool,
-    /// No warnings on stderr (they stay in each run's summary.json).
+    /// No warnings on stderr (they stay in each run's summary.json), and what the script
+    /// prints into `print.txt` in `out`, not to stdout.
     pub silent: bool,
 }
 
@@ -451,10 +452,25 @@ pub fn run_script(
     resolvers.push(super::stdlib::EmbeddedStdlib::default());
     engine.set_module_resolver(resolvers);
     register(&mut engine, ctx.clone());
-    engine.on_print(|s| {
-        use std::io::Write;
-        let _ = writeln!(std::io::stdout(), "{s}");
-    });
+    if opts.silent {
+        // a study's case: what the script prints goes to print.txt in its folder
+        let log = opts.out.join("print.txt");
+        engine.on_print(move |s| {
+            use std::io::Write;
+            let file = std::fs::OpenOptions::new()
+                .create(true)
+                .append(true)
+                .open(&log);
+            if let Ok(mut f) = file {
+                let _ = writeln!(f, "{s}");
+            }
+        });
+    } else {
+        engine.on_print(|s| {
+            use std::io::Write;
+            let _ = writeln!(std::io::stdout(), "{s}");
+        });
+    }
     let mut scope = Scope::new();
     for (name, v) in UNITS {
         scope.push_constant(*name, *v);

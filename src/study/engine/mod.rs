@@ -104,6 +104,65 @@ fn register_declaring(
     );
 }
 
+/// What each study function does, with an example (for `fdem api`).
+pub const STUDY_DOCS: &[(&str, &str)] = &[
+    ("study", "A study of a scene script (its path relative to the study file): the cases declared on it run that script with their values for its `param(name, default)` calls. `let st = study(\"../scripts/j4d.rhai\");`"),
+    ("grid", "Declares the product of the value lists (keys by name, the first varying slowest): one case per combination. At most 10,000 cases without `--yes`. `st.grid(#{ vertical: [0.3*MPa, 0.6*MPa], mesh: [[6, 3], [12, 6]] })`"),
+    ("add", "Declares one case with these values. `st.add(#{ law: \"linear\" })`"),
+    ("set", "A value every case of the study gets unless it sets its own (with no case declared: one case). `st.set(\"push\", 10*mm)`"),
+    ("param", "In a study file: a value given with `fdem study FILE --set name=value`, or `default`; on the results `r`: every case's value of a parameter. `let n = param(\"n\", 4);`"),
+    ("len", "Number of cases. `r.len()`"),
+    ("state", "Each case's end: `completed`, `stopped`, `unstable` or `error` (its message is in results.csv). `r.state()`"),
+    ("wall_time", "Each case's wall time (s). `r.wall_time()`"),
+    ("peak", "Each case's value of largest magnitude of a curve column (NaN for a case without it). `r.peak(\"force_N\")`"),
+    ("smoothed_peak", "Each case's peak of a force column averaged over ±0.125 mm of a displacement column (m), as the validation page reports peaks. `r.smoothed_peak(\"force_N\", \"displacement_m\")`"),
+    ("column", "One case's curve column (case by its index, from 0). `r.column(0, \"displacement_m\")`"),
+    ("table", "A Markdown table from `[[header, values], …]`, numbers to four significant digits. `table([[\"mu\", r.param(\"mu\")], [\"peak (kN)\", peaks]])`"),
+    ("fit_line", "The least-squares line through the points: `#{ slope, intercept }`. `fit_line(x, y).slope`"),
+    ("write", "Writes text into a file of the study's output folder. `r.write(\"page.md\", \"# Envelope\\n\" + t)`"),
+    ("chart", "Draws a PNG into the study's output folder: `title`, `x`, `y` (axis labels) and `series: [#{ label, x, y, style }]`, style `line`, `reference` (dashed) or `markers`. `r.chart(\"peaks.png\", #{ title: \"peak\", x: \"σ (MPa)\", y: \"H (kN)\", series: [#{ label: \"fdem\", x: s, y: h, style: \"markers\" }] })`"),
+];
+
+/// The study functions' reference as Markdown: signatures from the registered functions.
+pub fn study_markdown() -> String {
+    let mut engine = Engine::new();
+    let none = Rc::new(RefCell::new(vec![]));
+    register_declaring(
+        &mut engine,
+        PathBuf::from("."),
+        none,
+        Default::default(),
+        MAX_CASES,
+    );
+    reduce::register(&mut engine);
+    let sigs = engine.gen_fn_signatures(false);
+    let mut out = String::from(
+        "## Study files\n\n`fdem study FILE.rhai [--out DIR] [--jobs N] [--reuse] [--set k=v] [--yes]` (docs/studies.md). \
+         The file's top level declares cases on `study(scene)`; after they ran, its `fn reduce(r)` (if any) gets their results `r`.\n\n",
+    );
+    for (name, doc) in STUDY_DOCS {
+        let mut own: Vec<String> = sigs
+            .iter()
+            .filter(|s| s.split('(').next() == Some(name))
+            .map(|s| {
+                s.replace("fdem::study::engine::declare::", "")
+                    .replace("fdem::study::engine::reduce::", "")
+            })
+            .collect();
+        own.sort();
+        out += &format!("### `{name}`\n\n");
+        for s in own {
+            out += &format!("- `{}`\n", crate::script::readable(&s));
+        }
+        let (text, example) = doc
+            .rsplit_once(" `")
+            .map(|(t, e)| (t, format!("`{e}")))
+            .unwrap_or((doc, String::new()));
+        out += &format!("\n{text}\n\nExample: {example}\n\n");
+    }
+    out
+}
+
 /// Evaluates the study file's top level: its declarations.
 fn declare(path: &Path, opts: &StudyOptions) -> Result<Declared> {
     let file = path.display().to_string();
@@ -182,6 +241,7 @@ fn check_parameters(d: &Declared, out: &Path) -> Result<()> {
         let opts = crate::script::ScriptOptions {
             check: true,
             build_only: true,
+            silent: true,
             strict_params: true,
             params: c.params.clone(),
             ..crate::script::ScriptOptions::new(out.join("check"))

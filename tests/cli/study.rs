@@ -1,0 +1,180 @@
+//! `fdem study` through the binary: cases in parallel, reuse after a kill, and bad
+//! declarations refused before any case runs.
+use std::path::{Path, PathBuf};
+
+/// A block pushed along a rigid base by a fraction `push` of its weight, with friction
+/// `mu`; it slides when `push > mu`. `duration` sets how long a case runs.
+fn scene(duration: f64) -> String {
+    format!(
+        r#"
+let mu = param("mu", 0.6);
+let push = param("push", 0.5);
+let s = scene();
+s.material("stone", #{{ E: 1*GPa, nu: 0.2, density: 2000*kg_m3, ft: 3*MPa, GfI: 100*N_m, friction: mu }});
+s.block("base", rect(-0.3, -0.05, 0.6, 0.05), #{{ material: "stone", fidelity: "rigid", grid: [6, 1], thickness: 0.1 }});
+s.block("stone", rect(-0.05, 0.0, 0.1, 0.05), #{{ material: "stone", fidelity: "rigid", grid: [2, 1], thickness: 0.1 }});
+s.fix(#{{ body: "base" }});
+s.gravity(g_earth);
+let f = s.force(#{{ body: "stone" }}, push * 0.1 * 0.05 * 0.1 * 2000 * g_earth, 0);
+s.measure("slide_m", "displacement_x", #{{ body: "stone" }});
+s.phase("settle", #{{ duration: 0.02, mass_damping: 200.0 }});
+s.phase("push", #{{ duration: {duration}, ramp: [#{{ load: f, to: 1.0, over: 0.001 }}] }});
+s.run();
+"#
+    )
+}
+
+/// The reduction: a table of the slides, and the slide of the first case at 0.1 s.
+const REDUCE: &str = r#"
+fn reduce(r) {
+    r.write("page.md", table([["mu", r.param("mu")], ["push", r.param("push")], ["slide (m)", r.peak("slide_m")]]));
+}
+"#;
+
+/// A folder with `scene.rhai` and `name.rhai` (the study `body`).
+fn study(name: &str, duration: f64, body: &str) -> (PathBuf, PathBuf) {
+    let dir = std::env::temp_dir().join(format!("fdem-study-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("scene.rhai"), scene(duration)).unwrap();
+    let file = dir.join(format!("{name}.rhai"));
+    std::fs::write(&file, body).unwrap();
+    (file, dir.join("out"))
+}
+
+fn args<'a>(file: &'a Path, out: &'a Path, more: &[&'a str]) -> Vec<&'a str> {
+    let mut a = vec![
+        "study",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ];
+    a.extend_from_slice(more);
+    a
+}
+
+/// results.csv without the wall-time column (the only one a rerun may change).
+fn results(out: &Path) -> Vec<Vec<String>> {
+    let text = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let rows: Vec<Vec<String>> = text
+        .lines()
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    let wall = rows[0].iter().position(|h| h == "wall_time_s").unwrap();
+    rows.into_iter()
+        .map(|mut r| {
+            r.remove(wall);
+            r
+        })
+        .collect()
+}
+
+const GRID: &str =
+    "let st = study(\"scene.rhai\");\nst.grid(#{ mu: [0.3, 0.6], push: [0.2, 0.45, 0.7] });\n";
+
+/// Six cases at `--jobs 1` and `--jobs 2` give the same results.csv, with the slides
+/// Coulomb's law expects: none below μ, some above; and the reduction's page.
+#[test]
+fn a_grid_gives_the_same_results_for_any_jobs() {
+    let (file, out1) = study("jobs", 0.1, &format!("{GRID}{REDUCE}"));
+    let out2 = out1.with_file_name("out2");
+    for (out, jobs) in [(&out1, "1"), (&out2, "2")] {
+        let o = super::run_fdem(args(&file, out, &["--jobs", jobs]));
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let (r1, r2) = (results(&out1), results(&out2));
+    assert_eq!(r1, r2);
+    assert_eq!(r1.len(), 7);
+    let col = |h: &str| r1[0].iter().position(|c| c == h).unwrap();
+    let (mu, push, slide) = (col("mu"), col("push"), col("peak slide_m"));
+    for r in &r1[1..] {
+        let (mu, push, s): (f64, f64, f64) = (
+            r[mu].parse().unwrap(),
+            r[push].parse().unwrap(),
+            r[slide].parse().unwrap(),
+        );
+        if push < mu {
+            assert!(s.abs() < 1e-6, "μ {mu}, push {push}: slid {s} m");
+        } else {
+            assert!(s > 1e-3, "μ {mu}, push {push}: slid only {s} m");
+        }
+    }
+    let page = std::fs::read_to_string(out1.join("page.md")).unwrap();
+    assert!(page.starts_with("| mu | push | slide (m) |"), "{page}");
+    assert_eq!(page.lines().count(), 8, "{page}");
+}
+
+/// A study killed while a case runs loses only that case: rerun with `--reuse`, it runs
+/// what is left and its results equal an uninterrupted study's.
+#[test]
+fn a_killed_study_resumes_with_reuse() {
+    let (file, out) = study("kill", 1.5, GRID);
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_fdem"))
+        .args(args(&file, &out, &[]))
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let cases = out.join("cases");
+    let done = || {
+        std::fs::read_dir(&cases)
+            .map(|d| {
+                d.filter(|e| e.as_ref().unwrap().path().join("case.json").exists())
+                    .count()
+            })
+            .unwrap_or(0)
+    };
+    let start = std::time::Instant::now();
+    while done() < 2 {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the study ended before the kill"
+        );
+        assert!(
+            start.elapsed().as_secs() < 120,
+            "no two cases finished in 120 s"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let finished = done();
+    assert!(finished < 6, "all cases had finished");
+    let o = super::run_fdem(args(&file, &out, &["--reuse"]));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let whole = out.with_file_name("whole");
+    let o = super::run_fdem(args(&file, &whole, &[]));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(results(&out), results(&whole));
+}
+
+/// Bad declarations exit 2 with the study file's place, before any case runs.
+#[test]
+fn bad_studies_are_refused_before_any_case_runs() {
+    let bad = [
+        ("none", "let st = study(\"scene.rhai\");\n", "declares no case"),
+        ("typo", "let st = study(\"scene.rhai\");\nst.grid(#{ muu: [0.3] });\n", "parameter `muu` is given but the script never reads"),
+        ("huge", "let st = study(\"scene.rhai\");\nlet v = []; for i in 0..1000 { v.push(i * 0.001); }\nst.grid(#{ mu: v, push: v });\n", "huge.rhai:3:4: grid: 1000000 cases"),
+        ("scalar", "let st = study(\"scene.rhai\");\nst.grid(#{ mu: 0.3 });\n", "scalar.rhai:2:4: grid: `mu` needs a list of values"),
+        ("noscene", "let st = study(\"nothere.rhai\");\n", "noscene.rhai:1:10: study(\"nothere.rhai\"): no scene script"),
+    ];
+    for (name, body, expect) in bad {
+        let (file, out) = study(name, 0.1, body);
+        let o = super::run_fdem(args(&file, &out, &[]));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(expect), "{name}: {err}");
+        assert_eq!(err.lines().count(), 1, "{name}: {err}");
+        assert!(!out.join("cases").exists(), "{name}: a case ran");
+    }
+    // a reduction that names a column no run wrote: the runs are kept for --reuse
+    let (file, out) = study("column", 0.1, "let st = study(\"scene.rhai\");\nst.add(#{ mu: 0.3 });\nfn reduce(r) { r.peak(\"force_N\"); }\n");
+    let o = super::run_fdem(args(&file, &out, &[]));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("column.rhai:3:18: no run wrote a column `force_N`"),
+        "{err}"
+    );
+    assert!(out.join("results.csv").exists());
+}
