@@ -56,10 +56,13 @@ fn args<'a>(file: &'a Path, out: &'a Path, more: &[&'a str]) -> Vec<&'a str> {
 
 /// results.csv without the wall-time column (the only one a rerun may change).
 fn results(out: &Path) -> Vec<Vec<String>> {
-    let text = std::fs::read_to_string(out.join("results.csv")).unwrap();
-    let rows: Vec<Vec<String>> = text
-        .lines()
-        .map(|l| l.split(',').map(String::from).collect())
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_path(out.join("results.csv"))
+        .unwrap();
+    let rows: Vec<Vec<String>> = reader
+        .records()
+        .map(|r| r.unwrap().iter().map(String::from).collect())
         .collect();
     let wall = rows[0].iter().position(|h| h == "wall_time_s").unwrap();
     rows.into_iter()
@@ -177,4 +180,56 @@ fn bad_studies_are_refused_before_any_case_runs() {
         "{err}"
     );
     assert!(out.join("results.csv").exists());
+}
+
+/// The example studies of `studies/` run (with short pushes and coarse grids) and write
+/// their pages.
+#[test]
+fn the_example_studies_run() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = std::env::temp_dir().join(format!("fdem-study-{}-examples", std::process::id()));
+    let runs = [
+        (
+            "shear_compression",
+            vec!["--set", "push=0.3*mm"],
+            "envelope.md",
+            11,
+        ),
+        (
+            "mesh_convergence",
+            vec![
+                "--set",
+                "push=0.3*mm",
+                "--set",
+                "grids=[[2, 1], [4, 2], [8, 4]]",
+            ],
+            "convergence.md",
+            4,
+        ),
+    ];
+    for (name, sets, page, rows) in runs {
+        let file = root.join("studies").join(format!("{name}.rhai"));
+        let dir = out.join(name);
+        let mut more = vec!["--jobs", "2"];
+        more.extend(sets.iter().copied());
+        let o = super::run_fdem(args(&file, &dir, &more));
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let r = results(&dir);
+        assert_eq!(r.len(), rows, "{name}");
+        let end = r[0].iter().position(|h| h == "end_state").unwrap();
+        assert!(
+            r[1..].iter().all(|row| row[end] == "completed"),
+            "{name}: {r:?}"
+        );
+        let text = std::fs::read_to_string(dir.join(page)).unwrap();
+        assert!(
+            text.contains("| σ (MPa) |") || text.contains("| cells per unit |"),
+            "{name}: {text}"
+        );
+        assert!(dir.join(page.replace(".md", ".png")).exists(), "{name}");
+    }
 }

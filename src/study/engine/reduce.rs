@@ -130,6 +130,38 @@ pub fn fit_line(x: &[f64], y: &[f64]) -> Option<(f64, f64)> {
     (sxx > 0.0).then(|| (sxy / sxx, my - sxy / sxx * mx))
 }
 
+/// Richardson's extrapolation of values `f` on three meshes of sizes `h` (any order) with
+/// a constant refinement ratio `r = h₁/h₂ = h₂/h₃`: the observed order and the limit
+///
+/// ```text
+/// p = ln((f₁ − f₂)/(f₂ − f₃)) / ln r,    f₀ = f₃ + (f₃ − f₂)/(r^p − 1)
+/// ```
+///
+/// `Err` when it does not apply: sizes not in a constant ratio (within 1 %), or values
+/// that do not converge monotonically (the differences change sign or grow).
+pub fn richardson(h: &[f64], f: &[f64]) -> std::result::Result<(f64, f64), String> {
+    if h.len() != 3 || f.len() != 3 {
+        return Err("richardson: give three mesh sizes and three values".into());
+    }
+    let mut k = [0, 1, 2];
+    k.sort_by(|&a, &b| h[b].total_cmp(&h[a]));
+    let (h, f) = (k.map(|i| h[i]), k.map(|i| f[i]));
+    let r = h[0] / h[1];
+    if !(r > 1.0) || ((h[1] / h[2]) / r - 1.0).abs() > 0.01 {
+        return Err(format!(
+            "richardson: the sizes {h:?} are not refined by a constant ratio"
+        ));
+    }
+    let (d1, d2) = (f[0] - f[1], f[1] - f[2]);
+    if d1 == 0.0 || d2 == 0.0 || d1.signum() != d2.signum() || d2.abs() >= d1.abs() {
+        return Err(format!(
+            "richardson: the values {f:?} do not converge monotonically (differences {d1:.4e}, {d2:.4e})"
+        ));
+    }
+    let p = (d1 / d2).ln() / r.ln();
+    Ok((p, f[2] + (f[2] - f[1]) / (r.powf(p) - 1.0)))
+}
+
 /// Registers the reduction's functions.
 pub fn register(engine: &mut Engine) {
     use crate::script::named;
@@ -241,6 +273,22 @@ pub fn register(engine: &mut Engine) {
     );
     named(
         engine,
+        "richardson",
+        &["h: array", "values: array", "map"],
+        |h: Array, f: Array| -> RResult<Map> {
+            let (h, f) = (
+                floats(&h, "richardson h")?,
+                floats(&f, "richardson values")?,
+            );
+            let (order, limit) = richardson(&h, &f)?;
+            let mut m = Map::new();
+            m.insert("order".into(), order.into());
+            m.insert("limit".into(), limit.into());
+            Ok(m)
+        },
+    );
+    named(
+        engine,
         "write",
         &["r: Results", "file: string", "text: string"],
         |r: &mut Results, file: &str, text: &str| -> RResult<()> {
@@ -299,6 +347,25 @@ mod tests {
         let (a, b) = fit_line(&x, &y).unwrap();
         assert!((a - 3.0).abs() < 1e-12 && (b + 1.5).abs() < 1e-12);
         assert!(fit_line(&[1.0, 1.0], &[0.0, 2.0]).is_none());
+    }
+
+    /// f = 2 + 3 h² on h = 0.4, 0.2, 0.1 (given out of order): order 2, limit 2; values
+    /// that oscillate or sizes out of ratio are refused.
+    #[test]
+    fn richardson_finds_the_order_and_the_limit() {
+        let h = [0.1, 0.4, 0.2];
+        let f: Vec<f64> = h.iter().map(|h| 2.0 + 3.0 * h * h).collect();
+        let (p, f0) = richardson(&h, &f).unwrap();
+        assert!(
+            (p - 2.0).abs() < 1e-9 && (f0 - 2.0).abs() < 1e-9,
+            "{p} {f0}"
+        );
+        assert!(richardson(&h, &[1.0, 2.0, 1.5])
+            .unwrap_err()
+            .contains("monotonically"));
+        assert!(richardson(&[0.4, 0.2, 0.15], &f)
+            .unwrap_err()
+            .contains("constant ratio"));
     }
 
     #[test]
