@@ -436,12 +436,16 @@ pub fn run_script(
     });
     engine.set_max_call_levels(256);
     // a debugger that never stops: it keeps the call stack, so that what a module function
-    // made can be traced back to the script's own line
-    #[allow(deprecated)] // volatile, not deprecated (Rhai marks it so)
-    engine.register_debugger(
-        |_, dbg| dbg,
-        |_, _, _, _, _| Ok(rhai::debugger::DebuggerCommand::Continue),
-    );
+    // made can be traced back to the script's own line. It copies every call's arguments
+    // into its frames, which makes `a.push(x)` cost the array's length (10⁴ pushes 0.7 s,
+    // 3·10⁴ 5 s), so only a script that imports modules gets it
+    if source.contains("import") {
+        #[allow(deprecated)] // volatile, not deprecated (Rhai marks it so)
+        engine.register_debugger(
+            |_, dbg| dbg,
+            |_, _, _, _, _| Ok(rhai::debugger::DebuggerCommand::Continue),
+        );
+    }
     let mut resolvers = ModuleResolversCollection::new();
     resolvers.push(FileModuleResolver::new_with_path(
         path.parent().unwrap_or(Path::new(".")),
