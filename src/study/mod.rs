@@ -6,6 +6,7 @@ pub mod corners;
 pub mod engine;
 mod insertion;
 pub mod mechanisms;
+pub mod peer;
 pub mod reference;
 mod rigs;
 mod selective;

@@ -87,3 +87,20 @@ pub(super) fn in_short(
         added_vertical_at(j4d, peak(j4d).1) / 29.7,
     )
 }
+
+/// The "In short" line on the independent code: OOFEM's J4D runs (Lourenço's interface
+/// model and parameter set) beside fdem's free and held runs.
+pub(super) fn peer_line(results: &[(&Case, Outcome)], peer: &super::peer::Peer) -> String {
+    use super::peer::peak as peer_peak;
+    let (free, free_at) = peer_peak(&peer.free);
+    let (unc, unc_at) = peer_peak(&peer.held_uncracked);
+    let last = peer.held.last().copied().unwrap_or_default();
+    let (f_free, d_free) = peak(get(results, "j4d_free"));
+    let (f_held, d_held) = peak(get(results, "j4d"));
+    format!(
+        "- **An independent code.** OOFEM with Lourenço's composite interface model (a peer's runs, `{}`: Lourenço's parameter set for the 0.30 MPa walls, not Table 1, so the two codes do not model the same material): with the top free to rise it peaks at {free:.1} kN at {free_at:.2} mm against fdem's {f_free:.1} kN at {d_free:.2} mm; with the beam held and units that cannot crack at {unc:.1} kN at {unc_at:.1} mm (76.9 kN on its finer mesh) against fdem's {f_held:.1} kN at {d_held:.2} mm with cracking units; its held run with cracking units stops converging at {:.1} kN, {:.2} mm. Both codes rise far above the test's ≈ 50 kN once the held beam adds compression. Their curves are drawn beside fdem's under the J4D chart.\n",
+        super::peer::PEER_DIR,
+        last.1,
+        last.0,
+    )
+}

@@ -129,7 +129,8 @@ pub fn run(root: &Path, out: &Path, reuse: bool, to_docs: bool) -> Result<()> {
     for c in CASES.iter().chain(RIG_CASES) {
         results.push((c, run_case(root, out, c, reuse, "validate")?));
     }
-    write_page(&docs, &img, out, &refs, &results)
+    let peer = super::peer::Peer::load(root)?;
+    write_page(&docs, &img, out, (&refs, &peer), &results)
 }
 
 pub(super) fn get<'a>(results: &'a [(&Case, Outcome)], id: &str) -> &'a Outcome {
@@ -145,7 +146,7 @@ fn write_page(
     docs: &Path,
     img: &Path,
     out: &Path,
-    refs: &[Reference],
+    (refs, peer): (&[Reference], &super::peer::Peer),
     results: &[(&Case, Outcome)],
 ) -> Result<()> {
     let find =
@@ -167,6 +168,7 @@ fn write_page(
             )
         })?;
     md.push_str(&super::summary::in_short(results, toe, j4d_band));
+    md.push_str(&super::summary::peer_line(results, peer));
     let _ = writeln!(md, "\n## Reference data and how reliable it is\n\nThe reference values are in `tests/data/validation_peaks.csv`. The paper's figures (the experimental curves and its own FDEM curves) are not available here, and no digitised curve could be found, so every reference is a **peak with a band**, drawn as a shaded band on the charts, never as a curve:\n");
     let _ = writeln!(
         md,
@@ -179,6 +181,7 @@ fn write_page(
             r.wall, r.source, r.peak, r.low, r.high, r.note
         );
     }
+    let _ = writeln!(md, "\nOne set of curves comes from an independent code: J4D run in OOFEM (open source, `devel` 6169879, version 3.0) with `masonry02`, the composite interface model of Lourenço & Rots (1997), on this page's geometry: elastic units of 2 × 2 quadrilaterals per half unit, zero-thickness interfaces on every joint and a potential crack in the middle of every unit, rigid beams, the top one kept horizontal. It uses the parameter set commonly quoted for Lourenço's thesis (E = 16,700 MPa, joint ft = 0.25 MPa, c = 0.35 MPa, tan φ = 0.75, GfII = 0.125 N/mm, a compression cap of 10.5 MPa), not the seed paper's Table 1, so it checks the mechanics (the restraint, the dilatancy, the sliding limit), not fdem's numbers. The data and their provenance are in `{}/` (copied from the peer's hand-over; the OOFEM patches it needed are listed in its README). Its held run with cracking units stops converging at 1.17 mm, so that curve ends there.", super::peer::PEER_DIR);
     // peak table
     let _ = writeln!(md, "\n## Peak loads\n\n| wall | run | fdem peak (kN) | at δ (mm) | experiment, recalled (kN) | error | seed paper FDEM, derived (kN) | error | target | met |\n|---|---|---|---|---|---|---|---|---|---|");
     // the accuracy issue's targets against the experiment: (low %, high %)
@@ -279,6 +282,17 @@ fn write_page(
                 curve(r, c.label)
             })
             .collect();
+        if wall == "J4D" {
+            // fdem's held and free runs beside the independent code's, on a chart of
+            // their own (the J4D chart has no colours left)
+            let mut both = curves[..1].to_vec();
+            both.push(curves[4].clone());
+            both.extend(peer.curves());
+            let file = "j4d_peer.png";
+            let title = "J4D: fdem and an independent code (OOFEM, Lourenço's interface model)";
+            force_chart(&img.join(file), title, &both, &[])?;
+            let _ = writeln!(md, "![{title}](img/validation/{file})\n");
+        }
         let bands: Vec<Band> = refs
             .iter()
             .filter(|r| r.wall == wall)
