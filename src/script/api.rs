@@ -333,7 +333,8 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
         engine,
         "phase",
         &["s: Scene", "name: string", "stage: map"],
-        |s: &mut Scene, name: &str, m: Map| -> RResult<()> {
+        |ctx: NativeCallContext, s: &mut Scene, name: &str, m: Map| -> RResult<()> {
+            note_origin(&ctx, s, format!("phase `{name}`"));
             s.0.borrow_mut().phase(phase(name, &m)?);
             Ok(())
         },
@@ -373,8 +374,9 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
         engine,
         "numerics",
         &["s: Scene", "settings: map"],
-        |s: &mut Scene, m: Map| -> RResult<()> {
+        |ctx: NativeCallContext, s: &mut Scene, m: Map| -> RResult<()> {
             check_keys(&m, &super::keys::names(super::keys::NUMERICS), "numerics")?;
+            note_origin(&ctx, s, "numerics".to_string());
             let mut b = s.0.borrow_mut();
             let n = &mut b.numerics;
             n.dt_safety = num_or(&m, "dt_safety", n.dt_safety)?;

@@ -77,12 +77,12 @@ fn run_with(
     let result = ctx
         .borrow_mut()
         .run_model(model, name, record)
-        .or_else(|e| err(e.to_string()))?;
+        .map_err(|e| at_origin(&s.0.borrow(), &e))?;
     Ok(RunHandle(result))
 }
 
-/// A build error at the script line that made what it names (a block, a material, a
-/// selection), or at the `run` call when that is not known.
+/// A build or run error at the script line that made what it names (a block, a material,
+/// a selection, a phase, the numerics), or at the `run` call when that is not known.
 fn at_origin(b: &crate::ModelBuilder, e: &crate::FdemError) -> Box<rhai::EvalAltResult> {
     use crate::FdemError as E;
     let named = |msg: &str, kind: &str| {
@@ -91,6 +91,7 @@ fn at_origin(b: &crate::ModelBuilder, e: &crate::FdemError) -> Box<rhai::EvalAlt
             .map(|n| format!("{kind} `{n}`"))
     };
     let key = match e {
+        E::Mesh { block, .. } => Some(format!("block `{block}`")),
         E::Overlap { b: second, .. } => Some(format!("block `{second}`")),
         E::UnknownSolid { block, .. } => Some(format!("block `{block}`")),
         E::EmptySelection(sel, _) => Some(format!(
@@ -99,6 +100,8 @@ fn at_origin(b: &crate::ModelBuilder, e: &crate::FdemError) -> Box<rhai::EvalAlt
         )),
         E::Invalid(msg) => named(msg, "block")
             .or_else(|| named(msg, "material"))
+            .or_else(|| named(msg, "phase"))
+            .or_else(|| msg.starts_with("numerics").then(|| "numerics".to_string()))
             .or_else(|| {
                 // "support on #{ … }: …"
                 let rest = msg.strip_prefix("support on ")?;

@@ -102,8 +102,16 @@ impl Simulation {
         sim.dt = sim.limit.dt;
         let steps = sim.planned_steps();
         if !(steps <= MAX_STEPS) {
+            // named by its longest phase, so that a script error can point at it
+            let longest = m
+                .phases
+                .iter()
+                .max_by(|a, b| a.duration.total_cmp(&b.duration));
+            let name = longest.map_or(String::new(), |p| {
+                format!("phase `{}` ({:.3e} s): ", p.name, p.duration)
+            });
             return Err(crate::FdemError::Invalid(format!(
-                "the phases would take {steps:.3e} steps of Δt = {:.3e} s (at most {MAX_STEPS:.0e}): shorten the phases or raise Δt",
+                "{name}the phases would take {steps:.3e} steps of Δt = {:.3e} s (at most {MAX_STEPS:.0e}): shorten the phases or raise Δt",
                 sim.dt
             )));
         }

@@ -217,13 +217,15 @@ fn user_errors_have_messages_and_lines() {
         // a negative load id
         ("s.fix(#{ body: \"base\" });\ns.phase(\"p\", #{ duration: 0.001, ramp: [#{ load: -1, to: 1.0 }] });\n", "`load` must be a whole number ≥ 0", 6),
         // an insertion threshold above the strength
-        ("s.fix(#{ body: \"base\" });\ns.numerics(#{ insert_cracks: true, insert_at: 1.5 });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "numerics insert_at 1.5 must lie in (0, 1]", 8),
+        ("s.fix(#{ body: \"base\" });\ns.numerics(#{ insert_cracks: true, insert_at: 1.5 });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "numerics insert_at 1.5 must lie in (0, 1]", 6),
         // a grid without cells
         ("s.block(\"b\", rect(0, 0.1, 0.1, 0.1), #{ material: \"stone\", grid: [0, 4], thickness: 0.1 });\n", "`grid` must be a whole number ≥ 1", 5),
-        // an endless phase
-        ("s.fix(#{ body: \"base\" });\ns.phase(\"p\", #{ duration: 1e30 });\ns.run();\n", "steps of Δt", 7),
-        // a step that is not positive
-        ("s.fix(#{ body: \"base\" });\ns.numerics(#{ dt: -1.0 });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "numerics dt -1 must be positive", 8),
+        // an endless phase, at its s.phase line
+        ("s.fix(#{ body: \"base\" });\ns.phase(\"p\", #{ duration: 1e30 });\ns.run();\n", "phase `p` (1.000e30 s): the phases would take", 6),
+        // a step that is not positive, at its s.numerics line
+        ("s.fix(#{ body: \"base\" });\ns.numerics(#{ dt: -1.0 });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "numerics dt -1 must be positive", 6),
+        // a self-intersecting polygon, at its s.block line
+        ("s.block(\"bow\", polygon([[0, 0.1], [0.2, 0.3], [0.2, 0.1], [0, 0.3]]), #{ material: \"stone\", size: 0.05, thickness: 0.1 });\ns.fix(#{ body: \"base\" });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "block `bow` (id 1): polygon is not simple", 5),
         // a mesh far too fine
         ("s.block(\"b\", rect(0, 0.1, 1, 1), #{ material: \"stone\", size: 1e-7, thickness: 0.1 });\ns.fix(#{ body: \"base\" });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "triangles, past the limit", 5),
         // a misspelled stdlib option fails at the caller's line with the nearest key
