@@ -3,10 +3,12 @@
 //! `reduce(r)` for its tables, charts and page.
 mod declare;
 mod execute;
+mod fit;
 mod reduce;
 
 pub use declare::{literal, CaseSpec, Study, StudyBuilder, StudySpec, MAX_CASES};
 pub use execute::{run_cases, write_results, CaseResult, ExecOptions};
+pub use fit::{fit_lognormal, normal_cdf};
 pub use reduce::{fit_line, markdown_table, richardson, Results};
 
 use crate::error::{FdemError, Result};
@@ -119,6 +121,7 @@ pub const STUDY_DOCS: &[(&str, &str)] = &[
     ("column", "One case's curve column (case by its index, from 0). `r.column(0, \"displacement_m\")`"),
     ("table", "A Markdown table from `[[header, values], …]`, numbers to four significant digits. `table([[\"mu\", r.param(\"mu\")], [\"peak (kN)\", peaks]])`"),
     ("fit_line", "The least-squares line through the points: `#{ slope, intercept }`. `fit_line(x, y).slope`"),
+    ("fit_lognormal", "The lognormal fragility curve of collapse (`true`) / no-collapse outcomes at positive intensities (PGA, scale factor) by maximum likelihood: `#{ median, beta }` of P(collapse | x) = Φ(ln(x/median)/beta); an error when every collapse lies above every survival (no maximum). `fit_lognormal(r.param(\"pga\"), collapsed).median`"),
     ("richardson", "Richardson's extrapolation from three mesh sizes refined by a constant ratio and their values: `#{ order, limit }` (p = ln((f₁ − f₂)/(f₂ − f₃))/ln r, f₀ = f₃ + (f₃ − f₂)/(rᵖ − 1)); an error where it does not apply (values that do not converge monotonically). `richardson([40*mm, 20*mm, 10*mm], peaks).limit`"),
     ("write", "Writes text into a file of the study's output folder. `r.write(\"page.md\", \"# Envelope\\n\" + t)`"),
     ("chart", "Draws a PNG into the study's output folder: `title`, `x`, `y` (axis labels) and `series: [#{ label, x, y, style }]`, style `line`, `reference` (dashed) or `markers`. `r.chart(\"peaks.png\", #{ title: \"peak\", x: \"σ (MPa)\", y: \"H (kN)\", series: [#{ label: \"fdem\", x: s, y: h, style: \"markers\" }] })`"),

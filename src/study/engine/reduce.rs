@@ -273,6 +273,26 @@ pub fn register(engine: &mut Engine) {
     );
     named(
         engine,
+        "fit_lognormal",
+        &["intensity: array", "collapsed: array", "map"],
+        |x: Array, y: Array| -> RResult<Map> {
+            let x = floats(&x, "fit_lognormal intensity")?;
+            let y: Vec<bool> = y
+                .iter()
+                .map(|v| {
+                    v.as_bool()
+                        .or_else(|_| err(format!("fit_lognormal: `{v}` is not true or false")))
+                })
+                .collect::<RResult<_>>()?;
+            let (median, beta) = super::fit::fit_lognormal(&x, &y)?;
+            let mut m = Map::new();
+            m.insert("median".into(), median.into());
+            m.insert("beta".into(), beta.into());
+            Ok(m)
+        },
+    );
+    named(
+        engine,
         "richardson",
         &["h: array", "values: array", "map"],
         |h: Array, f: Array| -> RResult<Map> {
