@@ -35,6 +35,15 @@ impl CaseSpec {
     }
 }
 
+/// The next number of Vigna's splitmix64 sequence from `state`.
+fn splitmix64(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
 /// 64-bit FNV-1a of `bytes`.
 fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
@@ -163,6 +172,63 @@ impl StudyBuilder {
         Ok(())
     }
 
+    /// `n` cases whose values are drawn uniformly from the ranges `[low, high]` of
+    /// `ranges` (keys by name), from the seed `seed`: the same seed gives the same cases.
+    pub fn sample(
+        &mut self,
+        n: usize,
+        seed: u64,
+        ranges: &Map,
+        limit: usize,
+    ) -> std::result::Result<(), String> {
+        if self.cases.len().saturating_add(n) > limit {
+            return Err(format!(
+                "sample: {n} cases (a study takes at most {limit} without --yes)"
+            ));
+        }
+        let mut bounds = vec![];
+        for (k, v) in ranges {
+            let pair = v
+                .read_lock::<Array>()
+                .map(|a| a.clone())
+                .unwrap_or_default();
+            let num = |d: &Dynamic| {
+                d.as_float()
+                    .ok()
+                    .or_else(|| d.as_int().ok().map(|i| i as f64))
+            };
+            match (
+                pair.len(),
+                pair.first().and_then(num),
+                pair.get(1).and_then(num),
+            ) {
+                (2, Some(lo), Some(hi)) if lo < hi && lo.is_finite() && hi.is_finite() => {
+                    bounds.push((k.to_string(), lo, hi))
+                }
+                _ => {
+                    return Err(format!(
+                        "sample: `{k}` needs a range [low, high] with low < high"
+                    ))
+                }
+            }
+        }
+        let mut state = seed;
+        for _ in 0..n {
+            let params = bounds
+                .iter()
+                .map(|(k, lo, hi)| {
+                    let u = (splitmix64(&mut state) >> 11) as f64 / (1u64 << 53) as f64;
+                    (k.clone(), format!("{:?}", lo + u * (hi - lo)))
+                })
+                .collect();
+            self.cases.push(CaseSpec {
+                scene: self.scene.clone(),
+                params,
+            });
+        }
+        Ok(())
+    }
+
     /// The declared cases with the shared values filled in.
     pub fn spec(&self) -> StudySpec {
         let mut spec = StudySpec::default();
@@ -247,6 +313,35 @@ mod tests {
         let ids: std::collections::BTreeSet<_> = s.cases.iter().map(CaseSpec::id).collect();
         assert_eq!(ids.len(), 6);
         assert!(s.cases[0].id().starts_with("j4d-"));
+    }
+
+    /// Samples lie in their ranges, repeat with their seed and differ with another.
+    #[test]
+    fn samples_are_uniform_in_their_ranges_and_seeded() {
+        let range = |lo: f64, hi: f64| Dynamic::from_array(vec![lo.into(), hi.into()]);
+        let draw = |seed| {
+            let mut b = StudyBuilder::new("x.rhai".into());
+            b.sample(
+                400,
+                seed,
+                &map(&[("e", range(0.9, 1.1)), ("mu", range(0.5, 0.8))]),
+                MAX_CASES,
+            )
+            .unwrap();
+            b.spec().cases
+        };
+        let (a, again, other) = (draw(1), draw(1), draw(2));
+        assert_eq!(a, again);
+        assert_ne!(a, other);
+        let e: Vec<f64> = a.iter().map(|c| c.params[0].1.parse().unwrap()).collect();
+        assert!(e.iter().all(|v| (0.9..1.1).contains(v)));
+        let mean = e.iter().sum::<f64>() / e.len() as f64;
+        assert!((mean - 1.0).abs() < 0.01, "{mean}");
+        let mut b = StudyBuilder::new("x.rhai".into());
+        let e = b
+            .sample(3, 0, &map(&[("e", range(1.0, 1.0))]), MAX_CASES)
+            .unwrap_err();
+        assert!(e.contains("low < high"), "{e}");
     }
 
     /// Too many cases, an empty list and a value that is no literal are refused.

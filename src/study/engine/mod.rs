@@ -98,6 +98,19 @@ fn register_declaring(
     );
     named(
         engine,
+        "sample",
+        &["study: Study", "n: int", "seed: int", "ranges: map"],
+        move |s: &mut Study, n: i64, seed: i64, m: Map| -> R<()> {
+            if n < 1 {
+                return Err(format!("sample: n = {n} must be at least 1").into());
+            }
+            Ok(s.0
+                .borrow_mut()
+                .sample(n as usize, seed as u64, &m, limit)?)
+        },
+    );
+    named(
+        engine,
         "param",
         &["name: string", "default: value", "value"],
         move |name: &str, d: Dynamic| -> Dynamic {
@@ -110,6 +123,7 @@ fn register_declaring(
 pub const STUDY_DOCS: &[(&str, &str)] = &[
     ("study", "A study of a scene script (its path relative to the study file): the cases declared on it run that script with their values for its `param(name, default)` calls. `let st = study(\"../scripts/j4d.rhai\");`"),
     ("grid", "Declares the product of the value lists (keys by name, the first varying slowest): one case per combination. At most 10,000 cases without `--yes`. `st.grid(#{ vertical: [0.3*MPa, 0.6*MPa], mesh: [[6, 3], [12, 6]] })`"),
+    ("sample", "Declares `n` cases with values drawn uniformly from the ranges `[low, high]` (keys by name) from `seed`: the same seed gives the same cases. `st.sample(50, 7, #{ friction: [0.5, 0.8], vertical: [50*kN, 150*kN] })`"),
     ("add", "Declares one case with these values. `st.add(#{ law: \"linear\" })`"),
     ("set", "A value every case of the study gets unless it sets its own (with no case declared: one case). `st.set(\"push\", 10*mm)`"),
     ("param", "In a study file: a value given with `fdem study FILE --set name=value`, or `default`; on the results `r`: every case's value of a parameter. `let n = param(\"n\", 4);`"),
