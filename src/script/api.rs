@@ -286,6 +286,20 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
     );
     named(
         engine,
+        "gravity",
+        &["s: Scene", "g: m/s²", "factor: number", "int"],
+        |s: &mut Scene, g: Dynamic, factor: Dynamic| -> RResult<i64> {
+            let f = num(&factor, "factor")?;
+            if !(f.is_finite() && f >= 0.0) {
+                return err(format!("gravity: the starting factor {f} must be ≥ 0"));
+            }
+            Ok(s.0
+                .borrow_mut()
+                .load(LoadSpec::Gravity([0.0, -num(&g, "g")?]), f) as i64)
+        },
+    );
+    named(
+        engine,
         "pressure",
         &["s: Scene", "nodes: selection", "pressure: Pa", "int"],
         |ctx: NativeCallContext, s: &mut Scene, sel: Map, p: Dynamic| -> RResult<i64> {

@@ -151,6 +151,28 @@ fn a_killed_study_resumes_with_reuse() {
     assert_eq!(results(&out), results(&whole));
 }
 
+/// A bisection on the push finds Coulomb's threshold: the block slides once the push
+/// passes μ = 0.6 of its weight, and five rounds from [0.2, 1.0] bracket 0.6 within 0.025.
+#[test]
+fn a_bisection_brackets_the_friction_threshold() {
+    let body = "let st = study(\"scene.rhai\");\nst.set(\"mu\", 0.6);\nst.bisect(#{ param: \"push\", low: 1.0, high: 0.2, rounds: 5, holds: |r| r.peak(\"slide_m\")[0].abs() < 1e-4 });\nfn reduce(r) { let b = r.bracket(\"push\"); r.write(\"b.txt\", `${b.fails} ${b.holds}`); }\n";
+    let (file, out) = study("bisect", 0.1, body);
+    let o = super::run_fdem(args(&file, &out, &[]));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(results(&out).len(), 6);
+    let text = std::fs::read_to_string(out.join("b.txt")).unwrap();
+    let v: Vec<f64> = text.split(' ').map(|x| x.parse().unwrap()).collect();
+    let (fails, holds) = (v[0], v[1]);
+    assert!(
+        holds <= 0.6 + 1e-9 && fails >= 0.6 - 1e-9,
+        "bracket {holds}..{fails}"
+    );
+    assert!(
+        (fails - holds - 0.025).abs() < 1e-9,
+        "bracket {holds}..{fails}"
+    );
+}
+
 /// Bad declarations exit 2 with the study file's place, before any case runs.
 #[test]
 fn bad_studies_are_refused_before_any_case_runs() {

@@ -66,6 +66,8 @@ pub struct StudyBuilder {
     scene: PathBuf,
     shared: Vec<(String, String)>,
     cases: Vec<CaseSpec>,
+    /// Bisections declared on the study, run after its other cases.
+    pub bisections: Vec<super::bisect::BisectSpec>,
 }
 
 /// The script's handle on a [`StudyBuilder`].
@@ -112,6 +114,7 @@ impl StudyBuilder {
             scene,
             shared: vec![],
             cases: vec![],
+            bisections: vec![],
         }
     }
 
@@ -229,18 +232,29 @@ impl StudyBuilder {
         Ok(())
     }
 
+    /// A case of the scene with the shared values and `name` set to the literal `value`.
+    pub fn case_with(&self, name: &str, value: &str) -> CaseSpec {
+        let mut params = vec![(name.to_string(), value.to_string())];
+        params.extend(self.shared.iter().filter(|(k, _)| k != name).cloned());
+        CaseSpec {
+            scene: self.scene.clone(),
+            params,
+        }
+    }
+
     /// The declared cases with the shared values filled in.
     pub fn spec(&self) -> StudySpec {
         let mut spec = StudySpec::default();
-        let cases = if self.cases.is_empty() && !self.shared.is_empty() {
-            // only shared values: one case with them
-            vec![CaseSpec {
-                scene: self.scene.clone(),
-                params: vec![],
-            }]
-        } else {
-            self.cases.clone()
-        };
+        let cases =
+            if self.cases.is_empty() && !self.shared.is_empty() && self.bisections.is_empty() {
+                // only shared values: one case with them
+                vec![CaseSpec {
+                    scene: self.scene.clone(),
+                    params: vec![],
+                }]
+            } else {
+                self.cases.clone()
+            };
         for mut c in cases {
             for (k, v) in &self.shared {
                 if !c.params.iter().any(|(n, _)| n == k) {

@@ -1,11 +1,13 @@
 //! Studies as scripts: a study file declares its cases, fdem runs them (in parallel, each
 //! in its own folder), writes `results.csv`, and hands the results to the file's
 //! `reduce(r)` for its tables, charts and page.
+mod bisect;
 mod declare;
 mod execute;
 mod fit;
 mod reduce;
 
+pub use bisect::{BisectSpec, Bracket};
 pub use declare::{literal, CaseSpec, Study, StudyBuilder, StudySpec, MAX_CASES};
 pub use execute::{run_cases, write_results, CaseResult, ExecOptions};
 pub use fit::{fit_lognormal, normal_cdf};
@@ -28,9 +30,11 @@ pub struct StudyOptions {
     pub yes: bool,
 }
 
-/// What a study left: its results in the declared order.
+/// What a study left: its results in the declared order (bisections last), and the
+/// brackets its bisections ended with.
 pub struct StudyReport {
     pub results: Vec<CaseResult>,
+    pub brackets: Vec<Bracket>,
     pub out: PathBuf,
 }
 
@@ -41,6 +45,8 @@ struct Declared {
     scope: Scope<'static>,
     ast: AST,
     spec: StudySpec,
+    /// Each study's bisections, with the study they run on.
+    bisections: Vec<(StudyBuilder, BisectSpec)>,
     file: String,
 }
 
@@ -92,6 +98,16 @@ fn register_declaring(
     );
     named(
         engine,
+        "bisect",
+        &["study: Study", "spec: map"],
+        |s: &mut Study, m: Map| -> R<()> {
+            let b = bisect::BisectSpec::parse(&m)?;
+            s.0.borrow_mut().bisections.push(b);
+            Ok(())
+        },
+    );
+    named(
+        engine,
         "grid",
         &["study: Study", "axes: map"],
         move |s: &mut Study, m: Map| -> R<()> { Ok(s.0.borrow_mut().grid(&m, limit)?) },
@@ -124,6 +140,8 @@ pub const STUDY_DOCS: &[(&str, &str)] = &[
     ("study", "A study of a scene script (its path relative to the study file): the cases declared on it run that script with their values for its `param(name, default)` calls. `let st = study(\"../scripts/j4d.rhai\");`"),
     ("grid", "Declares the product of the value lists (keys by name, the first varying slowest): one case per combination. At most 10,000 cases without `--yes`. `st.grid(#{ vertical: [0.3*MPa, 0.6*MPa], mesh: [[6, 3], [12, 6]] })`"),
     ("sample", "Declares `n` cases with values drawn uniformly from the ranges `[low, high]` (keys by name) from `seed`: the same seed gives the same cases. `st.sample(50, 7, #{ friction: [0.5, 0.8], vertical: [50*kN, 150*kN] })`"),
+    ("bisect", "Declares a bisection on one parameter, run after the other cases: `param`, `low`, `high` (one fails, the other holds), `rounds`, and `holds`, a function of one case's results that says whether it holds; each round runs the middle of the bracket. `st.bisect(#{ param: \"thickness\", low: 0.09, high: 0.13, rounds: 6, holds: |r| r.peak(\"crown_drop_m\")[0].abs() < 0.02 })`"),
+    ("bracket", "The bracket a bisection on `param` ended with: `#{ fails, holds }`. `r.bracket(\"thickness\").holds`"),
     ("add", "Declares one case with these values. `st.add(#{ law: \"linear\" })`"),
     ("set", "A value every case of the study gets unless it sets its own (with no case declared: one case). `st.set(\"push\", 10*mm)`"),
     ("param", "In a study file: a value given with `fdem study FILE --set name=value`, or `default`; on the results `r`: every case's value of a parameter. `let n = param(\"n\", 4);`"),
@@ -133,6 +151,7 @@ pub const STUDY_DOCS: &[(&str, &str)] = &[
     ("peak", "Each case's value of largest magnitude of a curve column (NaN for a case without it). `r.peak(\"force_N\")`"),
     ("smoothed_peak", "Each case's peak of a force column averaged over ±0.125 mm of a displacement column (m), as the validation page reports peaks. `r.smoothed_peak(\"force_N\", \"displacement_m\")`"),
     ("column", "One case's curve column (case by its index, from 0). `r.column(0, \"displacement_m\")`"),
+    ("sig", "A number as text with `digits` significant digits. `sig(0.1096875, 3)`"),
     ("table", "A Markdown table from `[[header, values], …]`, numbers to four significant digits. `table([[\"mu\", r.param(\"mu\")], [\"peak (kN)\", peaks]])`"),
     ("fit_line", "The least-squares line through the points: `#{ slope, intercept }`. `fit_line(x, y).slope`"),
     ("fit_lognormal", "The lognormal fragility curve of collapse (`true`) / no-collapse outcomes at positive intensities (PGA, scale factor) by maximum likelihood: `#{ median, beta }` of P(collapse | x) = Φ(ln(x/median)/beta); an error when every collapse lies above every survival (no maximum). `fit_lognormal(r.param(\"pga\"), collapsed).median`"),
@@ -215,8 +234,16 @@ fn declare(path: &Path, opts: &StudyOptions) -> Result<Declared> {
         .run_ast_with_scope(&mut scope, &ast)
         .map_err(script_error(&file))?;
     let mut spec = StudySpec::default();
+    let mut bisections = vec![];
     for s in studies.borrow().iter() {
-        let one = s.0.borrow().spec();
+        let b = s.0.borrow();
+        for x in &b.bisections {
+            bisections.push((b.clone(), x.clone()));
+            if !spec.parameters.contains(&x.param) {
+                spec.parameters.push(x.param.clone());
+            }
+        }
+        let one = b.spec();
         for p in one.parameters {
             if !spec.parameters.contains(&p) {
                 spec.parameters.push(p);
@@ -224,9 +251,9 @@ fn declare(path: &Path, opts: &StudyOptions) -> Result<Declared> {
         }
         spec.cases.extend(one.cases);
     }
-    if spec.cases.is_empty() {
+    if spec.cases.is_empty() && bisections.is_empty() {
         return Err(FdemError::Study(format!(
-            "{file}: the study declares no case (call study(\"scene.rhai\") and its grid, add or set)"
+            "{file}: the study declares no case (call study(\"scene.rhai\") and its grid, sample, add, set or bisect)"
         )));
     }
     let mut ids = std::collections::HashSet::new();
@@ -242,6 +269,7 @@ fn declare(path: &Path, opts: &StudyOptions) -> Result<Declared> {
         scope,
         ast,
         spec,
+        bisections,
         file,
     })
 }
@@ -250,9 +278,13 @@ fn declare(path: &Path, opts: &StudyOptions) -> Result<Declared> {
 /// a parameter the scene never reads is an error before any case runs.
 fn check_parameters(d: &Declared, out: &Path) -> Result<()> {
     let mut seen = std::collections::HashSet::new();
-    for c in &d.spec.cases {
-        let names: std::collections::BTreeSet<&str> =
-            c.params.iter().map(|(k, _)| k.as_str()).collect();
+    let firsts = d
+        .bisections
+        .iter()
+        .map(|(b, x)| b.case_with(&x.param, &format!("{:?}", x.high)));
+    for c in d.spec.cases.iter().cloned().chain(firsts) {
+        let names: std::collections::BTreeSet<String> =
+            c.params.iter().map(|(k, _)| k.clone()).collect();
         if !seen.insert((c.scene.clone(), names)) {
             continue;
         }
@@ -279,7 +311,14 @@ pub fn run_study(path: &Path, opts: &StudyOptions) -> Result<StudyReport> {
         source,
     })?;
     check_parameters(&d, &opts.out)?;
-    let results = run_cases(&d.spec.cases, &opts.out, &opts.exec)?;
+    let mut results = run_cases(&d.spec.cases, &opts.out, &opts.exec)?;
+    let mut brackets = vec![];
+    for (template, b) in &d.bisections {
+        let (cases, bracket) =
+            bisect::run_bisection((&d.engine, &d.ast), b, template, &opts.out, &opts.exec)?;
+        results.extend(cases);
+        brackets.push(bracket);
+    }
     write_results(&opts.out, &d.spec.parameters, &results)?;
     if d.ast
         .iter_functions()
@@ -288,6 +327,7 @@ pub fn run_study(path: &Path, opts: &StudyOptions) -> Result<StudyReport> {
         let r = Results {
             cases: Rc::new(results.clone()),
             out: opts.out.clone(),
+            brackets: Rc::new(brackets.clone()),
         };
         let file = d.file.clone();
         let _: Dynamic = d
@@ -297,6 +337,7 @@ pub fn run_study(path: &Path, opts: &StudyOptions) -> Result<StudyReport> {
     }
     Ok(StudyReport {
         results,
+        brackets,
         out: opts.out.clone(),
     })
 }

@@ -13,6 +13,8 @@ type RResult<T> = std::result::Result<T, Box<EvalAltResult>>;
 pub struct Results {
     pub cases: Rc<Vec<CaseResult>>,
     pub out: PathBuf,
+    /// The brackets of the study's bisections.
+    pub brackets: Rc<Vec<super::bisect::Bracket>>,
 }
 
 fn err<T>(msg: String) -> RResult<T> {
@@ -107,13 +109,19 @@ pub fn markdown_table(columns: &Array) -> RResult<String> {
 
 /// `f` with four significant digits, in scientific notation outside 10⁻³…10⁶.
 fn four_digits(f: f64) -> String {
-    let mag = f.abs();
-    if f == 0.0 {
-        "0".into()
+    significant(f, 4)
+}
+
+/// `f` with `n` significant digits (at least 1), in scientific notation outside
+/// 10⁻³…10⁶.
+pub fn significant(f: f64, n: usize) -> String {
+    let (mag, n) = (f.abs(), n.max(1));
+    if f == 0.0 || !f.is_finite() {
+        format!("{f}")
     } else if !(1e-3..1e6).contains(&mag) {
-        format!("{f:.3e}")
+        format!("{f:.*e}", n - 1)
     } else {
-        let decimals = (3 - mag.log10().floor() as i32).max(0) as usize;
+        let decimals = (n as i32 - 1 - mag.log10().floor() as i32).max(0) as usize;
         format!("{f:.decimals$}")
     }
 }
@@ -288,6 +296,29 @@ pub fn register(engine: &mut Engine) {
             let mut m = Map::new();
             m.insert("median".into(), median.into());
             m.insert("beta".into(), beta.into());
+            Ok(m)
+        },
+    );
+    named(
+        engine,
+        "sig",
+        &["x: number", "digits: int", "string"],
+        |x: Dynamic, n: i64| -> RResult<String> {
+            let x = floats(&vec![x], "sig")?[0];
+            Ok(significant(x, n.max(1) as usize))
+        },
+    );
+    named(
+        engine,
+        "bracket",
+        &["r: Results", "param: string", "map"],
+        |r: &mut Results, name: &str| -> RResult<Map> {
+            let Some(b) = r.brackets.iter().find(|b| b.param == name) else {
+                return err(format!("no bisection on `{name}`"));
+            };
+            let mut m = Map::new();
+            m.insert("fails".into(), b.fails.into());
+            m.insert("holds".into(), b.holds.into());
             Ok(m)
         },
     );
