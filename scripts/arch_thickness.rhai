@@ -17,6 +17,7 @@ s.block("springing1", rect(-r_out, -t, t, t), rigid);
 // make smaller triangles and a shorter step)
 let pi = 3.141592653589793;
 let chords = (2.0 * r_out * pi / n / t).ceiling().to_int().max(2);
+if chords > 64 { throw `${chords} chords per voussoir: give fewer, thicker voussoirs`; }
 for k in 0..n {
     let a0 = pi * k / n;
     let a1 = pi * (k + 1) / n;
