@@ -4,7 +4,7 @@
 // arch's 0.1075 (Milankovitch, Heyman). An arch "stands" when its crown drops less than a
 // quarter of its thickness. Run with
 //   fdem study studies/arch_least_thickness.rhai
-let st = study("../scripts/arch_thickness.rhai");
+let st = study("scenes/arch_thickness.rhai");
 st.set("voussoirs", 20);
 st.bisect(#{
     param: "thickness", low: 0.09, high: 0.13, rounds: param("rounds", 6),

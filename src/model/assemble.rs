@@ -120,16 +120,32 @@ pub(super) fn assemble(b: &ModelBuilder) -> Result<Model> {
     Ok(m)
 }
 
+/// The first pair of blocks (in the order they were added) whose interiors overlap. Only
+/// pairs whose bounding boxes meet are tested, found by a sweep along x: a wall of 23,000
+/// units once took minutes with every pair tested.
 fn check_overlaps(b: &ModelBuilder) -> Result<()> {
-    for i in 0..b.blocks.len() {
-        for j in i + 1..b.blocks.len() {
-            let (p, q) = (&b.blocks[i].outline, &b.blocks[j].outline);
-            if crate::geometry::interiors_overlap(p, q) {
-                return Err(FdemError::Overlap {
-                    a: b.blocks[i].name.clone(),
-                    b: b.blocks[j].name.clone(),
-                });
+    let boxes: Vec<[f64; 4]> = b.blocks.iter().map(|k| k.outline.bounds()).collect();
+    let mut order: Vec<usize> = (0..boxes.len()).collect();
+    order.sort_by(|&i, &j| boxes[i][0].total_cmp(&boxes[j][0]));
+    let mut pairs = vec![];
+    for (k, &i) in order.iter().enumerate() {
+        for &j in &order[k + 1..] {
+            if boxes[j][0] > boxes[i][2] {
+                break;
             }
+            if boxes[j][1] <= boxes[i][3] && boxes[i][1] <= boxes[j][3] {
+                pairs.push((i.min(j), i.max(j)));
+            }
+        }
+    }
+    pairs.sort_unstable();
+    for (i, j) in pairs {
+        let (p, q) = (&b.blocks[i].outline, &b.blocks[j].outline);
+        if crate::geometry::interiors_overlap(p, q) {
+            return Err(FdemError::Overlap {
+                a: b.blocks[i].name.clone(),
+                b: b.blocks[j].name.clone(),
+            });
         }
     }
     Ok(())
