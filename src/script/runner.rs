@@ -269,30 +269,16 @@ impl Context {
         }
         let mut sim = Simulation::new(Arc::new(model))?;
         let (n, t, j) = sim.counts();
-        if self.opts.check && self.opts.build_only {
-            let result = Rc::new(sim.unrun_result());
-            self.records.push(RunRecord {
-                name,
-                out,
-                result: result.clone(),
-            });
-            return Ok(result);
-        }
         if self.opts.check {
-            crate::output::write_mesh_png(&out.join("mesh.png"), &sim)?;
-            let timed = crate::output::timed_step_cost(&mut sim);
-            let report = crate::output::check_report(&name, &sim, timed);
-            {
+            // build_only (a study's check of its parameters): the model built is enough
+            if !self.opts.build_only {
                 use std::io::Write;
-                let _ = writeln!(std::io::stdout(), "{report}");
-            }
-            {
-                use std::io::Write;
-                let _ = writeln!(
-                    std::io::stdout(),
-                    "{name}: wrote {}",
-                    out.join("mesh.png").display()
-                );
+                crate::output::write_mesh_png(&out.join("mesh.png"), &sim)?;
+                let timed = crate::output::timed_step_cost(&mut sim);
+                let report = crate::output::check_report(&name, &sim, timed);
+                let mut stdout = std::io::stdout();
+                let _ = writeln!(stdout, "{report}");
+                let _ = writeln!(stdout, "{name}: wrote {}", out.join("mesh.png").display());
             }
             let result = Rc::new(sim.unrun_result());
             self.records.push(RunRecord {
@@ -375,6 +361,17 @@ impl Context {
 
 /// A script error in one line: the innermost message, then the lines of the function calls
 /// it went through (`typologies.rhai:34:7 in beam_wall`), the script's own line first.
+/// A Rhai error as fdem's, at its `file:line:col` with its one-line message.
+pub(crate) fn script_error(e: &rhai::EvalAltResult, file: &str) -> FdemError {
+    let pos = e.position();
+    FdemError::Script {
+        file: file.to_string(),
+        line: pos.line().unwrap_or(0),
+        col: pos.position().unwrap_or(0),
+        message: one_line(e, file),
+    }
+}
+
 pub(crate) fn one_line(e: &rhai::EvalAltResult, file: &str) -> String {
     use rhai::EvalAltResult::ErrorInFunctionCall;
     let place = |src: &str, p: rhai::Position| super::convert::source_place(src, p, file);
@@ -479,16 +476,7 @@ pub fn run_script(
     for (name, v) in UNITS {
         scope.push_constant(*name, *v);
     }
-    let script_error = |e: Box<rhai::EvalAltResult>| {
-        let pos = e.position();
-        let msg = one_line(&e, &file);
-        FdemError::Script {
-            file: file.clone(),
-            line: pos.line().unwrap_or(0),
-            col: pos.position().unwrap_or(0),
-            message: msg,
-        }
-    };
+    let script_error = |e: Box<rhai::EvalAltResult>| script_error(&e, &file);
     for (name, text) in &opts.params {
         let value = engine
             .eval_expression_with_scope::<rhai::Dynamic>(&mut scope, text)

@@ -195,12 +195,7 @@ mod tests {
     #[test]
     #[ignore]
     fn one_arch() {
-        let env = |k: &str, d: f64| {
-            std::env::var(k)
-                .ok()
-                .and_then(|s| s.parse().ok())
-                .unwrap_or(d)
-        };
+        let env = super::super::scene::env_or;
         let mut c = ArchCase::new(env("T", 0.12), env("N", 20.0) as usize, env("LAMBDA", 0.0));
         c.duration = env("DUR", c.duration);
         c.ramp = env("RAMP", c.ramp);

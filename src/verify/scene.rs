@@ -36,3 +36,13 @@ pub fn region(body: &str, r: [f64; 4]) -> Selector {
         ..Default::default()
     }
 }
+
+/// A number from the environment for the probe tests (`HB=5 cargo test … -- --ignored`),
+/// or `default`.
+#[cfg(test)]
+pub(crate) fn env_or(key: &str, default: f64) -> f64 {
+    std::env::var(key)
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}

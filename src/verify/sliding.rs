@@ -195,12 +195,7 @@ mod tests {
     #[test]
     #[ignore]
     fn one_sliding_case() {
-        let env = |k: &str, d: f64| {
-            std::env::var(k)
-                .ok()
-                .and_then(|s| s.parse().ok())
-                .unwrap_or(d)
-        };
+        let env = super::super::scene::env_or;
         let fid = if std::env::var("FID").is_ok_and(|f| f == "elastic") {
             Fidelity::Elastic
         } else {

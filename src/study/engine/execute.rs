@@ -3,6 +3,7 @@
 use super::declare::CaseSpec;
 use crate::error::{FdemError, Result};
 use crate::script::{run_script, ScriptOptions, INTERRUPTED};
+use crate::study::cases::io;
 use crate::study::Outcome;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -32,13 +33,6 @@ pub struct CaseResult {
 
 /// The marker a finished case leaves: its id, parameters, state and message.
 const MARKER: &str = "case.json";
-
-fn io(p: &Path) -> impl Fn(std::io::Error) -> FdemError + '_ {
-    move |source| FdemError::Io {
-        path: p.display().to_string(),
-        source,
-    }
-}
 
 /// The case read back from its folder, if it finished there with these parameters.
 fn finished(case: &CaseSpec, dir: &Path) -> Option<CaseResult> {

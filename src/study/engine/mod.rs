@@ -51,15 +51,7 @@ struct Declared {
 }
 
 fn script_error(file: &str) -> impl Fn(Box<rhai::EvalAltResult>) -> FdemError + '_ {
-    move |e| {
-        let pos = e.position();
-        FdemError::Script {
-            file: file.to_string(),
-            line: pos.line().unwrap_or(0),
-            col: pos.position().unwrap_or(0),
-            message: crate::script::one_line(&e, file),
-        }
-    }
+    move |e| crate::script::script_error(&e, file)
 }
 
 /// The study functions: `study(scene)`, its `set`, `grid` and `add`, and `param`.

@@ -31,6 +31,14 @@ fn floats(a: &Array, what: &str) -> RResult<Vec<f64>> {
         .collect()
 }
 
+/// A map of named numbers, for results such as `#{ slope, intercept }`.
+fn numbers<const N: usize>(pairs: [(&str, f64); N]) -> Map {
+    pairs
+        .into_iter()
+        .map(|(k, v)| (k.into(), v.into()))
+        .collect()
+}
+
 fn to_array(v: impl IntoIterator<Item = f64>) -> Array {
     v.into_iter().map(Dynamic::from_float).collect()
 }
@@ -273,10 +281,7 @@ pub fn register(engine: &mut Engine) {
             let Some((slope, intercept)) = fit_line(&x, &y) else {
                 return err("fit_line: needs two points or more with distinct x".into());
             };
-            let mut m = Map::new();
-            m.insert("slope".into(), slope.into());
-            m.insert("intercept".into(), intercept.into());
-            Ok(m)
+            Ok(numbers([("slope", slope), ("intercept", intercept)]))
         },
     );
     named(
@@ -293,10 +298,7 @@ pub fn register(engine: &mut Engine) {
                 })
                 .collect::<RResult<_>>()?;
             let (median, beta) = super::fit::fit_lognormal(&x, &y)?;
-            let mut m = Map::new();
-            m.insert("median".into(), median.into());
-            m.insert("beta".into(), beta.into());
-            Ok(m)
+            Ok(numbers([("median", median), ("beta", beta)]))
         },
     );
     named(
@@ -316,10 +318,7 @@ pub fn register(engine: &mut Engine) {
             let Some(b) = r.brackets.iter().find(|b| b.param == name) else {
                 return err(format!("no bisection on `{name}`"));
             };
-            let mut m = Map::new();
-            m.insert("fails".into(), b.fails.into());
-            m.insert("holds".into(), b.holds.into());
-            Ok(m)
+            Ok(numbers([("fails", b.fails), ("holds", b.holds)]))
         },
     );
     named(
@@ -332,10 +331,7 @@ pub fn register(engine: &mut Engine) {
                 floats(&f, "richardson values")?,
             );
             let (order, limit) = richardson(&h, &f)?;
-            let mut m = Map::new();
-            m.insert("order".into(), order.into());
-            m.insert("limit".into(), limit.into());
-            Ok(m)
+            Ok(numbers([("order", order), ("limit", limit)]))
         },
     );
     named(
