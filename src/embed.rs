@@ -73,6 +73,33 @@ impl Script {
         self
     }
 
+    /// Nothing on the terminal: warnings stay in each summary.json, the script's prints go
+    /// to `print.txt` and a check's report to `check.txt` in the output folder.
+    pub fn silent(mut self) -> Self {
+        self.opts.quiet = true;
+        self.opts.silent = true;
+        self
+    }
+
+    /// Reports how far the runs have gone into `p`, for a caller polling it.
+    pub fn progress(mut self, p: Arc<crate::script::Progress>) -> Self {
+        self.opts.progress = Some(p);
+        self
+    }
+
+    /// Records every frame of the first run to this MCAP file (later runs beside it, as
+    /// `<stem>-<run>.mcap`).
+    pub fn record_mcap(mut self, path: impl AsRef<Path>) -> Self {
+        self.opts.record.mcap = Some(path.as_ref().to_path_buf());
+        self
+    }
+
+    /// A `--set` value the script never reads is an error, not a warning.
+    pub fn strict_params(mut self) -> Self {
+        self.opts.strict_params = true;
+        self
+    }
+
     /// Builds the script's models and reports them without running (`fdem check`).
     pub fn check_only(mut self) -> Self {
         self.opts.check = true;

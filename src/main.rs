@@ -499,6 +499,7 @@ fn script(
         strict_params: false,
         build_only: false,
         silent: false,
+        progress: None,
     };
     match run_script(&file, opts) {
         Err(_) if fdem::script::INTERRUPTED.load(std::sync::atomic::Ordering::Relaxed) => {

@@ -15,5 +15,7 @@ pub use api::UNITS;
 pub use docs::{api_markdown, registered_names, API_DOCS};
 pub(crate) use docs::{named, readable};
 pub(crate) use runner::script_error;
-pub use runner::{run_script, RecordSpec, RunRecord, ScriptOptions, INTERRUPTED, MAX_OPERATIONS};
+pub use runner::{
+    run_script, Progress, RecordSpec, RunRecord, ScriptOptions, INTERRUPTED, MAX_OPERATIONS,
+};
 pub use stdlib::{write_stdlib, EmbeddedStdlib, MODULES as STDLIB_MODULES};

@@ -39,6 +39,40 @@ pub struct ScriptOptions {
     /// No warnings on stderr (they stay in each run's summary.json), and what the script
     /// prints into `print.txt` in `out`, not to stdout.
     pub silent: bool,
+    /// Where the runs are, for a caller that polls it from another thread (Python).
+    pub progress: Option<Arc<Progress>>,
+}
+
+/// How far a script's runs have gone: written by the step loop's progress reports, read
+/// by whoever polls (the Python binding's progress callback).
+#[derive(Debug, Default)]
+pub struct Progress {
+    /// Runs started so far.
+    pub runs: std::sync::atomic::AtomicUsize,
+    /// Fraction (0…1) of the current run's planned duration, as `f64` bits.
+    fraction: std::sync::atomic::AtomicU64,
+    /// Steps of the current run.
+    pub step: std::sync::atomic::AtomicU64,
+}
+
+impl Progress {
+    /// Fraction (0…1) of the current run's planned duration.
+    pub fn fraction(&self) -> f64 {
+        f64::from_bits(self.fraction.load(std::sync::atomic::Ordering::Relaxed))
+    }
+
+    fn report(&self, s: &crate::sim::Status) {
+        use std::sync::atomic::Ordering::Relaxed;
+        self.fraction.store(s.fraction.to_bits(), Relaxed);
+        self.step.store(s.step, Relaxed);
+    }
+
+    fn start(&self) {
+        use std::sync::atomic::Ordering::Relaxed;
+        self.fraction.store(0f64.to_bits(), Relaxed);
+        self.step.store(0, Relaxed);
+        self.runs.fetch_add(1, Relaxed);
+    }
 }
 
 impl ScriptOptions {
@@ -57,6 +91,7 @@ impl ScriptOptions {
             strict_params: false,
             build_only: false,
             silent: false,
+            progress: None,
         }
     }
 }
@@ -146,6 +181,7 @@ pub static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::Atomi
 struct RunSinks {
     sinks: crate::record::Recorders,
     bar: indicatif::ProgressBar,
+    progress: Option<Arc<Progress>>,
 }
 
 impl Sink for RunSinks {
@@ -162,6 +198,9 @@ impl Sink for RunSinks {
         self.sinks.row(row)
     }
     fn progress(&mut self, s: &crate::sim::Status) {
+        if let Some(p) = &self.progress {
+            p.report(s);
+        }
         self.bar.set_position((s.fraction * 1000.0) as u64);
         self.bar.set_message(format!(
             "step {} t={:.4}s contacts={}",
@@ -234,12 +273,35 @@ impl Context {
         crate::output::table::finish(w, &path)
     }
 
+    /// Appends a line to a text file (what a silent run would have printed).
+    fn append(&self, path: &Path, text: &str) -> Result<()> {
+        use std::io::Write;
+        let io = |source| FdemError::Io {
+            path: path.display().to_string(),
+            source,
+        };
+        let mut f = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+            .map_err(io)?;
+        writeln!(f, "{text}").map_err(io)
+    }
+
     pub(super) fn run_model(
         &mut self,
         model: Model,
         name: Option<&str>,
         record: Option<RecordSpec>,
     ) -> Result<Rc<RunResult>> {
+        if self.opts.strict_params && self.records.is_empty() {
+            // before the first run, not after it: a misspelt parameter costs no run
+            if let Some((p, _)) = self.params.iter().find(|(_, (_, used))| !used) {
+                return Err(FdemError::Invalid(format!(
+                    "parameter `{p}` is given but the script never reads param(\"{p}\", …) before its first run"
+                )));
+            }
+        }
         let name = name
             .map(str::to_string)
             .unwrap_or_else(|| format!("run{}", self.records.len() + 1));
@@ -265,7 +327,12 @@ impl Context {
         }
         let recorders = if self.opts.check { None } else { spec.open()? };
         if let Some(w) = crate::sim::sliver_warning(&model) {
-            eprintln!("warning: run `{name}`: {w}");
+            let text = format!("warning: run `{name}`: {w}");
+            if self.opts.silent {
+                self.append(&self.opts.out.join("print.txt"), &text)?;
+            } else {
+                eprintln!("{text}");
+            }
         }
         let mut sim = Simulation::new(Arc::new(model))?;
         let (n, t, j) = sim.counts();
@@ -276,9 +343,12 @@ impl Context {
                 crate::output::write_mesh_png(&out.join("mesh.png"), &sim)?;
                 let timed = crate::output::timed_step_cost(&mut sim);
                 let report = crate::output::check_report(&name, &sim, timed);
-                let mut stdout = std::io::stdout();
-                let _ = writeln!(stdout, "{report}");
-                let _ = writeln!(stdout, "{name}: wrote {}", out.join("mesh.png").display());
+                let text = format!("{report}\n{name}: wrote {}", out.join("mesh.png").display());
+                if self.opts.silent {
+                    self.append(&self.opts.out.join("check.txt"), &text)?;
+                } else {
+                    let _ = writeln!(std::io::stdout(), "{text}");
+                }
             }
             let result = Rc::new(sim.unrun_result());
             self.records.push(RunRecord {
@@ -316,7 +386,15 @@ impl Context {
         sinks
             .0
             .insert(0, Box::new(crate::output::CurveCsv::create(&out)?));
-        let mut sinks = RunSinks { sinks, bar };
+        let progress = self.opts.progress.clone();
+        if let Some(p) = &progress {
+            p.start();
+        }
+        let mut sinks = RunSinks {
+            sinks,
+            bar,
+            progress,
+        };
         let result = sim.run_with(
             &mut sinks,
             &RunOptions {
@@ -456,6 +534,9 @@ pub fn run_script(
     if opts.silent {
         // a study's case: what the script prints goes to print.txt in its folder
         let log = opts.out.join("print.txt");
+        for stale in [&log, &opts.out.join("check.txt")] {
+            let _ = std::fs::remove_file(stale);
+        }
         engine.on_print(move |s| {
             use std::io::Write;
             let file = std::fs::OpenOptions::new()
@@ -495,7 +576,7 @@ pub fn run_script(
                 "{file}: parameter `{name}` is given but the script never reads param(\"{name}\", …)"
             )));
         }
-        if !used {
+        if !used && !opts.silent {
             eprintln!(
                 "warning: --set {name}=… was given but the script never reads param(\"{name}\", …)"
             );

@@ -1,7 +1,7 @@
 //! Bisection on one parameter: cases declared round by round, each from the outcome of
 //! the last (a threshold such as the least thickness at which an arch stands).
 use super::declare::StudyBuilder;
-use super::execute::{run_cases, CaseResult, ExecOptions};
+use super::execute::{CaseResult, Executor};
 use super::reduce::Results;
 use crate::error::{FdemError, Result};
 use rhai::{Dynamic, Engine, FnPtr, Map, AST};
@@ -83,14 +83,14 @@ pub fn run_bisection(
     b: &BisectSpec,
     template: &StudyBuilder,
     out: &Path,
-    exec: &ExecOptions,
+    exec: &dyn Executor,
 ) -> Result<(Vec<CaseResult>, Bracket)> {
     let (mut fails, mut holds) = (b.low, b.high);
     let mut done = vec![];
     for _ in 0..b.rounds {
         let mid = 0.5 * (fails + holds);
         let case = template.case_with(&b.param, &format!("{mid:?}"));
-        let r = run_cases(std::slice::from_ref(&case), out, exec)?.remove(0);
+        let r = exec.run(std::slice::from_ref(&case), out)?.remove(0);
         let one = Results {
             cases: Rc::new(vec![r.clone()]),
             out: out.to_path_buf(),

@@ -34,8 +34,26 @@ pub struct CaseResult {
 /// The marker a finished case leaves: its id, parameters, state and message.
 const MARKER: &str = "case.json";
 
+/// Runs a study's cases: on this machine ([`ExecOptions`]), or elsewhere (the Python
+/// binding's Dask executor), as long as each case ends in its folder `out/cases/<id>`
+/// as [`run_case`] leaves it, and the results come back in the cases' order.
+pub trait Executor {
+    fn run(&self, cases: &[CaseSpec], out: &Path) -> Result<Vec<CaseResult>>;
+}
+
+impl Executor for ExecOptions {
+    fn run(&self, cases: &[CaseSpec], out: &Path) -> Result<Vec<CaseResult>> {
+        run_cases(cases, out, self)
+    }
+}
+
+/// The folder of a case in a study's output folder.
+pub fn case_dir(out: &Path, case: &CaseSpec) -> PathBuf {
+    out.join("cases").join(case.id())
+}
+
 /// The case read back from its folder, if it finished there with these parameters.
-fn finished(case: &CaseSpec, dir: &Path) -> Option<CaseResult> {
+pub fn finished(case: &CaseSpec, dir: &Path) -> Option<CaseResult> {
     let text = std::fs::read_to_string(dir.join(MARKER)).ok()?;
     let v: serde_json::Value = serde_json::from_str(&text).ok()?;
     let params: Vec<(String, String)> = serde_json::from_value(v["params"].clone()).ok()?;
@@ -58,8 +76,9 @@ fn finished(case: &CaseSpec, dir: &Path) -> Option<CaseResult> {
     })
 }
 
-/// Runs one case into `dir` (emptied first) and leaves its marker.
-fn run_one(case: &CaseSpec, dir: &Path) -> Result<CaseResult> {
+/// Runs one case into `dir` (emptied first) and leaves its marker `case.json`: the unit
+/// of work of every executor.
+pub fn run_case(case: &CaseSpec, dir: &Path) -> Result<CaseResult> {
     if dir.exists() {
         std::fs::remove_dir_all(dir).map_err(io(dir))?;
     }
@@ -151,7 +170,7 @@ pub fn run_cases(cases: &[CaseSpec], out: &Path, o: &ExecOptions) -> Result<Vec<
                     bar.set_message(c.id());
                     let dir = root.join(c.id());
                     let r = match &pool {
-                        Ok(p) => p.install(|| run_one(c, &dir)),
+                        Ok(p) => p.install(|| run_case(c, &dir)),
                         Err(e) => Err(FdemError::Study(format!("thread pool: {e}"))),
                     };
                     *slots[k].lock().unwrap() = Some(r);

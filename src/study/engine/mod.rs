@@ -9,7 +9,9 @@ mod reduce;
 
 pub use bisect::{BisectSpec, Bracket};
 pub use declare::{literal, CaseSpec, Study, StudyBuilder, StudySpec, MAX_CASES};
-pub use execute::{run_cases, write_results, CaseResult, ExecOptions};
+pub use execute::{
+    case_dir, finished, run_case, run_cases, write_results, CaseResult, ExecOptions, Executor,
+};
 pub use fit::{fit_lognormal, normal_cdf};
 pub use reduce::{fit_line, markdown_table, richardson, Results};
 
@@ -297,17 +299,26 @@ fn check_parameters(d: &Declared, out: &Path) -> Result<()> {
 /// Runs a study file: declares, checks, runs (or reuses) the cases, writes results.csv,
 /// and calls the file's `reduce(r)` if it has one.
 pub fn run_study(path: &Path, opts: &StudyOptions) -> Result<StudyReport> {
+    run_study_with(path, opts, &opts.exec)
+}
+
+/// [`run_study`] with the cases run by `exec` (`opts.exec` is then unused).
+pub fn run_study_with(
+    path: &Path,
+    opts: &StudyOptions,
+    exec: &dyn Executor,
+) -> Result<StudyReport> {
     let mut d = declare(path, opts)?;
     std::fs::create_dir_all(&opts.out).map_err(|source| FdemError::Io {
         path: opts.out.display().to_string(),
         source,
     })?;
     check_parameters(&d, &opts.out)?;
-    let mut results = run_cases(&d.spec.cases, &opts.out, &opts.exec)?;
+    let mut results = exec.run(&d.spec.cases, &opts.out)?;
     let mut brackets = vec![];
     for (template, b) in &d.bisections {
         let (cases, bracket) =
-            bisect::run_bisection((&d.engine, &d.ast), b, template, &opts.out, &opts.exec)?;
+            bisect::run_bisection((&d.engine, &d.ast), b, template, &opts.out, exec)?;
         results.extend(cases);
         brackets.push(bracket);
     }
