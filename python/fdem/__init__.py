@@ -5,15 +5,15 @@
 - ``fdem.check(script)`` builds its models without running them (``fdem check``);
 - ``fdem.api()`` is the scene language's reference (``fdem api``);
 - ``fdem.replay(path)`` opens an MCAP recording as numpy arrays (:class:`Recording`);
-- ``fdem.study(path, client=...)`` runs a study file's cases on Dask (:mod:`fdem.study`).
+- ``fdem.study(path, client=...)`` runs a study file's cases on Dask (docs/python.md).
 
 Everything is SI; the names of the curve's columns carry their units (``force_N``).
 """
 from ._fdem import UNITS as _UNITS
 from ._fdem import FdemError, ScriptError
 from ._run import Check, Run, api, check, run
-from .replay import Frame, Recording, replay
-from .study import StudyResult, study
+from ._replay import Frame, Recording, replay
+from ._study import StudyResult, study
 
 # the scene language's units as SI multipliers (``20 * fdem.mm``, ``fdem.MPa``, ``fdem.g_earth``)
 globals().update(dict(_UNITS))

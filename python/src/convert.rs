@@ -5,7 +5,12 @@ use pyo3::prelude::*;
 use std::sync::atomic::Ordering;
 use std::time::Duration;
 
-pyo3::create_exception!(fdem, FdemError, PyException, "Bad input or a failed run of fdem.");
+pyo3::create_exception!(
+    fdem,
+    FdemError,
+    PyException,
+    "Bad input or a failed run of fdem."
+);
 pyo3::create_exception!(
     fdem,
     ScriptError,

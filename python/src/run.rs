@@ -125,17 +125,25 @@ pub fn api() -> String {
 }
 
 /// Runs one study case into its folder (emptied first) and leaves its `case.json`:
-/// returns `(state, message)`.
+/// returns `(state, message)`. With `reuse`, a folder that already holds the finished
+/// case is kept (a task run again after its worker died, once the case was done).
 #[pyfunction]
-#[pyo3(signature = (scene, params, dir, threads=1))]
+#[pyo3(signature = (scene, params, dir, threads=1, reuse=false))]
 pub fn run_case(
     py: Python<'_>,
     scene: PathBuf,
     params: Vec<(String, String)>,
     dir: PathBuf,
     threads: usize,
+    reuse: bool,
 ) -> PyResult<(String, String)> {
     let case = fdem::study::engine::CaseSpec { scene, params };
+    if let Some(done) = reuse
+        .then(|| fdem::study::engine::finished(&case, &dir))
+        .flatten()
+    {
+        return Ok((done.state, done.message));
+    }
     let r = wait(
         py,
         Some(threads.max(1)),

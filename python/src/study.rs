@@ -2,8 +2,7 @@
 //! callable (the Dask executor of `fdem.study`) or on this machine.
 use crate::convert::{to_py, wait};
 use fdem::study::engine::{
-    case_dir, finished, run_study_with, CaseResult, CaseSpec, ExecOptions, Executor,
-    StudyOptions,
+    case_dir, finished, run_study_with, CaseResult, CaseSpec, ExecOptions, Executor, StudyOptions,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -13,7 +12,8 @@ use std::path::{Path, PathBuf};
 
 /// Cases run by a Python callable: it gets the cases still to run, as dicts of `id`,
 /// `scene`, `params` (`[(name, value)]`) and `dir`, and returns once each has finished
-/// in its folder (as `run_case` leaves it); the results are then read back from there.
+/// in its folder (as `run_case` leaves it), with `{id: message}` for the cases it could
+/// not run; the results are then read back from the folders.
 struct PyExecutor<'py> {
     run: Bound<'py, PyAny>,
     reuse: bool,
@@ -40,6 +40,12 @@ impl Executor for PyExecutor<'_> {
                 })
                 .collect()
         };
+        if !self.reuse {
+            // every case runs again: no marker of an earlier run may stand for it
+            for c in &todo {
+                let _ = std::fs::remove_file(case_dir(out, c).join("case.json"));
+            }
+        }
         let mut failures = HashMap::new();
         if !todo.is_empty() {
             let called = list()

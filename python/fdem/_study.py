@@ -19,6 +19,8 @@ Files come back in one of two ways (``files=``):
 """
 from __future__ import annotations
 
+import asyncio
+import concurrent.futures
 import hashlib
 import io
 import os
@@ -84,7 +86,9 @@ def _sources(scene: str) -> dict[str, str]:
 def _task(scene: str, params: list, dir: str, threads: int, files: str, sources: dict | None):
     """One case on a worker: ``(state, message, archive or None)``."""
     if files == "shared":
-        state, message = _fdem.run_case(scene, params, dir, threads)
+        # a case already finished in its folder is not run again: Dask reruns a task whose
+        # result died with its worker, and the folder is the result
+        state, message = _fdem.run_case(scene, params, dir, threads, True)
         return state, message, None
     with tempfile.TemporaryDirectory(prefix="fdem-case-") as tmp:
         here = Path(tmp) / "scene"
@@ -148,11 +152,13 @@ class _DaskExecutor:
                 c = futures[f]
                 try:
                     _, _, archive = f.result()
-                except Exception as e:  # the task raised, or its workers kept dying
+                except (Exception, asyncio.CancelledError, concurrent.futures.CancelledError) as e:
+                    # the task raised, its workers kept dying, or someone cancelled it
                     failures[c["id"]] = f"{type(e).__name__}: {e}"
                 else:
                     if archive is not None:
                         _unpack(archive, c["dir"])
+                f.release()  # the result is in its folder: nothing for Dask to keep or recompute
                 self.done += 1
                 if self.bar is not None:
                     self.bar.update(self.done, c["id"])
