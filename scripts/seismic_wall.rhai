@@ -7,6 +7,7 @@
 // run). Recorded to MCAP and Rerun. The record, scripts/records/synthetic_01.AT2, is
 // synthetic and public domain (make_synthetic.py beside it says how it was made).
 // Variants: --set pga=0.3*g_earth (default 0.6 g; at 0.3 g it stands), --set record=records/other.AT2,
+// --set height=0.9 (a lower wall),
 // --set fidelity=fracturable (stones that may split: slower), --set seed=7.
 import "materials" as materials;
 import "stone" as stone;
@@ -15,7 +16,7 @@ let s = scene();
 s.numerics(param("numerics", #{}));
 materials::granite(s, "linear");
 let length = 0.5;
-let height = 1.8;
+let height = param("height", 1.8);
 // the length of wall the section stands for (m)
 let thickness = 1.0;
 let n = stone::courses(s, #{ x0: 0.0, y0: 0.0, length: length, height: height,
@@ -35,8 +36,10 @@ s.measure("ground_x_m", "displacement_x", #{ body: "footing" });
 s.phase("settle", #{ duration: 0.2, mass_damping: param("settle_damping", 100.0) });
 s.phase("shake", #{ duration: param("duration", 12.0),
     stop_when: [#{ collapse: param("collapse_speed", 2.0) }] });
-// --set rrd=false records MCAP only (a build without the `rerun` feature cannot write .rrd)
-let recording = #{ mcap: "seismic.mcap", fps: 50.0 };
+// --set rrd=false records MCAP only (a build without the `rerun` feature cannot write .rrd);
+// --set mcap=false no MCAP (a study's cases, which would all write the same file)
+let recording = #{ fps: 50.0 };
+if param("mcap", true) { recording.mcap = "seismic.mcap"; }
 if param("rrd", true) { recording.rrd = "seismic.rrd"; }
 let r = s.run(recording);
 print(`seismic wall (${n} stones): ${r.state} after ${r.steps} steps; energy error ${r.energy_error}`);

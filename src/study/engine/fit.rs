@@ -37,6 +37,52 @@ fn log_likelihood(x: &[f64], y: &[bool], ln_theta: f64, beta: f64) -> f64 {
         .sum()
 }
 
+/// A fitted fragility curve: `P(collapse | x) = Φ((ln x − ln θ)/β)`, with the covariance
+/// of `(ln θ, β)` from the observed information (the inverse Hessian of −ln L at the
+/// maximum; NaN where the Hessian is not positive definite).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fragility {
+    pub median: f64,
+    pub beta: f64,
+    pub cov: [[f64; 2]; 2],
+}
+
+impl Fragility {
+    /// `Φ((ln x − ln θ)/β)`.
+    pub fn probability(&self, x: f64) -> f64 {
+        normal_cdf((x.ln() - self.median.ln()) / self.beta)
+    }
+
+    /// The pointwise band `Φ(u ± z σ_u)` of the probability at `x`, with `u = (ln x −
+    /// ln θ)/β` and `σ_u² = gᵀ C g`, `g = (−1/β, −u/β)` (the delta method).
+    pub fn band(&self, x: f64, z: f64) -> (f64, f64) {
+        let u = (x.ln() - self.median.ln()) / self.beta;
+        let g = [-1.0 / self.beta, -u / self.beta];
+        let c = &self.cov;
+        let var = g[0] * (c[0][0] * g[0] + c[0][1] * g[1]) + g[1] * (c[1][0] * g[0] + c[1][1] * g[1]);
+        let sd = var.max(0.0).sqrt();
+        (normal_cdf(u - z * sd), normal_cdf(u + z * sd))
+    }
+}
+
+/// The covariance of `(ln θ, β)`: the inverse of the Hessian of `−ln L`, by central
+/// differences at the maximum.
+fn covariance(x: &[f64], y: &[bool], ln_theta: f64, beta: f64) -> [[f64; 2]; 2] {
+    let f = |a: f64, b: f64| -log_likelihood(x, y, a, b);
+    let (ha, hb) = (1e-4 * (1.0 + ln_theta.abs()), 1e-4 * beta);
+    let faa = (f(ln_theta + ha, beta) - 2.0 * f(ln_theta, beta) + f(ln_theta - ha, beta)) / (ha * ha);
+    let fbb = (f(ln_theta, beta + hb) - 2.0 * f(ln_theta, beta) + f(ln_theta, beta - hb)) / (hb * hb);
+    let fab = (f(ln_theta + ha, beta + hb) - f(ln_theta + ha, beta - hb)
+        - f(ln_theta - ha, beta + hb)
+        + f(ln_theta - ha, beta - hb))
+        / (4.0 * ha * hb);
+    let det = faa * fbb - fab * fab;
+    if !(faa > 0.0 && det > 0.0) {
+        return [[f64::NAN; 2]; 2];
+    }
+    [[fbb / det, -fab / det], [-fab / det, faa / det]]
+}
+
 /// The lognormal fragility curve of collapse (`true`) / no-collapse outcomes at positive
 /// intensities (a PGA, a scale factor) by maximum likelihood (Baker 2015): the median
 /// `θ` and the dispersion `β` that maximise
@@ -47,7 +93,7 @@ fn log_likelihood(x: &[f64], y: &[bool], ln_theta: f64, beta: f64) -> f64 {
 ///
 /// found by Nelder–Mead on `(ln θ, ln β)`. `Err` when the outcomes do not overlap (every
 /// collapse above every survival, or all one kind): the likelihood then has no maximum.
-pub fn fit_lognormal(x: &[f64], y: &[bool]) -> Result<(f64, f64), String> {
+pub fn fit_lognormal(x: &[f64], y: &[bool]) -> Result<Fragility, String> {
     if x.len() != y.len() || x.len() < 2 {
         return Err("fit_lognormal: give as many outcomes as intensities, two or more".into());
     }
@@ -119,7 +165,12 @@ pub fn fit_lognormal(x: &[f64], y: &[bool]) -> Result<(f64, f64), String> {
     } else {
         s[2]
     };
-    Ok((best[0].exp(), best[1].exp()))
+    let (median, beta) = (best[0].exp(), best[1].exp());
+    Ok(Fragility {
+        median,
+        beta,
+        cov: covariance(x, y, best[0], beta),
+    })
 }
 
 #[cfg(test)]
@@ -157,11 +208,25 @@ mod tests {
                 y.push(i < collapses);
             }
         }
-        let (t, b) = fit_lognormal(&x, &y).unwrap();
+        let fit = fit_lognormal(&x, &y).unwrap();
+        let (t, b) = (fit.median, fit.beta);
         assert!(
             (t / theta - 1.0).abs() < 0.005 && (b / beta - 1.0).abs() < 0.01,
             "θ {t}, β {b}"
         );
+        // the standard errors shrink as 1/√n: a tenth of the walls, √10 times wider
+        let tenth: (Vec<f64>, Vec<bool>) = x.iter().zip(&y).step_by(10).map(|(a, b)| (*a, *b)).unzip();
+        let small = fit_lognormal(&tenth.0, &tenth.1).unwrap();
+        for i in 0..2 {
+            let ratio = (small.cov[i][i] / fit.cov[i][i]).sqrt();
+            assert!((ratio / 10f64.sqrt() - 1.0).abs() < 0.1, "se ratio {ratio}");
+        }
+        // the band holds the true curve, and is narrow for 12,000 outcomes
+        for level in [0.2, 0.4, 0.8] {
+            let (lo, hi) = fit.band(level, 1.96);
+            let p = normal_cdf((level / theta).ln() / beta);
+            assert!(lo < p && p < hi && hi - lo < 0.03, "{level}: {lo} {p} {hi}");
+        }
         let e = fit_lognormal(&[0.1, 0.2, 0.3, 0.4], &[false, false, true, true]).unwrap_err();
         assert!(e.contains("no maximum"), "{e}");
     }

@@ -12,7 +12,7 @@ pub use declare::{literal, CaseSpec, Study, StudyBuilder, StudySpec, MAX_CASES};
 pub use execute::{
     case_dir, finished, run_case, run_cases, write_results, CaseResult, ExecOptions, Executor,
 };
-pub use fit::{fit_lognormal, normal_cdf};
+pub use fit::{fit_lognormal, normal_cdf, Fragility};
 pub use reduce::{fit_line, markdown_table, richardson, Results};
 
 use crate::error::{FdemError, Result};
@@ -148,7 +148,8 @@ pub const STUDY_DOCS: &[(&str, &str)] = &[
     ("sig", "A number as text with `digits` significant digits. `sig(0.1096875, 3)`"),
     ("table", "A Markdown table from `[[header, values], …]`, numbers to four significant digits. `table([[\"mu\", r.param(\"mu\")], [\"peak (kN)\", peaks]])`"),
     ("fit_line", "The least-squares line through the points: `#{ slope, intercept }`. `fit_line(x, y).slope`"),
-    ("fit_lognormal", "The lognormal fragility curve of collapse (`true`) / no-collapse outcomes at positive intensities (PGA, scale factor) by maximum likelihood: `#{ median, beta }` of P(collapse | x) = Φ(ln(x/median)/beta); an error when every collapse lies above every survival (no maximum). `fit_lognormal(r.param(\"pga\"), collapsed).median`"),
+    ("fit_lognormal", "The lognormal fragility curve of collapse (`true`) / no-collapse outcomes at positive intensities (PGA, scale factor) by maximum likelihood: `#{ median, beta }` of P(collapse | x) = Φ(ln(x/median)/beta), with the 95 % interval of the median (`median_lo`, `median_hi`), `beta_se`, and the covariance of (ln median, beta) from the observed information (`var_ln_median`, `cov_ln_median_beta`, `var_beta`); an error when every collapse lies above every survival (no maximum). `fit_lognormal(r.param(\"pga\"), collapsed).median`"),
+    ("fragility", "A fitted fragility curve at intensities `x`: `#{ p, lo, hi }`, the probability of collapse and its pointwise 95 % band (delta method on (ln x − ln median)/beta). `fragility(fit, [0.2, 0.4, 0.8])`"),
     ("richardson", "Richardson's extrapolation from three mesh sizes refined by a constant ratio and their values: `#{ order, limit }` (p = ln((f₁ − f₂)/(f₂ − f₃))/ln r, f₀ = f₃ + (f₃ − f₂)/(rᵖ − 1)); an error where it does not apply (values that do not converge monotonically). `richardson([40*mm, 20*mm, 10*mm], peaks).limit`"),
     ("write", "Writes text into a file of the study's output folder. `r.write(\"page.md\", \"# Envelope\\n\" + t)`"),
     ("chart", "Draws a PNG into the study's output folder: `title`, `x`, `y` (axis labels) and `series: [#{ label, x, y, style }]`, style `line`, `reference` (dashed) or `markers`. `r.chart(\"peaks.png\", #{ title: \"peak\", x: \"σ (MPa)\", y: \"H (kN)\", series: [#{ label: \"fdem\", x: s, y: h, style: \"markers\" }] })`"),

@@ -297,8 +297,48 @@ pub fn register(engine: &mut Engine) {
                         .or_else(|_| err(format!("fit_lognormal: `{v}` is not true or false")))
                 })
                 .collect::<RResult<_>>()?;
-            let (median, beta) = super::fit::fit_lognormal(&x, &y)?;
-            Ok(numbers([("median", median), ("beta", beta)]))
+            let f = super::fit::fit_lognormal(&x, &y)?;
+            let se = f.cov[0][0].sqrt();
+            Ok(numbers([
+                ("median", f.median),
+                ("beta", f.beta),
+                ("median_lo", (f.median.ln() - 1.96 * se).exp()),
+                ("median_hi", (f.median.ln() + 1.96 * se).exp()),
+                ("beta_se", f.cov[1][1].sqrt()),
+                ("var_ln_median", f.cov[0][0]),
+                ("cov_ln_median_beta", f.cov[0][1]),
+                ("var_beta", f.cov[1][1]),
+            ]))
+        },
+    );
+    named(
+        engine,
+        "fragility",
+        &["fit: map", "intensity: array", "map"],
+        |m: Map, x: Array| -> RResult<Map> {
+            let get = |k: &str| -> RResult<f64> {
+                let v = m.get(k).cloned().unwrap_or(Dynamic::UNIT);
+                Ok(floats(&vec![v], &format!("fragility: the fit's `{k}`"))?[0])
+            };
+            let (c01, c11) = (get("cov_ln_median_beta")?, get("var_beta")?);
+            let f = super::fit::Fragility {
+                median: get("median")?,
+                beta: get("beta")?,
+                cov: [[get("var_ln_median")?, c01], [c01, c11]],
+            };
+            let x = floats(&x, "fragility intensity")?;
+            let (mut p, mut lo, mut hi) = (Array::new(), Array::new(), Array::new());
+            for &v in &x {
+                let (l, h) = f.band(v, 1.96);
+                p.push(f.probability(v).into());
+                lo.push(l.into());
+                hi.push(h.into());
+            }
+            let mut out = Map::new();
+            out.insert("p".into(), p.into());
+            out.insert("lo".into(), lo.into());
+            out.insert("hi".into(), hi.into());
+            Ok(out)
         },
     );
     named(
