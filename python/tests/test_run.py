@@ -140,9 +140,9 @@ def test_check_reports_without_running(tmp_path):
 
 
 def test_api_is_the_cli_reference():
-    text = fdem.api()
-    assert "## Study files" in text and "s.block" in text.replace("`", "") or "block" in text
-    assert fdem.mm == 1e-3 and fdem.MPa == 1e6
+    # docs/dsl.md is `fdem api`'s output (a Rust test keeps the two in sync)
+    assert fdem.api() == (ROOT / "docs" / "dsl.md").read_text()
+    assert fdem.mm == 1e-3 and fdem.MPa == 1e6 and fdem.g_earth == 9.81
 
 
 def test_help_reads_like_the_cli_reference():

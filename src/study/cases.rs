@@ -114,12 +114,6 @@ impl Outcome {
 /// crack events and during sliding are averaged out of the reported peak.
 pub const SMOOTH_MM: f64 = 0.125;
 
-/// The force magnitude (N) averaged over ±SMOOTH_MM of displacement at every row.
-fn smoothed_force(f: &[f64], d: &[f64]) -> Vec<f64> {
-    let d_mm: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
-    crate::output::peak::moving_magnitude(f, &d_mm, SMOOTH_MM)
-}
-
 fn force_and_displacement(r: &Outcome) -> (Vec<f64>, Vec<f64>) {
     (
         r.column("force_N").unwrap_or_default(),
@@ -147,21 +141,9 @@ pub fn force_at(r: &Outcome, d_mm: f64) -> Option<f64> {
 /// average, over the smoothed peak (%). Oscillations that damping should remove show here.
 pub fn ringing(r: &Outcome, phase: f64) -> f64 {
     let (f, d) = force_and_displacement(r);
+    let d_mm: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
     let ph = r.column("phase").unwrap_or_default();
-    let m = smoothed_force(&f, &d);
-    let rows: Vec<usize> = (0..f.len())
-        .filter(|&k| ph.get(k) == Some(&phase))
-        .collect();
-    let top = rows.iter().map(|&k| m[k]).fold(0.0, f64::max);
-    if rows.is_empty() || top <= 0.0 {
-        return f64::NAN;
-    }
-    let ms = rows
-        .iter()
-        .map(|&k| (f[k].abs() - m[k]).powi(2))
-        .sum::<f64>()
-        / rows.len() as f64;
-    100.0 * ms.sqrt() / top
+    super::engine::ringing(&f, &d_mm, &ph, phase, SMOOTH_MM)
 }
 
 /// Largest single value of the force (kN) and where it is (mm), spikes included.

@@ -53,15 +53,38 @@ impl Fragility {
         normal_cdf((x.ln() - self.median.ln()) / self.beta)
     }
 
-    /// The pointwise band `Φ(u ± z σ_u)` of the probability at `x`, with `u = (ln x −
-    /// ln θ)/β` and `σ_u² = gᵀ C g`, `g = (−1/β, −u/β)` (the delta method).
+    /// The band of the probability at `x`: its least and largest value over the
+    /// confidence ellipse of `(ln θ, ln β)` of radius `z` standard errors (from `cov` by
+    /// `var ln β = var β / β²`). Where `u = (ln x − ln θ)/β` is nearly linear in the two
+    /// this is the delta method's `Φ(u ± z σ_u)`; unlike it, it stays within the curves of
+    /// plausible θ and β when β is uncertain (a few walls per level), so it tends to 0 and
+    /// 1 at the ends.
     pub fn band(&self, x: f64, z: f64) -> (f64, f64) {
-        let u = (x.ln() - self.median.ln()) / self.beta;
-        let g = [-1.0 / self.beta, -u / self.beta];
         let c = &self.cov;
-        let var = g[0] * (c[0][0] * g[0] + c[0][1] * g[1]) + g[1] * (c[1][0] * g[0] + c[1][1] * g[1]);
-        let sd = var.max(0.0).sqrt();
-        (normal_cdf(u - z * sd), normal_cdf(u + z * sd))
+        let (va, vc, cac) = (
+            c[0][0],
+            c[1][1] / (self.beta * self.beta),
+            c[0][1] / self.beta,
+        );
+        let (l11, l21) = (
+            va.max(0.0).sqrt(),
+            if va > 0.0 { cac / va.sqrt() } else { 0.0 },
+        );
+        let l22 = (vc - l21 * l21).max(0.0).sqrt();
+        if !(l11.is_finite() && l22.is_finite()) {
+            return (f64::NAN, f64::NAN);
+        }
+        let (a0, c0) = (self.median.ln(), self.beta.ln());
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for k in 0..720 {
+            let t = std::f64::consts::TAU * k as f64 / 720.0;
+            let (p, q) = (z * t.cos(), z * t.sin());
+            let (a, c) = (a0 + l11 * p, c0 + l21 * p + l22 * q);
+            let u = (x.ln() - a) / c.exp();
+            lo = lo.min(u);
+            hi = hi.max(u);
+        }
+        (normal_cdf(lo), normal_cdf(hi))
     }
 }
 
@@ -70,12 +93,14 @@ impl Fragility {
 fn covariance(x: &[f64], y: &[bool], ln_theta: f64, beta: f64) -> [[f64; 2]; 2] {
     let f = |a: f64, b: f64| -log_likelihood(x, y, a, b);
     let (ha, hb) = (1e-4 * (1.0 + ln_theta.abs()), 1e-4 * beta);
-    let faa = (f(ln_theta + ha, beta) - 2.0 * f(ln_theta, beta) + f(ln_theta - ha, beta)) / (ha * ha);
-    let fbb = (f(ln_theta, beta + hb) - 2.0 * f(ln_theta, beta) + f(ln_theta, beta - hb)) / (hb * hb);
-    let fab = (f(ln_theta + ha, beta + hb) - f(ln_theta + ha, beta - hb)
-        - f(ln_theta - ha, beta + hb)
-        + f(ln_theta - ha, beta - hb))
-        / (4.0 * ha * hb);
+    let faa =
+        (f(ln_theta + ha, beta) - 2.0 * f(ln_theta, beta) + f(ln_theta - ha, beta)) / (ha * ha);
+    let fbb =
+        (f(ln_theta, beta + hb) - 2.0 * f(ln_theta, beta) + f(ln_theta, beta - hb)) / (hb * hb);
+    let fab =
+        (f(ln_theta + ha, beta + hb) - f(ln_theta + ha, beta - hb) - f(ln_theta - ha, beta + hb)
+            + f(ln_theta - ha, beta - hb))
+            / (4.0 * ha * hb);
     let det = faa * fbb - fab * fab;
     if !(faa > 0.0 && det > 0.0) {
         return [[f64::NAN; 2]; 2];
@@ -215,7 +240,8 @@ mod tests {
             "θ {t}, β {b}"
         );
         // the standard errors shrink as 1/√n: a tenth of the walls, √10 times wider
-        let tenth: (Vec<f64>, Vec<bool>) = x.iter().zip(&y).step_by(10).map(|(a, b)| (*a, *b)).unzip();
+        let tenth: (Vec<f64>, Vec<bool>) =
+            x.iter().zip(&y).step_by(10).map(|(a, b)| (*a, *b)).unzip();
         let small = fit_lognormal(&tenth.0, &tenth.1).unwrap();
         for i in 0..2 {
             let ratio = (small.cov[i][i] / fit.cov[i][i]).sqrt();

@@ -2,12 +2,14 @@
 //! in its own folder), writes `results.csv`, and hands the results to the file's
 //! `reduce(r)` for its tables, charts and page.
 mod bisect;
+mod curves;
 mod declare;
 mod execute;
 mod fit;
 mod reduce;
 
 pub use bisect::{BisectSpec, Bracket};
+pub use curves::{pareto_front, ringing};
 pub use declare::{literal, CaseSpec, Study, StudyBuilder, StudySpec, MAX_CASES};
 pub use execute::{
     case_dir, finished, run_case, run_cases, write_results, CaseResult, ExecOptions, Executor,
@@ -144,12 +146,15 @@ pub const STUDY_DOCS: &[(&str, &str)] = &[
     ("wall_time", "Each case's wall time (s). `r.wall_time()`"),
     ("peak", "Each case's value of largest magnitude of a curve column (NaN for a case without it). `r.peak(\"force_N\")`"),
     ("smoothed_peak", "Each case's peak of a force column averaged over ±0.125 mm of a displacement column (m), as the validation page reports peaks. `r.smoothed_peak(\"force_N\", \"displacement_m\")`"),
+    ("value_at", "Each case's force column averaged over ±0.125 mm of a displacement column (m) at the row nearest to a displacement (m): a point of the curve rather than its peak (NaN for a case that stopped short of it). `r.value_at(\"force_N\", \"displacement_m\", 2*mm)`"),
+    ("ringing", "Each case's ringing of a force column in one phase (by its number, from 0): the RMS of its departure from the ±0.125 mm average over that average's largest value (%). `r.ringing(\"force_N\", \"displacement_m\", 1)`"),
+    ("pareto", "Which points are on the Pareto front of cost against error (both to be small): `true` where no other point is as cheap and as accurate and better in one. `pareto(r.wall_time(), errors)`"),
     ("column", "One case's curve column (case by its index, from 0). `r.column(0, \"displacement_m\")`"),
     ("sig", "A number as text with `digits` significant digits. `sig(0.1096875, 3)`"),
     ("table", "A Markdown table from `[[header, values], …]`, numbers to four significant digits. `table([[\"mu\", r.param(\"mu\")], [\"peak (kN)\", peaks]])`"),
     ("fit_line", "The least-squares line through the points: `#{ slope, intercept }`. `fit_line(x, y).slope`"),
     ("fit_lognormal", "The lognormal fragility curve of collapse (`true`) / no-collapse outcomes at positive intensities (PGA, scale factor) by maximum likelihood: `#{ median, beta }` of P(collapse | x) = Φ(ln(x/median)/beta), with the 95 % interval of the median (`median_lo`, `median_hi`), `beta_se`, and the covariance of (ln median, beta) from the observed information (`var_ln_median`, `cov_ln_median_beta`, `var_beta`); an error when every collapse lies above every survival (no maximum). `fit_lognormal(r.param(\"pga\"), collapsed).median`"),
-    ("fragility", "A fitted fragility curve at intensities `x`: `#{ p, lo, hi }`, the probability of collapse and its pointwise 95 % band (delta method on (ln x − ln median)/beta). `fragility(fit, [0.2, 0.4, 0.8])`"),
+    ("fragility", "A fitted fragility curve at intensities `x`: `#{ p, lo, hi }`, the probability of collapse and its 95 % band: the least and largest probability over the 95 % confidence ellipse of (ln median, ln beta) (the delta method where that is linear; bounded by 0 and 1 when beta is uncertain). `fragility(fit, [0.2, 0.4, 0.8])`"),
     ("richardson", "Richardson's extrapolation from three mesh sizes refined by a constant ratio and their values: `#{ order, limit }` (p = ln((f₁ − f₂)/(f₂ − f₃))/ln r, f₀ = f₃ + (f₃ − f₂)/(rᵖ − 1)); an error where it does not apply (values that do not converge monotonically). `richardson([40*mm, 20*mm, 10*mm], peaks).limit`"),
     ("write", "Writes text into a file of the study's output folder. `r.write(\"page.md\", \"# Envelope\\n\" + t)`"),
     ("chart", "Draws a PNG into the study's output folder: `title`, `x`, `y` (axis labels) and `series: [#{ label, x, y, style }]`, style `line`, `reference` (dashed) or `markers`. `r.chart(\"peaks.png\", #{ title: \"peak\", x: \"σ (MPa)\", y: \"H (kN)\", series: [#{ label: \"fdem\", x: s, y: h, style: \"markers\" }] })`"),
@@ -167,6 +172,7 @@ pub fn study_markdown() -> String {
         MAX_CASES,
     );
     reduce::register(&mut engine);
+    curves::register(&mut engine);
     let sigs = engine.gen_fn_signatures(false);
     let mut out = String::from(
         "## Study files\n\n`fdem study FILE.rhai [--out DIR] [--jobs N] [--reuse] [--set k=v] [--yes]` (docs/studies.md). \
@@ -212,6 +218,7 @@ fn declare(path: &Path, opts: &StudyOptions) -> Result<Declared> {
     let limit = if opts.yes { usize::MAX } else { MAX_CASES };
     register_declaring(&mut engine, dir, studies.clone(), params.clone(), limit);
     reduce::register(&mut engine);
+    curves::register(&mut engine);
     let mut scope = Scope::new();
     for (name, v) in crate::script::UNITS {
         scope.push_constant(*name, *v);

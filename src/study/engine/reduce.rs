@@ -6,7 +6,7 @@ use rhai::{Array, Dynamic, Engine, EvalAltResult, Map};
 use std::path::PathBuf;
 use std::rc::Rc;
 
-type RResult<T> = std::result::Result<T, Box<EvalAltResult>>;
+pub(super) type RResult<T> = std::result::Result<T, Box<EvalAltResult>>;
 
 /// The cases' results, in the order they were declared, and the study's output folder.
 #[derive(Clone)]
@@ -17,11 +17,11 @@ pub struct Results {
     pub brackets: Rc<Vec<super::bisect::Bracket>>,
 }
 
-fn err<T>(msg: String) -> RResult<T> {
+pub(super) fn err<T>(msg: String) -> RResult<T> {
     Err(msg.into())
 }
 
-fn floats(a: &Array, what: &str) -> RResult<Vec<f64>> {
+pub(super) fn floats(a: &Array, what: &str) -> RResult<Vec<f64>> {
     a.iter()
         .map(|v| {
             v.as_float()
@@ -39,13 +39,13 @@ fn numbers<const N: usize>(pairs: [(&str, f64); N]) -> Map {
         .collect()
 }
 
-fn to_array(v: impl IntoIterator<Item = f64>) -> Array {
+pub(super) fn to_array(v: impl IntoIterator<Item = f64>) -> Array {
     v.into_iter().map(Dynamic::from_float).collect()
 }
 
 impl Results {
     /// A curve column of every case (an empty list for a case without it).
-    fn columns(&self, name: &str) -> RResult<Vec<Vec<f64>>> {
+    pub(super) fn columns(&self, name: &str) -> RResult<Vec<Vec<f64>>> {
         let known = self.cases.iter().any(|c| {
             c.outcome
                 .as_ref()
