@@ -34,10 +34,9 @@ pub fn pareto_front(cost: &[f64], error: &[f64]) -> Vec<bool> {
     (0..n)
         .map(|i| {
             let (c, e) = (cost[i], error[i]);
-            !(c.is_nan() || e.is_nan())
-                && !(0..n).any(|j| {
-                    j != i && cost[j] <= c && error[j] <= e && (cost[j] < c || error[j] < e)
-                })
+            let dominated = (0..n)
+                .any(|j| j != i && cost[j] <= c && error[j] <= e && (cost[j] < c || error[j] < e));
+            !c.is_nan() && !e.is_nan() && !dominated
         })
         .collect()
 }
