@@ -58,6 +58,13 @@ class Run:
         self._known(name)
         return self.columns[name]
 
+    def __repr__(self) -> str:
+        rows = len(next(iter(self.columns.values()), []))
+        return (
+            f"Run({self.name!r}, {self.end_state}, {rows} rows of {len(self.columns)} columns, "
+            f"{len(self.warnings)} warnings, path={str(self.path)!r})"
+        )
+
     def peak(self, name: str) -> float:
         """The value of largest magnitude of a curve column, with its sign (NaN for no rows)."""
         self._known(name)

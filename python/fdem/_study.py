@@ -49,6 +49,11 @@ class StudyResult:
     cases: list[dict[str, Any]]
     brackets: dict[str, tuple[float, float]]
 
+    def __repr__(self) -> str:
+        states = [c["state"] for c in self.cases]
+        counts = ", ".join(f"{states.count(k)} {k}" for k in sorted(set(states)))
+        return f"StudyResult({len(self.cases)} cases: {counts}; out={str(self.out)!r})"
+
     @property
     def csv(self) -> Path:
         return self.out / "results.csv"
@@ -220,7 +225,13 @@ def study(
                 raise ValueError(f'client must be a distributed.Client, None or "serial", not {client!r}')
             d = _fdem.study(str(p), str(out_p), pairs, None, 1, reuse, yes)
         elif client is None:
-            from distributed import Client, LocalCluster
+            try:
+                from distributed import Client, LocalCluster
+            except ImportError as e:
+                raise ImportError(
+                    'fdem.study runs its cases on Dask: pip install "dask[distributed]" '
+                    '(the package\'s extra "dask"), or pass client="serial"'
+                ) from e
 
             with LocalCluster(
                 n_workers=os.cpu_count() or 1,

@@ -27,6 +27,7 @@ def test_a_run_gives_numpy_columns_and_the_closed_form_slide(tmp_path):
     assert abs(x[-1] - expected) < 0.02 * expected, (x[-1], expected)
     assert r.peak("slide_m") == x[np.argmax(np.abs(x))]
     assert r.summary["steps"] == r["step"][-1] and r.summary["end_state"] == "completed"
+    assert repr(r).startswith("Run('run1', completed, ") and len(repr(r)) < 200
     with pytest.raises(KeyError, match="did you mean slide_m"):
         r.peak("slid_m")
 

@@ -31,6 +31,7 @@ def curves(out):
 def test_dask_gives_the_serial_results(client, tmp_path):
     serial = fdem.study(DATA / "grid.rhai", client="serial", out=tmp_path / "serial")
     dask = fdem.study(DATA / "grid.rhai", client=client, out=tmp_path / "dask")
+    assert repr(serial).startswith("StudyResult(6 cases: 6 completed; ")
     assert len(serial.cases) == 6 and [c["id"] for c in dask.cases] == [c["id"] for c in serial.cases]
     assert rows(tmp_path / "dask") == rows(tmp_path / "serial")
     assert curves(tmp_path / "dask") == curves(tmp_path / "serial")
