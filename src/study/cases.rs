@@ -43,6 +43,8 @@ pub struct Outcome {
     pub broken: u64,
     /// β that `selective_mass: "auto"` chose, if it did (summary.json).
     pub beta_chosen: Option<f64>,
+    /// The whole summary.json.
+    pub summary: serde_json::Value,
 }
 
 impl Outcome {
@@ -72,6 +74,7 @@ impl Outcome {
                         .collect()
                 })
                 .unwrap_or_default(),
+            summary,
         })
     }
 

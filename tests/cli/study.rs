@@ -108,6 +108,60 @@ fn a_grid_gives_the_same_results_for_any_jobs() {
     assert_eq!(page.lines().count(), 8, "{page}");
 }
 
+/// The reductions beyond peaks, on one sliding block: the smoothed value of the slide at
+/// a time against Newton's x = (push − μ) g t²/2, the summary's Δt ratio and warnings,
+/// the inertia of the push (kinetic over stored energy: a sliding block is all kinetic,
+/// so the run warns that it is not quasi-static),
+/// the Pareto front; a summary key no run has is an error naming it.
+#[test]
+fn the_reductions_read_curves_and_summaries() {
+    let body = r#"let st = study("scene.rhai");
+st.add(#{ mu: 0.3, push: 0.7 });
+fn reduce(r) {
+    let at = r.value_at("slide_m", "time_s", 0.07);
+    let ratio = r.summary("dt_over_dt_crit");
+    let warnings = r.summary("warnings");
+    let kinetic = r.kinetic_ratio(1);
+    let ringing = r.ringing("slide_m", "time_s", 1);
+    let front = pareto([1.0, 2.0, 3.0, 2.5], [3.0, 2.0, 1.0, 2.5]);
+    r.write("helpers.txt", `${at[0]} ${ratio[0]} ${warnings[0].len()} ${kinetic[0]} ${ringing[0]} ${front}`);
+    r.write("warnings.txt", warnings[0][0]);
+}
+"#;
+    let (file, out) = study("helpers", 0.1, body);
+    let o = super::run_fdem(args(&file, &out, &[]));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.join("helpers.txt")).unwrap();
+    let v: Vec<&str> = text.split(' ').collect();
+    let num = |k: usize| v[k].parse::<f64>().unwrap();
+    // the push starts after the 0.02 s settling, ramped over 1 ms (half of it lost)
+    let t = 0.07 - 0.02 - 0.0005;
+    let newton = 0.5 * (0.7 - 0.3) * 9.81 * t * t;
+    assert!(
+        (num(0) / newton - 1.0).abs() < 0.03,
+        "slide {} against {newton}",
+        v[0]
+    );
+    assert!(num(1) > 0.0 && num(1) <= 1.0, "dt ratio {}", v[1]);
+    // its one warning: the push is not quasi-static (the block slides)
+    let warning = std::fs::read_to_string(out.join("warnings.txt")).unwrap();
+    assert!(
+        v[2] == "1" && warning.contains("kinetic energy"),
+        "{text} {warning}"
+    );
+    assert!(num(3) > 1.0, "kinetic over stored {}", v[3]);
+    assert!(num(4) >= 0.0, "ringing {}", v[4]);
+    assert_eq!(v[5..].join(" "), "[true, true, true, false]", "{text}");
+    let bad = file.with_file_name("bad.rhai");
+    std::fs::write(&bad, body.replace("\"dt_over_dt_crit\"", "\"dt_over\"")).unwrap();
+    let o = super::run_fdem(args(&bad, &out, &["--reuse"]));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("no run's summary.json has `dt_over`"),
+        "{err}"
+    );
+}
+
 /// A study killed while a case runs loses only that case: rerun with `--reuse`, it runs
 /// what is left and its results equal an uninterrupted study's.
 #[test]

@@ -1,5 +1,6 @@
-//! Reductions of the cases' curves beyond their peaks: the smoothed value at a
-//! displacement, the ringing of a phase, and the Pareto front of cost against error.
+//! Reductions of the cases' curves and summaries beyond their peaks: the smoothed value
+//! at a displacement, the ringing and the inertia of a phase, any value of summary.json,
+//! and the Pareto front of cost against error.
 use super::reduce::{err, floats, to_array, RResult, Results};
 use crate::script::named;
 use crate::sim::peak::{moving_magnitude, moving_magnitude_at};
@@ -45,7 +46,68 @@ fn in_mm(d: &[f64]) -> Vec<f64> {
     d.iter().map(|v| v * 1e3).collect()
 }
 
+/// A value of summary.json by its dotted path (`"time_step.selective_mass_chosen"`) as
+/// Rhai: a number as a float, a string, a bool, a list, or `()` where there is none.
+fn summary_value(summary: &serde_json::Value, path: &str) -> Dynamic {
+    let mut v = summary;
+    for key in path.split('.') {
+        match v.get(key) {
+            Some(next) => v = next,
+            None => return Dynamic::UNIT,
+        }
+    }
+    json_to_rhai(v)
+}
+
+fn json_to_rhai(v: &serde_json::Value) -> Dynamic {
+    use serde_json::Value as J;
+    match v {
+        J::Number(n) => n.as_f64().map_or(Dynamic::UNIT, Dynamic::from_float),
+        J::String(s) => s.clone().into(),
+        J::Bool(b) => (*b).into(),
+        J::Array(a) => a.iter().map(json_to_rhai).collect::<Array>().into(),
+        J::Object(_) | J::Null => Dynamic::UNIT,
+    }
+}
+
 pub fn register(engine: &mut Engine) {
+    named(
+        engine,
+        "summary",
+        &["r: Results", "key: string", "array"],
+        |r: &mut Results, key: &str| -> RResult<Array> {
+            let known = r.cases.iter().any(|c| {
+                c.outcome
+                    .as_ref()
+                    .is_some_and(|o| !summary_value(&o.summary, key).is_unit())
+            });
+            if !known && r.cases.iter().any(|c| c.outcome.is_some()) {
+                return err(format!(
+                    "no run's summary.json has `{key}` (keys such as dt_s, dt_over_dt_crit, dt_limited_by, energy_balance_error, warnings, broken_crack_elements; a dotted path reaches inside)"
+                ));
+            }
+            Ok(r.cases
+                .iter()
+                .map(|c| {
+                    c.outcome
+                        .as_ref()
+                        .map_or(Dynamic::UNIT, |o| summary_value(&o.summary, key))
+                })
+                .collect())
+        },
+    );
+    named(
+        engine,
+        "kinetic_ratio",
+        &["r: Results", "phase: int", "array"],
+        |r: &mut Results, phase: i64| -> Array {
+            to_array(r.cases.iter().map(|c| {
+                c.outcome
+                    .as_ref()
+                    .map_or(f64::NAN, |o| o.kinetic_ratio(phase as f64))
+            }))
+        },
+    );
     named(
         engine,
         "value_at",

@@ -148,6 +148,8 @@ pub const STUDY_DOCS: &[(&str, &str)] = &[
     ("smoothed_peak", "Each case's peak of a force column averaged over ±0.125 mm of a displacement column (m), as the validation page reports peaks. `r.smoothed_peak(\"force_N\", \"displacement_m\")`"),
     ("value_at", "Each case's force column averaged over ±0.125 mm of a displacement column (m) at the row nearest to a displacement (m): a point of the curve rather than its peak (NaN for a case that stopped short of it). `r.value_at(\"force_N\", \"displacement_m\", 2*mm)`"),
     ("ringing", "Each case's ringing of a force column in one phase (by its number, from 0): the RMS of its departure from the ±0.125 mm average over that average's largest value (%). `r.ringing(\"force_N\", \"displacement_m\", 1)`"),
+    ("summary", "Each case's value of its summary.json by key, or a dotted path inside (`()` for a case without it): Δt (`dt_s`), `dt_over_dt_crit`, `dt_limited_by`, `energy_balance_error`, `warnings` (a list), `broken_crack_elements`, … `r.summary(\"energy_balance_error\")`"),
+    ("kinetic_ratio", "Each case's median over the rows of one phase (by its number, from 0) of kinetic energy over stored energy (strain and joint work), the quantity of the inertia warning. `r.kinetic_ratio(1)`"),
     ("pareto", "Which points are on the Pareto front of cost against error (both to be small): `true` where no other point is as cheap and as accurate and better in one. `pareto(r.wall_time(), errors)`"),
     ("column", "One case's curve column (case by its index, from 0). `r.column(0, \"displacement_m\")`"),
     ("sig", "A number as text with `digits` significant digits. `sig(0.1096875, 3)`"),
