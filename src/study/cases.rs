@@ -228,6 +228,7 @@ mod tests {
             warnings: vec![],
             broken: 0,
             beta_chosen: None,
+            summary: serde_json::Value::Null,
         }
     }
 

@@ -137,6 +137,7 @@ mod tests {
             warnings: vec![],
             broken: 0,
             beta_chosen: None,
+            summary: serde_json::Value::Null,
         };
         let m = at_peak(&o).unwrap();
         // row 2: bottom 6, top 8, bed 10 → interior −4 (a synthetic table), head 12
