@@ -112,12 +112,14 @@ fn a_grid_gives_the_same_results_for_any_jobs() {
 /// a time against Newton's x = (push − μ) g t²/2, the summary's Δt ratio and warnings,
 /// the inertia of the push (kinetic over stored energy: a sliding block is all kinetic,
 /// so the run warns that it is not quasi-static),
-/// the Pareto front; a summary key no run has is an error naming it.
+/// the Pareto front; a label the scene does not see; a summary key no run has is an
+/// error naming it.
 #[test]
 fn the_reductions_read_curves_and_summaries() {
     let body = r#"let st = study("scene.rhai");
-st.add(#{ mu: 0.3, push: 0.7 });
+st.add(#{ mu: 0.3, push: 0.7, _label: "sliding" });
 fn reduce(r) {
+    r.write("label.txt", r.param("_label")[0]);
     let at = r.value_at("slide_m", "time_s", 0.07);
     let ratio = r.summary("dt_over_dt_crit");
     let warnings = r.summary("warnings");
@@ -152,6 +154,32 @@ fn reduce(r) {
     assert!(num(3) > 1.0, "kinetic over stored {}", v[3]);
     assert!(num(4) >= 0.0, "ringing {}", v[4]);
     assert_eq!(v[5..].join(" "), "[true, true, true, false]", "{text}");
+    // a label (a name starting with `_`) is the study's, not the scene's: relabelled,
+    // the case is the same one and is read back
+    assert_eq!(
+        std::fs::read_to_string(out.join("label.txt")).unwrap(),
+        "sliding"
+    );
+    let marker = std::fs::read_dir(out.join("cases"))
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path()
+        .join("case.json");
+    let when = std::fs::metadata(&marker).unwrap().modified().unwrap();
+    let relabelled = file.with_file_name("relabelled.rhai");
+    std::fs::write(&relabelled, body.replace("\"sliding\"", "\"renamed\"")).unwrap();
+    let o = super::run_fdem(args(&relabelled, &out, &["--reuse"]));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        std::fs::read_to_string(out.join("label.txt")).unwrap(),
+        "renamed"
+    );
+    assert_eq!(
+        std::fs::metadata(&marker).unwrap().modified().unwrap(),
+        when
+    );
     let bad = file.with_file_name("bad.rhai");
     std::fs::write(&bad, body.replace("\"dt_over_dt_crit\"", "\"dt_over\"")).unwrap();
     let o = super::run_fdem(args(&bad, &out, &["--reuse"]));

@@ -17,15 +17,25 @@ pub struct CaseSpec {
 }
 
 impl CaseSpec {
-    /// A stable id from the scene's file name and the parameters, whatever order they
-    /// were given in: `<scene stem>-<16 hex digits of FNV-1a>`.
+    /// The values the scene gets: all but the labels (names starting with `_`, which
+    /// only the study reads, `r.param("_label")`).
+    pub fn scene_params(&self) -> Vec<(String, String)> {
+        self.params
+            .iter()
+            .filter(|(k, _)| !k.starts_with('_'))
+            .cloned()
+            .collect()
+    }
+
+    /// A stable id from the scene's file name and the parameters but the labels,
+    /// whatever order they were given in: `<scene stem>-<16 hex digits of FNV-1a>`.
     pub fn id(&self) -> String {
         let stem = self
             .scene
             .file_stem()
             .map(|s| s.to_string_lossy().to_string())
             .unwrap_or_default();
-        let mut sorted = self.params.clone();
+        let mut sorted = self.scene_params();
         sorted.sort();
         let mut text = stem.clone();
         for (k, v) in &sorted {

@@ -57,9 +57,13 @@ pub fn finished(case: &CaseSpec, dir: &Path) -> Option<CaseResult> {
     let text = std::fs::read_to_string(dir.join(MARKER)).ok()?;
     let v: serde_json::Value = serde_json::from_str(&text).ok()?;
     let params: Vec<(String, String)> = serde_json::from_value(v["params"].clone()).ok()?;
-    let (mut a, mut b) = (params, case.params.clone());
-    a.sort();
-    b.sort();
+    // a case relabelled is the same case
+    let scene = |p: Vec<(String, String)>| -> Vec<(String, String)> {
+        let mut p: Vec<_> = p.into_iter().filter(|(k, _)| !k.starts_with('_')).collect();
+        p.sort();
+        p
+    };
+    let (a, b) = (scene(params), scene(case.params.clone()));
     if a != b {
         return None;
     }
@@ -84,7 +88,7 @@ pub fn run_case(case: &CaseSpec, dir: &Path) -> Result<CaseResult> {
     }
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let opts = ScriptOptions {
-        params: case.params.clone(),
+        params: case.scene_params(),
         strict_params: true,
         silent: true,
         ..ScriptOptions::new(dir)

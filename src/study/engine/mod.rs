@@ -138,7 +138,7 @@ pub const STUDY_DOCS: &[(&str, &str)] = &[
     ("sample", "Declares `n` cases with values drawn uniformly from the ranges `[low, high]` (keys by name) from `seed`: the same seed gives the same cases. `st.sample(50, 7, #{ friction: [0.5, 0.8], vertical: [50*kN, 150*kN] })`"),
     ("bisect", "Declares a bisection on one parameter, run after the other cases: `param`, `low`, `high` (one fails, the other holds), `rounds`, and `holds`, a function of one case's results that says whether it holds; each round runs the middle of the bracket. `st.bisect(#{ param: \"thickness\", low: 0.09, high: 0.13, rounds: 6, holds: |r| r.peak(\"crown_drop_m\")[0].abs() < 0.02 })`"),
     ("bracket", "The bracket a bisection on `param` ended with: `#{ fails, holds }`. `r.bracket(\"thickness\").holds`"),
-    ("add", "Declares one case with these values. `st.add(#{ law: \"linear\" })`"),
+    ("add", "Declares one case with these values; a name starting with `_` is a label the study reads (`r.param(\"_label\")`) but the scene does not get, and not part of the case's id. `st.add(#{ law: \"linear\", _label: \"linear law\" })`"),
     ("set", "A value every case of the study gets unless it sets its own (with no case declared: one case). `st.set(\"push\", 10*mm)`"),
     ("param", "In a study file: a value given with `fdem study FILE --set name=value`, or `default`; on the results `r`: every case's value of a parameter. `let n = param(\"n\", 4);`"),
     ("len", "Number of cases. `r.len()`"),
@@ -297,7 +297,7 @@ fn check_parameters(d: &Declared, out: &Path) -> Result<()> {
             build_only: true,
             silent: true,
             strict_params: true,
-            params: c.params.clone(),
+            params: c.scene_params(),
             ..crate::script::ScriptOptions::new(out.join("check"))
         };
         crate::script::run_script(&c.scene, opts)
