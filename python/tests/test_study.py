@@ -69,13 +69,6 @@ def test_a_failing_case_is_a_row(client, tmp_path):
     assert rows(tmp_path / "f")[r.cases[1]["id"]]["end_state"] == "error"
 
 
-def finished_once(cluster, cases):
-    """How many times the scheduler saw each case's task finish (its transitions to memory)."""
-    from fdem._study import _key
-
-    return {c["id"]: sum(1 for t in cluster.scheduler.story(_key(c)) if t[2] == "memory") for c in cases}
-
-
 def test_a_killed_worker_loses_no_case(cluster, client, tmp_path):
     out = tmp_path / "k"
     killed = []
@@ -118,18 +111,18 @@ def test_a_client_that_goes_away_leaves_its_cases_to_the_next(cluster, tmp_path)
         time.sleep(0.1)
     first.send_signal(signal.SIGKILL)
     first.wait()
-    gone = time.time()
+    done_before = {m: m.stat().st_mtime_ns for m in out.glob("cases/*/case.json")}
     from distributed import Client
 
     with Client(cluster) as c:
         r = fdem.study(DATA / "grid.rhai", client=c, out=out, params={"duration": 1.5})
     assert [x["state"] for x in r.cases] == ["completed"] * 6
     assert sorted(rows(out)) == sorted(x["id"] for x in r.cases)
-    # every case ran once: the ones the first client had submitted finished without it
-    # and were collected, not run again (their folders are older than the second client)
-    finished_before = [x for x in r.cases if (out / "cases" / x["id"] / "case.json").stat().st_mtime < gone]
-    assert len(finished_before) >= 1
-    assert set(finished_once(cluster, r.cases).values()) == {1}
+    # what the first client left finished is collected, not run again
+    assert done_before and all(m.stat().st_mtime_ns == t for m, t in done_before.items())
+    # and the answers are those of one client that stayed
+    fdem.study(DATA / "grid.rhai", client="serial", out=tmp_path / "s", params={"duration": 1.5})
+    assert rows(out) == rows(tmp_path / "s")
 
 
 def test_bad_arguments(tmp_path):
