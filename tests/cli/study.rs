@@ -190,6 +190,40 @@ fn reduce(r) {
     );
 }
 
+/// `after` declares cases from the results before: a push of ten times the first case's
+/// slide (0.19 of the weight) on μ = 0.6 leaves the block where it is; a function that
+/// gives no list of cases is an error naming `after`.
+#[test]
+fn after_declares_cases_from_results() {
+    let body = "let st = study(\"scene.rhai\");\nst.add(#{ mu: 0.3, push: 0.7 });\nst.after(|r| [#{ mu: 0.6, push: 10.0 * r.peak(\"slide_m\")[0] }]);\n";
+    let (file, out) = study("after", 0.1, body);
+    let o = super::run_fdem(args(&file, &out, &[]));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r = results(&out);
+    assert_eq!(r.len(), 3, "{r:?}");
+    let col = |h: &str| r[0].iter().position(|c| c == h).unwrap();
+    let num = |row: usize, h: &str| r[row][col(h)].parse::<f64>().unwrap();
+    let first = num(1, "peak slide_m");
+    assert!(first > 1e-3, "{r:?}");
+    assert!(
+        (num(2, "push") / (10.0 * first) - 1.0).abs() < 1e-9,
+        "{r:?}"
+    );
+    assert!(num(2, "peak slide_m").abs() < 1e-6, "{r:?}");
+    let bad = file.with_file_name("bad.rhai");
+    std::fs::write(
+        &bad,
+        body.replace("[#{ mu: 0.6, push: 10.0 * r.peak(\"slide_m\")[0] }]", "3"),
+    )
+    .unwrap();
+    let o = super::run_fdem(args(&bad, &out, &["--reuse"]));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("after(r): gave `3`, not a list of cases"),
+        "{err}"
+    );
+}
+
 /// A study killed while a case runs loses only that case: rerun with `--reuse`, it runs
 /// what is left and its results equal an uninterrupted study's.
 #[test]

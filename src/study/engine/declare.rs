@@ -78,6 +78,9 @@ pub struct StudyBuilder {
     cases: Vec<CaseSpec>,
     /// Bisections declared on the study, run after its other cases.
     pub bisections: Vec<super::bisect::BisectSpec>,
+    /// `after(|r| [cases])`: functions of the results so far that declare more cases,
+    /// run last.
+    pub afters: Vec<rhai::FnPtr>,
 }
 
 /// The script's handle on a [`StudyBuilder`].
@@ -125,6 +128,7 @@ impl StudyBuilder {
             shared: vec![],
             cases: vec![],
             bisections: vec![],
+            afters: vec![],
         }
     }
 
@@ -147,6 +151,24 @@ impl StudyBuilder {
             params,
         });
         Ok(())
+    }
+
+    /// A case of this study with the values of `values` and the shared ones it does not
+    /// set (a case declared by `after`).
+    pub fn derived(&self, values: &Map) -> std::result::Result<CaseSpec, String> {
+        let mut params = vec![];
+        for (k, v) in values {
+            params.push((k.to_string(), literal(v).map_err(|e| format!("{k}: {e}"))?));
+        }
+        for (k, v) in &self.shared {
+            if !params.iter().any(|(n, _)| n == k) {
+                params.push((k.clone(), v.clone()));
+            }
+        }
+        Ok(CaseSpec {
+            scene: self.scene.clone(),
+            params,
+        })
     }
 
     /// The product of the value lists of `axes`, the first key varying slowest (keys in

@@ -51,6 +51,8 @@ struct Declared {
     spec: StudySpec,
     /// Each study's bisections, with the study they run on.
     bisections: Vec<(StudyBuilder, BisectSpec)>,
+    /// Each study's `after` functions, with the study whose cases they declare.
+    afters: Vec<(StudyBuilder, rhai::FnPtr)>,
     file: String,
 }
 
@@ -104,6 +106,14 @@ fn register_declaring(
     );
     named(
         engine,
+        "after",
+        &["study: Study", "declare: Fn"],
+        |s: &mut Study, f: rhai::FnPtr| {
+            s.0.borrow_mut().afters.push(f);
+        },
+    );
+    named(
+        engine,
         "grid",
         &["study: Study", "axes: map"],
         move |s: &mut Study, m: Map| -> R<()> { Ok(s.0.borrow_mut().grid(&m, limit)?) },
@@ -137,6 +147,7 @@ pub const STUDY_DOCS: &[(&str, &str)] = &[
     ("grid", "Declares the product of the value lists (keys by name, the first varying slowest): one case per combination. At most 10,000 cases without `--yes`. `st.grid(#{ vertical: [0.3*MPa, 0.6*MPa], mesh: [[6, 3], [12, 6]] })`"),
     ("sample", "Declares `n` cases with values drawn uniformly from the ranges `[low, high]` (keys by name) from `seed`: the same seed gives the same cases. `st.sample(50, 7, #{ friction: [0.5, 0.8], vertical: [50*kN, 150*kN] })`"),
     ("bisect", "Declares a bisection on one parameter, run after the other cases: `param`, `low`, `high` (one fails, the other holds), `rounds`, and `holds`, a function of one case's results that says whether it holds; each round runs the middle of the bracket. `st.bisect(#{ param: \"thickness\", low: 0.09, high: 0.13, rounds: 6, holds: |r| r.peak(\"crown_drop_m\")[0].abs() < 0.02 })`"),
+    ("after", "Declares more cases from the results of those before (the study's declared cases and bisections), run last: a function of the results `r` that returns a list of cases (maps of values; the study's shared values fill in the rest). `st.after(|r| [#{ dt: 2.0 * r.summary(\"dt_crit_s\")[0] }])`"),
     ("bracket", "The bracket a bisection on `param` ended with: `#{ fails, holds }`. `r.bracket(\"thickness\").holds`"),
     ("add", "Declares one case with these values; a name starting with `_` is a label the study reads (`r.param(\"_label\")`) but the scene does not get, and not part of the case's id. `st.add(#{ law: \"linear\", _label: \"linear law\" })`"),
     ("set", "A value every case of the study gets unless it sets its own (with no case declared: one case). `st.set(\"push\", 10*mm)`"),
@@ -239,8 +250,12 @@ fn declare(path: &Path, opts: &StudyOptions) -> Result<Declared> {
         .map_err(script_error(&file))?;
     let mut spec = StudySpec::default();
     let mut bisections = vec![];
+    let mut afters = vec![];
     for s in studies.borrow().iter() {
         let b = s.0.borrow();
+        for f in &b.afters {
+            afters.push((b.clone(), f.clone()));
+        }
         for x in &b.bisections {
             bisections.push((b.clone(), x.clone()));
             if !spec.parameters.contains(&x.param) {
@@ -274,6 +289,7 @@ fn declare(path: &Path, opts: &StudyOptions) -> Result<Declared> {
         ast,
         spec,
         bisections,
+        afters,
         file,
     })
 }
@@ -332,7 +348,38 @@ pub fn run_study_with(
         results.extend(cases);
         brackets.push(bracket);
     }
-    write_results(&opts.out, &d.spec.parameters, &results)?;
+    let mut parameters = d.spec.parameters.clone();
+    for (template, f) in &d.afters {
+        let so_far = Results {
+            cases: Rc::new(results.clone()),
+            out: opts.out.clone(),
+            brackets: Rc::new(brackets.clone()),
+        };
+        let file = &d.file;
+        let bad = |e: String| FdemError::Study(format!("{file}: after(r): {e}"));
+        let v: Dynamic = f
+            .call(&d.engine, &d.ast, (so_far,))
+            .map_err(|e| bad(e.to_string()))?;
+        let Some(list) = v.clone().try_cast::<rhai::Array>() else {
+            return Err(bad(format!("gave `{v}`, not a list of cases (maps)")));
+        };
+        let mut cases = vec![];
+        for m in list {
+            let Some(m) = m.clone().try_cast::<Map>() else {
+                return Err(bad(format!("`{m}` is not a case (a map of values)")));
+            };
+            cases.push(template.derived(&m).map_err(bad)?);
+        }
+        for c in &cases {
+            for (k, _) in &c.params {
+                if !parameters.contains(k) {
+                    parameters.push(k.clone());
+                }
+            }
+        }
+        results.extend(exec.run(&cases, &opts.out)?);
+    }
+    write_results(&opts.out, &parameters, &results)?;
     if d.ast
         .iter_functions()
         .any(|f| f.name == "reduce" && f.params.len() == 1)
