@@ -219,11 +219,18 @@ def study(
     if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
         raise ValueError(f"retries must be an int ≥ 0, not {retries!r}")
     bar = Bar(0, "cases", p.stem) if progress else None
+
+    def run(executor):
+        return _fdem.study(str(p), str(out_p), pairs, executor, 1, reuse, yes)
+
+    def on_dask(c):
+        return run(_DaskExecutor(c, threads, files, retries, bar))
+
     try:
         if isinstance(client, str):
             if client != "serial":
                 raise ValueError(f'client must be a distributed.Client, None or "serial", not {client!r}')
-            d = _fdem.study(str(p), str(out_p), pairs, None, 1, reuse, yes)
+            d = run(None)
         elif client is None:
             try:
                 from distributed import Client, LocalCluster
@@ -239,11 +246,11 @@ def study(
                 processes=True,
                 dashboard_address=None,
             ) as cluster, Client(cluster) as c:
-                d = _fdem.study(str(p), str(out_p), pairs, _DaskExecutor(c, threads, files, retries, bar), 1, reuse, yes)
+                d = on_dask(c)
         else:
             if not hasattr(client, "submit"):
                 raise TypeError(f"client must be a distributed.Client, not {type(client).__name__}")
-            d = _fdem.study(str(p), str(out_p), pairs, _DaskExecutor(client, threads, files, retries, bar), 1, reuse, yes)
+            d = on_dask(client)
     finally:
         if bar is not None:
             bar.close()

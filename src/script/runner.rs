@@ -273,21 +273,6 @@ impl Context {
         crate::output::table::finish(w, &path)
     }
 
-    /// Appends a line to a text file (what a silent run would have printed).
-    fn append(&self, path: &Path, text: &str) -> Result<()> {
-        use std::io::Write;
-        let io = |source| FdemError::Io {
-            path: path.display().to_string(),
-            source,
-        };
-        let mut f = std::fs::OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(path)
-            .map_err(io)?;
-        writeln!(f, "{text}").map_err(io)
-    }
-
     pub(super) fn run_model(
         &mut self,
         model: Model,
@@ -329,7 +314,7 @@ impl Context {
         if let Some(w) = crate::sim::sliver_warning(&model) {
             let text = format!("warning: run `{name}`: {w}");
             if self.opts.silent {
-                self.append(&self.opts.out.join("print.txt"), &text)?;
+                append_line(&self.opts.out.join("print.txt"), &text)?;
             } else {
                 eprintln!("{text}");
             }
@@ -345,7 +330,7 @@ impl Context {
                 let report = crate::output::check_report(&name, &sim, timed);
                 let text = format!("{report}\n{name}: wrote {}", out.join("mesh.png").display());
                 if self.opts.silent {
-                    self.append(&self.opts.out.join("check.txt"), &text)?;
+                    append_line(&self.opts.out.join("check.txt"), &text)?;
                 } else {
                     let _ = writeln!(std::io::stdout(), "{text}");
                 }
@@ -437,8 +422,21 @@ impl Context {
     }
 }
 
-/// A script error in one line: the innermost message, then the lines of the function calls
-/// it went through (`typologies.rhai:34:7 in beam_wall`), the script's own line first.
+/// Appends a line to a text file: what a silent run would have printed.
+fn append_line(path: &Path, text: &str) -> Result<()> {
+    use std::io::Write;
+    let io = |source| FdemError::Io {
+        path: path.display().to_string(),
+        source,
+    };
+    let mut f = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .map_err(io)?;
+    writeln!(f, "{text}").map_err(io)
+}
+
 /// A Rhai error as fdem's, at its `file:line:col` with its one-line message.
 pub(crate) fn script_error(e: &rhai::EvalAltResult, file: &str) -> FdemError {
     let pos = e.position();
@@ -450,6 +448,8 @@ pub(crate) fn script_error(e: &rhai::EvalAltResult, file: &str) -> FdemError {
     }
 }
 
+/// A script error in one line: the innermost message, then the lines of the function calls
+/// it went through (`typologies.rhai:34:7 in beam_wall`), the script's own line first.
 pub(crate) fn one_line(e: &rhai::EvalAltResult, file: &str) -> String {
     use rhai::EvalAltResult::ErrorInFunctionCall;
     let place = |src: &str, p: rhai::Position| super::convert::source_place(src, p, file);
@@ -538,14 +538,7 @@ pub fn run_script(
             let _ = std::fs::remove_file(stale);
         }
         engine.on_print(move |s| {
-            use std::io::Write;
-            let file = std::fs::OpenOptions::new()
-                .create(true)
-                .append(true)
-                .open(&log);
-            if let Ok(mut f) = file {
-                let _ = writeln!(f, "{s}");
-            }
+            let _ = append_line(&log, s);
         });
     } else {
         engine.on_print(|s| {

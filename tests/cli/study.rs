@@ -180,13 +180,11 @@ fn reduce(r) {
         std::fs::metadata(&marker).unwrap().modified().unwrap(),
         when
     );
-    let bad = file.with_file_name("bad.rhai");
-    std::fs::write(&bad, body.replace("\"dt_over_dt_crit\"", "\"dt_over\"")).unwrap();
-    let o = super::run_fdem(args(&bad, &out, &["--reuse"]));
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        !o.status.success() && err.contains("no run's summary.json has `dt_over`"),
-        "{err}"
+    refused_on_reuse(
+        &file,
+        &body.replace("\"dt_over_dt_crit\"", "\"dt_over\""),
+        &out,
+        "no run's summary.json has `dt_over`",
     );
 }
 
@@ -210,18 +208,22 @@ fn after_declares_cases_from_results() {
         "{r:?}"
     );
     assert!(num(2, "peak slide_m").abs() < 1e-6, "{r:?}");
-    let bad = file.with_file_name("bad.rhai");
-    std::fs::write(
-        &bad,
-        body.replace("[#{ mu: 0.6, push: 10.0 * r.peak(\"slide_m\")[0] }]", "3"),
-    )
-    .unwrap();
-    let o = super::run_fdem(args(&bad, &out, &["--reuse"]));
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        !o.status.success() && err.contains("after(r): gave `3`, not a list of cases"),
-        "{err}"
+    refused_on_reuse(
+        &file,
+        &body.replace("[#{ mu: 0.6, push: 10.0 * r.peak(\"slide_m\")[0] }]", "3"),
+        &out,
+        "after(r): gave `3`, not a list of cases",
     );
+}
+
+/// The study `body`, written beside `file` and run on the cases `out` already holds,
+/// fails with `message`.
+fn refused_on_reuse(file: &Path, body: &str, out: &Path, message: &str) {
+    let bad = file.with_file_name("bad.rhai");
+    std::fs::write(&bad, body).unwrap();
+    let o = super::run_fdem(args(&bad, out, &["--reuse"]));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains(message), "{err}");
 }
 
 /// A study killed while a case runs loses only that case: rerun with `--reuse`, it runs

@@ -6,7 +6,6 @@ use super::reduce::Results;
 use crate::error::{FdemError, Result};
 use rhai::{Dynamic, Engine, FnPtr, Map, AST};
 use std::path::Path;
-use std::rc::Rc;
 
 /// `st.bisect(#{ param, low, high, rounds, holds })`: `holds(r)` says whether the case
 /// `r` (one case's results) holds; `low` must fail and `high` hold, or the other way round.
@@ -91,11 +90,7 @@ pub fn run_bisection(
         let mid = 0.5 * (fails + holds);
         let case = template.case_with(&b.param, &format!("{mid:?}"));
         let r = exec.run(std::slice::from_ref(&case), out)?.remove(0);
-        let one = Results {
-            cases: Rc::new(vec![r.clone()]),
-            out: out.to_path_buf(),
-            brackets: Rc::new(vec![]),
-        };
+        let one = Results::new(std::slice::from_ref(&r), out, &[]);
         let verdict: Dynamic = b.holds.call(engine, ast, (one,)).map_err(|e| {
             FdemError::Study(format!("bisect `{}`: holds(r) at {mid}: {e}", b.param))
         })?;

@@ -57,13 +57,14 @@ pub fn finished(case: &CaseSpec, dir: &Path) -> Option<CaseResult> {
     let text = std::fs::read_to_string(dir.join(MARKER)).ok()?;
     let v: serde_json::Value = serde_json::from_str(&text).ok()?;
     let params: Vec<(String, String)> = serde_json::from_value(v["params"].clone()).ok()?;
-    // a case relabelled is the same case
-    let scene = |p: Vec<(String, String)>| -> Vec<(String, String)> {
-        let mut p: Vec<_> = p.into_iter().filter(|(k, _)| !k.starts_with('_')).collect();
-        p.sort();
-        p
+    // a case relabelled is the same case: only the scene's values count
+    let recorded = CaseSpec {
+        scene: case.scene.clone(),
+        params,
     };
-    let (a, b) = (scene(params), scene(case.params.clone()));
+    let (mut a, mut b) = (recorded.scene_params(), case.scene_params());
+    a.sort();
+    b.sort();
     if a != b {
         return None;
     }
@@ -151,7 +152,7 @@ pub fn run_cases(cases: &[CaseSpec], out: &Path, o: &ExecOptions) -> Result<Vec<
         cases.iter().map(|_| Mutex::new(None)).collect();
     let mut todo = vec![];
     for (k, c) in cases.iter().enumerate() {
-        match o.reuse.then(|| finished(c, &root.join(c.id()))).flatten() {
+        match o.reuse.then(|| finished(c, &case_dir(out, c))).flatten() {
             Some(r) => *slots[k].lock().unwrap() = Some(Ok(r)),
             None => todo.push(k),
         }
@@ -172,7 +173,7 @@ pub fn run_cases(cases: &[CaseSpec], out: &Path, o: &ExecOptions) -> Result<Vec<
                     let k = todo[n];
                     let c = &cases[k];
                     bar.set_message(c.id());
-                    let dir = root.join(c.id());
+                    let dir = case_dir(out, c);
                     let r = match &pool {
                         Ok(p) => p.install(|| run_case(c, &dir)),
                         Err(e) => Err(FdemError::Study(format!("thread pool: {e}"))),

@@ -350,11 +350,7 @@ pub fn run_study_with(
     }
     let mut parameters = d.spec.parameters.clone();
     for (template, f) in &d.afters {
-        let so_far = Results {
-            cases: Rc::new(results.clone()),
-            out: opts.out.clone(),
-            brackets: Rc::new(brackets.clone()),
-        };
+        let so_far = Results::new(&results, &opts.out, &brackets);
         let file = &d.file;
         let bad = |e: String| FdemError::Study(format!("{file}: after(r): {e}"));
         let v: Dynamic = f
@@ -384,11 +380,7 @@ pub fn run_study_with(
         .iter_functions()
         .any(|f| f.name == "reduce" && f.params.len() == 1)
     {
-        let r = Results {
-            cases: Rc::new(results.clone()),
-            out: opts.out.clone(),
-            brackets: Rc::new(brackets.clone()),
-        };
+        let r = Results::new(&results, &opts.out, &brackets);
         let file = d.file.clone();
         let _: Dynamic = d
             .engine

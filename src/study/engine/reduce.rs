@@ -44,6 +44,19 @@ pub(super) fn to_array(v: impl IntoIterator<Item = f64>) -> Array {
 }
 
 impl Results {
+    /// The results of `cases` (a study's so far), with its folder and brackets.
+    pub fn new(
+        cases: &[CaseResult],
+        out: &std::path::Path,
+        brackets: &[super::bisect::Bracket],
+    ) -> Self {
+        Results {
+            cases: Rc::new(cases.to_vec()),
+            out: out.to_path_buf(),
+            brackets: Rc::new(brackets.to_vec()),
+        }
+    }
+
     /// A curve column of every case (an empty list for a case without it).
     pub(super) fn columns(&self, name: &str) -> RResult<Vec<Vec<f64>>> {
         let known = self.cases.iter().any(|c| {
