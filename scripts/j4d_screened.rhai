@@ -6,11 +6,12 @@
 import "typologies" as walls;
 
 let push = param("push", 6*mm);
+let threshold = param("threshold", 0.5);
 let o = #{ push: push, mesh: param("mesh", [6, 3]), numerics: param("numerics", #{}) };
 let screen = scene();
 walls::tu_eindhoven_test(screen, "J4D", o + #{ fracturable: [] });
 let r1 = screen.run();
-let hot = r1.blocks_near_strength(param("threshold", 0.5));
+let hot = r1.blocks_near_strength(threshold);
 print(`screening: ${hot.len()} units reached the threshold in ${r1.steps} steps`);
 
 let s = scene();

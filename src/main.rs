@@ -4,7 +4,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 use clap::Parser;
 use cli::args::{Cli, Command};
-use cli::commands::{bench_exit, exit, project_root, repeated_bench, script};
+use cli::commands::{bench_exit, exit, own_study, project_root, repeated_bench, script, StudyFlags};
 use fdem::record::FrameRate;
 use fdem::script::RecordSpec;
 use std::path::PathBuf;
@@ -130,10 +130,9 @@ fn main() -> ExitCode {
             };
             bench_exit(report)
         }
-        Command::Sweep { out, reuse, docs } => exit(
-            fdem::study::sweep::run(&project_root(), &out, reuse, docs),
-            1,
-        ),
+        Command::Sweep { out, reuse, docs } => {
+            own_study("speed_accuracy.rhai", out, reuse, docs)
+        }
         Command::Validate { out, reuse, docs } => exit(
             fdem::study::validate::run(&project_root(), &out, reuse, docs),
             1,
@@ -149,8 +148,20 @@ fn main() -> ExitCode {
             reuse,
             set,
             yes,
+            pages,
             quiet,
-        } => cli::commands::study(file, out, jobs, reuse, set, yes, quiet),
+        } => cli::commands::study(
+            file,
+            StudyFlags {
+                out,
+                pages,
+                jobs,
+                reuse,
+                set,
+                yes,
+                quiet,
+            },
+        ),
         Command::Api => {
             print!("{}", fdem::script::api_markdown());
             ExitCode::SUCCESS

@@ -106,6 +106,7 @@ pub fn study<'py>(
         },
         params,
         yes,
+        pages: None,
     };
     let report = match executor {
         Some(run) => {

@@ -143,6 +143,9 @@ pub enum Command {
         /// Allow more than 10,000 cases.
         #[arg(long)]
         yes: bool,
+        /// Where the reduction writes its pages and charts (default: OUT).
+        #[arg(long)]
+        pages: Option<PathBuf>,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,

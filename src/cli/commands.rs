@@ -163,20 +163,23 @@ pub fn exit(r: fdem::Result<()>, code: u8) -> ExitCode {
     }
 }
 
+/// The flags of `fdem study`.
+pub struct StudyFlags {
+    pub out: Option<PathBuf>,
+    pub pages: Option<PathBuf>,
+    pub jobs: u32,
+    pub reuse: bool,
+    pub set: Vec<String>,
+    pub yes: bool,
+    pub quiet: bool,
+}
+
 /// `fdem study`: runs a study file's cases on this machine, then its reduction.
-pub fn study(
-    file: PathBuf,
-    out: Option<PathBuf>,
-    jobs: u32,
-    reuse: bool,
-    set: Vec<String>,
-    yes: bool,
-    quiet: bool,
-) -> ExitCode {
+pub fn study(file: PathBuf, f: StudyFlags) -> ExitCode {
     let _ = ctrlc::set_handler(|| {
         fdem::script::INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed)
     });
-    let params = match set_values(&set) {
+    let params = match set_values(&f.set) {
         Ok(p) => p,
         Err(code) => return code,
     };
@@ -186,14 +189,15 @@ pub fn study(
         .to_string_lossy()
         .to_string();
     let opts = fdem::study::engine::StudyOptions {
-        out: out.unwrap_or_else(|| PathBuf::from("out").join(stem)),
+        out: f.out.unwrap_or_else(|| PathBuf::from("out").join(stem)),
         exec: fdem::study::engine::ExecOptions {
-            jobs: jobs as usize,
-            reuse,
-            quiet,
+            jobs: f.jobs as usize,
+            reuse: f.reuse,
+            quiet: f.quiet,
         },
         params,
-        yes,
+        yes: f.yes,
+        pages: f.pages,
     };
     let r = fdem::study::engine::run_study(&file, &opts).map(|r| {
         let failed = r.results.iter().filter(|c| c.state == "error").count();
@@ -204,6 +208,23 @@ pub fn study(
         );
     });
     exit(r, 2)
+}
+
+/// `fdem validate` and `fdem sweep`: the checkout's study file `name`, its cases one at a
+/// time on every thread (wall times as a user's single run), its page into `OUT` or, with
+/// `docs`, into the checkout's `docs/`.
+pub fn own_study(name: &str, out: PathBuf, reuse: bool, docs: bool) -> ExitCode {
+    let root = project_root();
+    let flags = StudyFlags {
+        out: Some(out),
+        pages: docs.then(|| root.join("docs")),
+        jobs: 1,
+        reuse,
+        set: vec![],
+        yes: false,
+        quiet: false,
+    };
+    study(root.join("studies").join(name), flags)
 }
 
 /// `--set name=value` pairs, trimmed; a pair without `=` is one line and exit code 2.

@@ -12,7 +12,6 @@ mod rigs;
 mod selective;
 mod shear_bounds;
 mod summary;
-pub mod sweep;
 pub mod validate;
 mod validate_cases;
 

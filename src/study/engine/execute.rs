@@ -75,10 +75,26 @@ pub fn finished(case: &CaseSpec, dir: &Path) -> Option<CaseResult> {
         dir: dir.to_path_buf(),
         message: v["message"].as_str().unwrap_or("").to_string(),
         outcome: (state != "error")
-            .then(|| Outcome::load(dir).ok())
+            .then(|| load_outcome(case, dir).ok())
             .flatten(),
         state,
     })
+}
+
+/// What a case's run left in `dir`: its first run's curve and summary, or, with the label
+/// `_run: "name"`, those of the scene's run of that name (a screening run then the
+/// analysis), with the wall time of the first run added to its own.
+fn load_outcome(case: &CaseSpec, dir: &Path) -> Result<Outcome> {
+    let first = Outcome::load(dir)?;
+    let named = case.params.iter().find(|(k, _)| k == "_run");
+    match named.map(|(_, v)| v.trim_matches('"')) {
+        None => Ok(first),
+        Some(name) => {
+            let mut o = Outcome::load(&dir.join(name))?;
+            o.wall_time += first.wall_time;
+            Ok(o)
+        }
+    }
 }
 
 /// Runs one case into `dir` (emptied first) and leaves its marker `case.json`: the unit
@@ -100,10 +116,10 @@ pub fn run_case(case: &CaseSpec, dir: &Path) -> Result<CaseResult> {
             "the scene script ran nothing".to_string(),
             None,
         ),
-        Ok(_) => {
-            let o = Outcome::load(dir)?;
-            (o.end.clone(), String::new(), Some(o))
-        }
+        Ok(_) => match load_outcome(case, dir) {
+            Ok(o) => (o.end.clone(), String::new(), Some(o)),
+            Err(e) => ("error".to_string(), e.to_string(), None),
+        },
         Err(e) => ("error".to_string(), e.to_string(), None),
     };
     if INTERRUPTED.load(Ordering::Relaxed) {

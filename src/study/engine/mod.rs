@@ -6,6 +6,7 @@ mod curves;
 mod declare;
 mod execute;
 mod fit;
+mod pages;
 mod reduce;
 
 pub use bisect::{BisectSpec, Bracket};
@@ -32,6 +33,8 @@ pub struct StudyOptions {
     pub params: Vec<(String, String)>,
     /// Allow more than [`MAX_CASES`] cases.
     pub yes: bool,
+    /// Where the reduction's `write` and `chart` go (default: `out`).
+    pub pages: Option<PathBuf>,
 }
 
 /// What a study left: its results in the declared order (bisections last), and the
@@ -153,6 +156,7 @@ pub const STUDY_DOCS: &[(&str, &str)] = &[
     ("set", "A value every case of the study gets unless it sets its own (with no case declared: one case). `st.set(\"push\", 10*mm)`"),
     ("param", "In a study file: a value given with `fdem study FILE --set name=value`, or `default`; on the results `r`: every case's value of a parameter. `let n = param(\"n\", 4);`"),
     ("len", "Number of cases. `r.len()`"),
+    ("scene", "Each case's scene, by its file's stem. `r.scene()`"),
     ("state", "Each case's end: `completed`, `stopped`, `unstable` or `error` (its message is in results.csv). `r.state()`"),
     ("wall_time", "Each case's wall time (s). `r.wall_time()`"),
     ("peak", "Each case's value of largest magnitude of a curve column (NaN for a case without it). `r.peak(\"force_N\")`"),
@@ -163,14 +167,19 @@ pub const STUDY_DOCS: &[(&str, &str)] = &[
     ("kinetic_ratio", "Each case's median over the rows of one phase (by its number, from 0) of kinetic energy over stored energy (strain and joint work), the quantity of the inertia warning. `r.kinetic_ratio(1)`"),
     ("pareto", "Which points are on the Pareto front of cost against error (both to be small): `true` where no other point is as cheap and as accurate and better in one. `pareto(r.wall_time(), errors)`"),
     ("column", "One case's curve column (case by its index, from 0). `r.column(0, \"displacement_m\")`"),
+    ("pareto_chart", "Draws error against cost on log axes with the Pareto front joined and its points labelled: `title`, `quantity` (what the error is of), and per point `labels`, `cost` (wall time, s) and `error` (%). `r.pareto_chart(\"img/front.png\", #{ title: \"J4D\", quantity: \"peak\", labels: names, cost: r.wall_time(), error: errors })`"),
+    ("scatter", "Draws labelled points on linear axes: `title`, `x_axis`, `y_axis`, per point `labels`, `x`, `y` and, if given, `hollow` (`true` for a point drawn open, a run that failed); `threshold: #{ label, y }` adds a horizontal line. `r.scatter(\"dt.png\", #{ title: \"error\", x_axis: \"dt / dt_crit\", y_axis: \"%\", labels: names, x: ratio, y: errors, hollow: failed })`"),
+    ("fixed", "A number as text with this many decimals. `fixed(69.96, 1)`"),
+    ("signed", "A number as text with this many decimals and its sign, `+` too. `signed(1.5, 1) + \" %\"`"),
+    ("include", "The text of a file beside the study file (hand-written notes for its page). `include(\"notes.md\")`"),
     ("sig", "A number as text with `digits` significant digits. `sig(0.1096875, 3)`"),
     ("table", "A Markdown table from `[[header, values], …]`, numbers to four significant digits. `table([[\"mu\", r.param(\"mu\")], [\"peak (kN)\", peaks]])`"),
     ("fit_line", "The least-squares line through the points: `#{ slope, intercept }`. `fit_line(x, y).slope`"),
     ("fit_lognormal", "The lognormal fragility curve of collapse (`true`) / no-collapse outcomes at positive intensities (PGA, scale factor) by maximum likelihood: `#{ median, beta }` of P(collapse | x) = Φ(ln(x/median)/beta), with the 95 % interval of the median (`median_lo`, `median_hi`), `beta_se`, and the covariance of (ln median, beta) from the observed information (`var_ln_median`, `cov_ln_median_beta`, `var_beta`); an error when every collapse lies above every survival (no maximum). `fit_lognormal(r.param(\"pga\"), collapsed).median`"),
     ("fragility", "A fitted fragility curve at intensities `x`: `#{ p, lo, hi }`, the probability of collapse and its 95 % band: the least and largest probability over the 95 % confidence ellipse of (ln median, ln beta) (the delta method where that is linear; bounded by 0 and 1 when beta is uncertain). `fragility(fit, [0.2, 0.4, 0.8])`"),
     ("richardson", "Richardson's extrapolation from three mesh sizes refined by a constant ratio and their values: `#{ order, limit }` (p = ln((f₁ − f₂)/(f₂ − f₃))/ln r, f₀ = f₃ + (f₃ − f₂)/(rᵖ − 1)); an error where it does not apply (values that do not converge monotonically). `richardson([40*mm, 20*mm, 10*mm], peaks).limit`"),
-    ("write", "Writes text into a file of the study's output folder. `r.write(\"page.md\", \"# Envelope\\n\" + t)`"),
-    ("chart", "Draws a PNG into the study's output folder: `title`, `x`, `y` (axis labels) and `series: [#{ label, x, y, style }]`, style `line`, `reference` (dashed) or `markers`. `r.chart(\"peaks.png\", #{ title: \"peak\", x: \"σ (MPa)\", y: \"H (kN)\", series: [#{ label: \"fdem\", x: s, y: h, style: \"markers\" }] })`"),
+    ("write", "Writes text into a file of the study's output folder (or of `--pages DIR`), making its folders. `r.write(\"page.md\", \"# Envelope\\n\" + t)`"),
+    ("chart", "Draws a PNG into the study's output folder (or `--pages DIR`): `title`, `x`, `y` (axis labels) and `series: [#{ label, x, y, style }]`, style `line`, `reference` (dashed) or `markers`. `r.chart(\"peaks.png\", #{ title: \"peak\", x: \"σ (MPa)\", y: \"H (kN)\", series: [#{ label: \"fdem\", x: s, y: h, style: \"markers\" }] })`"),
 ];
 
 /// The study functions' reference as Markdown: signatures from the registered functions.
@@ -186,6 +195,7 @@ pub fn study_markdown() -> String {
     );
     reduce::register(&mut engine);
     curves::register(&mut engine);
+    pages::register(&mut engine, PathBuf::from("."));
     let sigs = engine.gen_fn_signatures(false);
     let mut out = String::from(
         "## Study files\n\n`fdem study FILE.rhai [--out DIR] [--jobs N] [--reuse] [--set k=v] [--yes]` (docs/studies.md). \
@@ -229,9 +239,10 @@ fn declare(path: &Path, opts: &StudyOptions) -> Result<Declared> {
     let params = Rc::new(RefCell::new(Map::new()));
     let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
     let limit = if opts.yes { usize::MAX } else { MAX_CASES };
-    register_declaring(&mut engine, dir, studies.clone(), params.clone(), limit);
+    register_declaring(&mut engine, dir.clone(), studies.clone(), params.clone(), limit);
     reduce::register(&mut engine);
     curves::register(&mut engine);
+    pages::register(&mut engine, dir);
     let mut scope = Scope::new();
     for (name, v) in crate::script::UNITS {
         scope.push_constant(*name, *v);
@@ -380,7 +391,8 @@ pub fn run_study_with(
         .iter_functions()
         .any(|f| f.name == "reduce" && f.params.len() == 1)
     {
-        let r = Results::new(&results, &opts.out, &brackets);
+        let pages = opts.pages.as_deref().unwrap_or(&opts.out);
+        let r = Results::new(&results, &opts.out, &brackets).with_pages(pages);
         let file = d.file.clone();
         let _: Dynamic = d
             .engine

@@ -1,7 +1,6 @@
 //! The reducing half of a study file: `fn reduce(r)` reads the cases' results through
 //! [`Results`] and writes tables, charts and a page with the helpers registered here.
 use super::execute::CaseResult;
-use crate::verify::chart::{lines_png, Series, Style};
 use rhai::{Array, Dynamic, Engine, EvalAltResult, Map};
 use std::path::PathBuf;
 use std::rc::Rc;
@@ -13,6 +12,8 @@ pub(super) type RResult<T> = std::result::Result<T, Box<EvalAltResult>>;
 pub struct Results {
     pub cases: Rc<Vec<CaseResult>>,
     pub out: PathBuf,
+    /// Where `write` and `chart` put their files: `out`, or `--pages DIR`.
+    pub pages: PathBuf,
     /// The brackets of the study's bisections.
     pub brackets: Rc<Vec<super::bisect::Bracket>>,
 }
@@ -53,8 +54,27 @@ impl Results {
         Results {
             cases: Rc::new(cases.to_vec()),
             out: out.to_path_buf(),
+            pages: out.to_path_buf(),
             brackets: Rc::new(brackets.to_vec()),
         }
+    }
+
+    /// These results with their pages written into `pages` rather than the study's
+    /// folder.
+    pub fn with_pages(self, pages: &std::path::Path) -> Self {
+        Results {
+            pages: pages.to_path_buf(),
+            ..self
+        }
+    }
+
+    /// `file` in the pages' folder, its folders made.
+    pub(super) fn page_path(&self, file: &str) -> RResult<PathBuf> {
+        let p = self.pages.join(file);
+        if let Some(dir) = p.parent() {
+            std::fs::create_dir_all(dir).or_else(|e| err(format!("{}: {e}", dir.display())))?;
+        }
+        Ok(p)
     }
 
     /// A curve column of every case (an empty list for a case without it).
@@ -211,6 +231,20 @@ pub fn register(engine: &mut Engine) {
                         .eval_expression::<Dynamic>(v)
                         .or_else(|_| Ok(v.clone().into())),
                     None => err(format!("no case sets the parameter `{name}`")),
+                })
+                .collect()
+        },
+    );
+    named(
+        engine,
+        "scene",
+        &["r: Results", "array"],
+        |r: &mut Results| -> Array {
+            r.cases
+                .iter()
+                .map(|c| {
+                    let stem = c.case.scene.file_stem().unwrap_or_default();
+                    Dynamic::from(stem.to_string_lossy().to_string())
                 })
                 .collect()
         },
@@ -385,53 +419,6 @@ pub fn register(engine: &mut Engine) {
             );
             let (order, limit) = richardson(&h, &f)?;
             Ok(numbers([("order", order), ("limit", limit)]))
-        },
-    );
-    named(
-        engine,
-        "write",
-        &["r: Results", "file: string", "text: string"],
-        |r: &mut Results, file: &str, text: &str| -> RResult<()> {
-            let p = r.out.join(file);
-            std::fs::write(&p, text).or_else(|e| err(format!("{}: {e}", p.display())))
-        },
-    );
-    named(
-        engine,
-        "chart",
-        &["r: Results", "file: string", "spec: map"],
-        |r: &mut Results, file: &str, spec: Map| -> RResult<()> {
-            let text = |k: &str| spec.get(k).map(|v| v.to_string()).unwrap_or_default();
-            let mut series = vec![];
-            let list = spec
-                .get("series")
-                .and_then(|v| v.read_lock::<Array>().map(|a| a.clone()));
-            for s in list.unwrap_or_default() {
-                let Some(m) = s.read_lock::<Map>().map(|m| m.clone()) else {
-                    return err("chart: each series is #{ label, x, y, style }".into());
-                };
-                let arr = |k: &str| -> RResult<Vec<f64>> {
-                    let a = m
-                        .get(k)
-                        .and_then(|v| v.read_lock::<Array>().map(|a| a.clone()));
-                    floats(&a.unwrap_or_default(), &format!("chart series {k}"))
-                };
-                let style = match m.get("style").map(|v| v.to_string()).as_deref() {
-                    Some("reference") => Style::Reference,
-                    Some("markers") => Style::Markers,
-                    _ => Style::Line,
-                };
-                let points = arr("x")?
-                    .into_iter()
-                    .zip(arr("y")?)
-                    .filter(|p| p.0.is_finite() && p.1.is_finite())
-                    .collect();
-                let label = m.get("label").map(|v| v.to_string()).unwrap_or_default();
-                series.push(Series::new(label, points, style));
-            }
-            let p = r.out.join(file);
-            lines_png(&p, &text("title"), (&text("x"), &text("y")), &series)
-                .or_else(|e| err(e.to_string()))
         },
     );
 }
