@@ -4,7 +4,9 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 use clap::Parser;
 use cli::args::{Cli, Command};
-use cli::commands::{bench_exit, exit, own_study, project_root, repeated_bench, script, StudyFlags};
+use cli::commands::{
+    bench_exit, exit, own_study, project_root, repeated_bench, script, StudyFlags,
+};
 use fdem::record::FrameRate;
 use fdem::script::RecordSpec;
 use std::path::PathBuf;
@@ -130,13 +132,8 @@ fn main() -> ExitCode {
             };
             bench_exit(report)
         }
-        Command::Sweep { out, reuse, docs } => {
-            own_study("speed_accuracy.rhai", out, reuse, docs)
-        }
-        Command::Validate { out, reuse, docs } => exit(
-            fdem::study::validate::run(&project_root(), &out, reuse, docs),
-            1,
-        ),
+        Command::Sweep { out, reuse, docs } => own_study("speed_accuracy.rhai", out, reuse, docs),
+        Command::Validate { out, reuse, docs } => own_study("validation.rhai", out, reuse, docs),
         Command::Verify { out, docs, only } => exit(
             fdem::verify::run(&out, docs.then(project_root).as_deref(), &only),
             1,

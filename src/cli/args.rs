@@ -79,7 +79,7 @@ pub enum Command {
         #[arg(long, default_value = "blocks")]
         colour: String,
     },
-    /// Runs the validation walls (15–23 minutes on 2 cores) and writes validation.md into OUT (docs/ with --docs).
+    /// Runs studies/validation.rhai, the validation walls (about 10 minutes on 2 cores), and writes validation.md into OUT (docs/ with --docs).
     Validate {
         /// Folder for the runs and their recordings.
         #[arg(long, default_value = "out/validation")]
@@ -91,7 +91,7 @@ pub enum Command {
         #[arg(long)]
         docs: bool,
     },
-    /// Runs the J4D and dry-stone speed–accuracy sweeps (about 6 minutes on 2 cores) and writes speed-accuracy.md into OUT (docs/ with --docs).
+    /// Runs studies/speed_accuracy.rhai, the J4D and dry-stone speed–accuracy sweeps (about 6 minutes on 2 cores), and writes speed-accuracy.md into OUT (docs/ with --docs).
     Sweep {
         /// Folder for the runs.
         #[arg(long, default_value = "out/sweep")]

@@ -1,18 +1,7 @@
-//! Studies over many runs: `fdem validate` (the paper's walls against the tests) and
-//! `fdem sweep` (the speed–accuracy sweeps), each a list of named script cases.
-pub mod cases;
-mod convergence;
-pub mod corners;
+//! Studies over many runs: the engine that runs study files (`fdem study`, and
+//! `fdem validate` and `fdem sweep`, which run `studies/validation.rhai` and
+//! `studies/speed_accuracy.rhai`), and what a case's run left.
 pub mod engine;
-mod insertion;
-pub mod mechanisms;
-pub mod peer;
-pub mod reference;
-mod rigs;
-mod selective;
-mod shear_bounds;
-mod summary;
-pub mod validate;
-mod validate_cases;
+pub mod outcome;
 
-pub use cases::{peak, raw_peak, ringing, run_case, Case, Outcome, SMOOTH_MM};
+pub use outcome::{io, peak, raw_peak, ringing, Outcome, SMOOTH_MM};

@@ -188,6 +188,93 @@ fn reduce(r) {
     );
 }
 
+/// The page helpers and the labels that change how a case runs: `_record` leaves a
+/// recording that `render` draws, `_run` reads a scene's later run (here a block that
+/// stays put, then the named run that slides) with both runs' wall times; charts,
+/// tables beside the study, included text and fixed decimals, into `--pages`.
+#[test]
+fn pages_recordings_and_named_runs() {
+    let body = r#"let st = study("scene.rhai");
+st.add(#{ mu: 0.3, push: 0.7, _record: true });
+let two = study("two.rhai");
+two.add(#{ push: 0.7, _run: "analysis" });
+fn reduce(r) {
+    r.render(0, "img/last.png");
+    r.render(0, "img/early.png", 0.001);
+    let refs = read_table("ref.csv");
+    let slide = r.value_near("slide_m", "time_s", 0.07);
+    let at = r.smoothed_peak_at("slide_m", "slide_m");
+    r.scatter("img/points.png", #{ title: "t", x_axis: "x", y_axis: "y", labels: ["a", "b"], x: [1.0, 2.0], y: [0.5, 0.0], hollow: [false, true],
+        threshold: #{ label: "limit", y: 0.4 } });
+    r.pareto_chart("img/front.png", #{ title: "t", quantity: "slide", labels: ["a", "b"], cost: r.wall_time(), error: [1.0, 2.0] });
+    r.compare_chart("img/curves.png", #{ title: "t", x: "t (s)", y: "x (m)", bands: [#{ label: refs.what[0], low: refs.low[0], high: refs.high[0] }],
+        curves: [#{ label: "slide", x: r.column(0, "time_s"), y: r.column(0, "slide_m") }] });
+    r.write("page.md", include("notes.md") + `${slide[0]} ${slide[1]} ${at[0]} ${r.crack_sequence(0).len()} ${fixed(-0.5, 1)} ${signed(3.14159, 2)} ${r.scene()} ${r.sets()[1]}`);
+}
+"#;
+    let (file, out) = study("pages", 0.1, body);
+    let dir = file.parent().unwrap();
+    // the first run pushes with a tenth of the weight (the block holds), the named one
+    // with the case's push (it slides)
+    let two = scene(0.1).replace("push * 0.1 * 0.05", "0.1 * 0.1 * 0.05")
+        + &scene(0.1).replace("s.run();", "s.run(\"analysis\");");
+    std::fs::write(dir.join("two.rhai"), two).unwrap();
+    std::fs::write(
+        dir.join("ref.csv"),
+        "# a reference\nwhat,low,high\nband,0.01,0.02\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("notes.md"), "notes: ").unwrap();
+    let pages = dir.join("pages");
+    let o = super::run_fdem(args(&file, &out, &["--pages", pages.to_str().unwrap()]));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for png in ["last", "early", "points", "front", "curves"] {
+        let p = pages.join("img").join(format!("{png}.png"));
+        assert!(
+            std::fs::metadata(&p)
+                .map(|m| m.len() > 1000)
+                .unwrap_or(false),
+            "{png}"
+        );
+    }
+    let text = std::fs::read_to_string(pages.join("page.md")).unwrap();
+    let v: Vec<&str> = text.trim_start_matches("notes: ").split(' ').collect();
+    let num = |k: usize| v[k].parse::<f64>().unwrap();
+    let t = 0.07 - 0.02 - 0.0005;
+    let newton = 0.5 * (0.7 - 0.6) * 9.81 * t * t;
+    // case 0 at μ = 0.3; case 1's named run at the scene's μ = 0.6, sliding with 0.1 g
+    assert!((num(0) / (newton * 4.0) - 1.0).abs() < 0.03, "{text}");
+    assert!((num(1) / newton - 1.0).abs() < 0.05, "{text}");
+    assert!(num(2) > 0.0, "{text}");
+    assert_eq!(&v[3..6], ["0", "-0.5", "+3.14"], "{text}");
+    assert!(
+        text.contains("[\"scene\", \"two\"] --set push=0.7"),
+        "{text}"
+    );
+    let first = out
+        .join("cases")
+        .read_dir()
+        .unwrap()
+        .map(|e| e.unwrap().path());
+    let mut timed = vec![];
+    for d in first {
+        if d.join("analysis").exists() {
+            let wall = |p: &Path| -> f64 {
+                let v: serde_json::Value =
+                    serde_json::from_str(&std::fs::read_to_string(p.join("summary.json")).unwrap())
+                        .unwrap();
+                v["wall_time_s"].as_f64().unwrap()
+            };
+            timed.push(wall(&d) + wall(&d.join("analysis")));
+        } else {
+            assert!(d.join("run.mcap").exists(), "{}", d.display());
+        }
+    }
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    assert_eq!(timed.len(), 1, "{csv}");
+    assert!(csv.contains(&format!("{:.3}", timed[0])), "{csv} {timed:?}");
+}
+
 /// `after` declares cases from the results before: a push of ten times the first case's
 /// slide (0.19 of the weight) on μ = 0.6 leaves the block where it is; a function that
 /// gives no list of cases is an error naming `after`.

@@ -128,6 +128,43 @@ pub fn register(engine: &mut Engine) {
     );
     named(
         engine,
+        "smoothed_peak_at",
+        &[
+            "r: Results",
+            "force: string",
+            "displacement_m: string",
+            "array",
+        ],
+        |r: &mut Results, force: &str, disp: &str| -> RResult<Array> {
+            let (f, d) = (r.columns(force)?, r.columns(disp)?);
+            Ok(to_array(f.iter().zip(&d).map(|(f, d)| {
+                crate::sim::peak::smoothed_peak(f, &in_mm(d), SMOOTH_MM)
+                    .map_or(f64::NAN, |(k, _)| d[k])
+            })))
+        },
+    );
+    named(
+        engine,
+        "value_near",
+        &[
+            "r: Results",
+            "column: string",
+            "key: string",
+            "at: number",
+            "array",
+        ],
+        |r: &mut Results, col: &str, key: &str, at: Dynamic| -> RResult<Array> {
+            let at = floats(&vec![at], "value_near: the key's value")?[0];
+            let (v, x) = (r.columns(col)?, r.columns(key)?);
+            Ok(to_array(v.iter().zip(&x).map(|(v, x)| {
+                let row = (0..x.len().min(v.len()))
+                    .min_by(|&a, &b| (x[a] - at).abs().total_cmp(&(x[b] - at).abs()));
+                row.map_or(f64::NAN, |k| v[k])
+            })))
+        },
+    );
+    named(
+        engine,
         "ringing",
         &[
             "r: Results",

@@ -3,7 +3,7 @@
 use super::declare::CaseSpec;
 use crate::error::{FdemError, Result};
 use crate::script::{run_script, ScriptOptions, INTERRUPTED};
-use crate::study::cases::io;
+use crate::study::outcome::io;
 use crate::study::Outcome;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -104,10 +104,19 @@ pub fn run_case(case: &CaseSpec, dir: &Path) -> Result<CaseResult> {
         std::fs::remove_dir_all(dir).map_err(io(dir))?;
     }
     std::fs::create_dir_all(dir).map_err(io(dir))?;
+    // the label `_record: true` records the run to `run.mcap` (for `r.render`, …)
+    let record = case
+        .params
+        .iter()
+        .any(|(k, v)| k == "_record" && v == "true");
     let opts = ScriptOptions {
         params: case.scene_params(),
         strict_params: true,
         silent: true,
+        record: crate::script::RecordSpec {
+            mcap: record.then(|| dir.join("run.mcap")),
+            ..Default::default()
+        },
         ..ScriptOptions::new(dir)
     };
     let (state, message, outcome) = match run_script(&case.scene, opts) {

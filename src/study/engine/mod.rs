@@ -7,6 +7,7 @@ mod declare;
 mod execute;
 mod fit;
 mod pages;
+mod recordings;
 mod reduce;
 
 pub use bisect::{BisectSpec, Bracket};
@@ -156,11 +157,15 @@ pub const STUDY_DOCS: &[(&str, &str)] = &[
     ("set", "A value every case of the study gets unless it sets its own (with no case declared: one case). `st.set(\"push\", 10*mm)`"),
     ("param", "In a study file: a value given with `fdem study FILE --set name=value`, or `default`; on the results `r`: every case's value of a parameter. `let n = param(\"n\", 4);`"),
     ("len", "Number of cases. `r.len()`"),
+    ("id", "Each case's id, the name of its folder under `cases/`. `r.id()[0]`"),
+    ("sets", "Each case's scene values as `--set name=value` text (labels left out), for a table of runs. `r.sets()`"),
     ("scene", "Each case's scene, by its file's stem. `r.scene()`"),
     ("state", "Each case's end: `completed`, `stopped`, `unstable` or `error` (its message is in results.csv). `r.state()`"),
     ("wall_time", "Each case's wall time (s). `r.wall_time()`"),
     ("peak", "Each case's value of largest magnitude of a curve column (NaN for a case without it). `r.peak(\"force_N\")`"),
     ("smoothed_peak", "Each case's peak of a force column averaged over ±0.125 mm of a displacement column (m), as the validation page reports peaks. `r.smoothed_peak(\"force_N\", \"displacement_m\")`"),
+    ("smoothed_peak_at", "Where each case's smoothed peak is: the displacement (m) of its row. `r.smoothed_peak_at(\"force_N\", \"displacement_m\")`"),
+    ("value_near", "Each case's value of a column at the row whose `key` column is nearest to a value (the first of equal ones; NaN without rows): the beam's reaction at a displacement, the displacement at a force. `r.value_near(\"vertical_N\", \"displacement_m\", 4*mm)`"),
     ("value_at", "Each case's force column averaged over ±0.125 mm of a displacement column (m) at the row nearest to a displacement (m): a point of the curve rather than its peak (NaN for a case that stopped short of it). `r.value_at(\"force_N\", \"displacement_m\", 2*mm)`"),
     ("ringing", "Each case's ringing of a force column in one phase (by its number, from 0): the RMS of its departure from the ±0.125 mm average over that average's largest value (%). `r.ringing(\"force_N\", \"displacement_m\", 1)`"),
     ("summary", "Each case's value of its summary.json by key, or a dotted path inside (`()` for a case without it): Δt (`dt_s`), `dt_over_dt_crit`, `dt_limited_by`, `energy_balance_error`, `warnings` (a list), `broken_crack_elements`, … `r.summary(\"energy_balance_error\")`"),
@@ -171,6 +176,10 @@ pub const STUDY_DOCS: &[(&str, &str)] = &[
     ("scatter", "Draws labelled points on linear axes: `title`, `x_axis`, `y_axis`, per point `labels`, `x`, `y` and, if given, `hollow` (`true` for a point drawn open, a run that failed); `threshold: #{ label, y }` adds a horizontal line. `r.scatter(\"dt.png\", #{ title: \"error\", x_axis: \"dt / dt_crit\", y_axis: \"%\", labels: names, x: ratio, y: errors, hollow: failed })`"),
     ("fixed", "A number as text with this many decimals. `fixed(69.96, 1)`"),
     ("signed", "A number as text with this many decimals and its sign, `+` too. `signed(1.5, 1) + \" %\"`"),
+    ("compare_chart", "Draws curves over shaded horizontal bands (reference values known as a range): `title`, `x`, `y` (axis labels), `curves: [#{ label, x, y }]`, `bands: [#{ label, low, high }]`. `r.compare_chart(\"j4d.png\", #{ title: \"J4D\", x: \"δ (mm)\", y: \"H (kN)\", curves: [#{ label: \"fdem\", x: d, y: f }], bands: [#{ label: \"test\", low: 45.0, high: 55.0 }] })`"),
+    ("read_table", "A CSV file beside the study file (reference data), as a map of its columns by name: numbers where every cell is one, else text; `#` lines are comments. `read_table(\"../tests/data/validation_peaks.csv\").peak_kN`"),
+    ("crack_sequence", "Case `k`'s crack elements by kind (`crack through a unit`, `bottom bed joint` and `top bed joint` against the blocks named `base` and `beam`, `interior bed joint`, `head joint`) in the order the first of each broke, with the top displacement then: `[#{ kind, at_m }]`, from its recording (a case declared with `_record: true`). `r.crack_sequence(0)[0].kind`"),
+    ("render", "Draws case `k`'s recorded frame nearest to a top displacement (m), or its last frame, as a PNG (broken crack elements red, damaged orange). `r.render(0, \"after_peak.png\", 4.4*mm)`"),
     ("include", "The text of a file beside the study file (hand-written notes for its page). `include(\"notes.md\")`"),
     ("sig", "A number as text with `digits` significant digits. `sig(0.1096875, 3)`"),
     ("table", "A Markdown table from `[[header, values], …]`, numbers to four significant digits. `table([[\"mu\", r.param(\"mu\")], [\"peak (kN)\", peaks]])`"),
@@ -196,6 +205,7 @@ pub fn study_markdown() -> String {
     reduce::register(&mut engine);
     curves::register(&mut engine);
     pages::register(&mut engine, PathBuf::from("."));
+    recordings::register(&mut engine);
     let sigs = engine.gen_fn_signatures(false);
     let mut out = String::from(
         "## Study files\n\n`fdem study FILE.rhai [--out DIR] [--jobs N] [--reuse] [--set k=v] [--yes]` (docs/studies.md). \
@@ -239,10 +249,17 @@ fn declare(path: &Path, opts: &StudyOptions) -> Result<Declared> {
     let params = Rc::new(RefCell::new(Map::new()));
     let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
     let limit = if opts.yes { usize::MAX } else { MAX_CASES };
-    register_declaring(&mut engine, dir.clone(), studies.clone(), params.clone(), limit);
+    register_declaring(
+        &mut engine,
+        dir.clone(),
+        studies.clone(),
+        params.clone(),
+        limit,
+    );
     reduce::register(&mut engine);
     curves::register(&mut engine);
     pages::register(&mut engine, dir);
+    recordings::register(&mut engine);
     let mut scope = Scope::new();
     for (name, v) in crate::script::UNITS {
         scope.push_constant(*name, *v);

@@ -16,6 +16,9 @@ pub struct Results {
     pub pages: PathBuf,
     /// The brackets of the study's bisections.
     pub brackets: Rc<Vec<super::bisect::Bracket>>,
+    /// The recordings read so far, by case id.
+    pub(super) recordings:
+        Rc<std::cell::RefCell<std::collections::HashMap<String, Rc<crate::record::Recording>>>>,
 }
 
 pub(super) fn err<T>(msg: String) -> RResult<T> {
@@ -56,6 +59,7 @@ impl Results {
             out: out.to_path_buf(),
             pages: out.to_path_buf(),
             brackets: Rc::new(brackets.to_vec()),
+            recordings: Default::default(),
         }
     }
 
@@ -247,6 +251,34 @@ pub fn register(engine: &mut Engine) {
                     Dynamic::from(stem.to_string_lossy().to_string())
                 })
                 .collect()
+        },
+    );
+    named(
+        engine,
+        "id",
+        &["r: Results", "array"],
+        |r: &mut Results| -> Array {
+            r.cases
+                .iter()
+                .map(|c| Dynamic::from(c.id.clone()))
+                .collect()
+        },
+    );
+    named(
+        engine,
+        "sets",
+        &["r: Results", "array"],
+        |r: &mut Results| -> Array {
+            let text = |c: &CaseResult| {
+                let sets: Vec<String> = c
+                    .case
+                    .scene_params()
+                    .iter()
+                    .map(|(k, v)| format!("--set {k}={v}"))
+                    .collect();
+                sets.join(" ")
+            };
+            r.cases.iter().map(|c| Dynamic::from(text(c))).collect()
         },
     );
     named(

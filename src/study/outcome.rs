@@ -1,21 +1,9 @@
-//! Named analyses run from the CLI (`fdem validate`, `fdem sweep`): a script with
-//! `--set` values, run into its own folder and read back from the files it left.
-use crate::script::{run_script, RecordSpec, ScriptOptions};
+//! What a case's run left in its folder (curve.csv and summary.json), and the measures
+//! of its curve: the smoothed peak, the largest value, the ringing, the inertia ratio.
 use crate::{FdemError, Result};
 use std::path::Path;
 
-/// One analysis: a script and its `--set` values.
-pub struct Case {
-    pub id: &'static str,
-    pub script: &'static str,
-    pub sets: &'static [(&'static str, &'static str)],
-    pub label: &'static str,
-    pub record: bool,
-    /// Name of the script's run that is the analysis, when an earlier run prepares it
-    /// (a screening run); its wall time then includes the earlier runs'.
-    pub analysis: Option<&'static str>,
-}
-
+/// An I/O error on `p` as fdem's error.
 pub fn io(p: &Path) -> impl Fn(std::io::Error) -> FdemError + '_ {
     move |source| FdemError::Io {
         path: p.display().to_string(),
@@ -155,57 +143,6 @@ pub fn raw_peak(r: &Outcome) -> (f64, f64) {
     crate::output::peak::largest(&f).map_or((0.0, 0.0), |k| {
         (f[k].abs() / 1e3, d.get(k).map_or(0.0, |v| v * 1e3))
     })
-}
-
-/// The outcome of `c` in `dir`: its first run, or its named analysis run with the first
-/// run's wall time added.
-fn analysis_of(dir: &Path, c: &Case) -> Result<Outcome> {
-    let first = Outcome::load(dir)?;
-    match c.analysis {
-        None => Ok(first),
-        Some(name) => {
-            let mut o = Outcome::load(&dir.join(name))?;
-            o.wall_time += first.wall_time;
-            Ok(o)
-        }
-    }
-}
-
-/// Runs `c` into `out/<id>` (or reads it back, with `reuse`, if it already ran there).
-pub fn run_case(root: &Path, out: &Path, c: &Case, reuse: bool, tag: &str) -> Result<Outcome> {
-    let dir = out.join(c.id);
-    if reuse && dir.join("summary.json").exists() {
-        return analysis_of(&dir, c);
-    }
-    let record = RecordSpec {
-        mcap: c.record.then(|| dir.join("run.mcap")),
-        ..Default::default()
-    };
-    std::fs::create_dir_all(&dir).map_err(io(&dir))?;
-    eprintln!("{tag}: {} ({})", c.id, c.label);
-    let opts = ScriptOptions {
-        record,
-        params: c
-            .sets
-            .iter()
-            .map(|(k, v)| (k.to_string(), v.to_string()))
-            .collect(),
-        ..ScriptOptions::new(dir.clone())
-    };
-    let (records, _) = run_script(&root.join(c.script), opts)?;
-    if records.is_empty() {
-        return Err(FdemError::Invalid(format!(
-            "{}: the script ran nothing",
-            c.script
-        )));
-    }
-    let o = analysis_of(&dir, c)?;
-    let (p, d) = peak(&o);
-    eprintln!(
-        "{tag}: {}: peak {p:.1} kN at {d:.2} mm, {} in {:.0} s",
-        c.id, o.end, o.wall_time
-    );
-    Ok(o)
 }
 
 #[cfg(test)]
