@@ -145,12 +145,14 @@ fn main() -> ExitCode {
             reuse,
             set,
             yes,
+            check,
             pages,
             quiet,
         } => cli::commands::study(
             file,
             StudyFlags {
                 out,
+                check,
                 pages,
                 jobs,
                 reuse,

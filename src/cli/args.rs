@@ -143,6 +143,9 @@ pub enum Command {
         /// Allow more than 10,000 cases.
         #[arg(long)]
         yes: bool,
+        /// Declare the cases and build the first of every scene, without running any.
+        #[arg(long)]
+        check: bool,
         /// Where the reduction writes its pages and charts (default: OUT).
         #[arg(long)]
         pages: Option<PathBuf>,

@@ -166,6 +166,8 @@ pub fn exit(r: fdem::Result<()>, code: u8) -> ExitCode {
 /// The flags of `fdem study`.
 pub struct StudyFlags {
     pub out: Option<PathBuf>,
+    /// Declare and check the cases only.
+    pub check: bool,
     pub pages: Option<PathBuf>,
     pub jobs: u32,
     pub reuse: bool,
@@ -199,6 +201,17 @@ pub fn study(file: PathBuf, f: StudyFlags) -> ExitCode {
         yes: f.yes,
         pages: f.pages,
     };
+    if f.check {
+        let r = fdem::study::engine::check_study(&file, &opts).map(|cases| {
+            let scenes: std::collections::BTreeSet<_> = cases.iter().map(|c| &c.scene).collect();
+            println!(
+                "{} cases declared on {} scenes; the scenes build with their values",
+                cases.len(),
+                scenes.len()
+            );
+        });
+        return exit(r, 2);
+    }
     let r = fdem::study::engine::run_study(&file, &opts).map(|r| {
         let failed = r.results.iter().filter(|c| c.state == "error").count();
         println!(
@@ -217,6 +230,7 @@ pub fn own_study(name: &str, out: PathBuf, reuse: bool, docs: bool) -> ExitCode 
     let root = project_root();
     let flags = StudyFlags {
         out: Some(out),
+        check: false,
         pages: docs.then(|| root.join("docs")),
         jobs: 1,
         reuse,

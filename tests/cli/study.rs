@@ -217,7 +217,9 @@ fn reduce(r) {
     // the first run pushes with a tenth of the weight (the block holds), the named one
     // with the case's push (it slides)
     let two = scene(0.1).replace("push * 0.1 * 0.05", "0.1 * 0.1 * 0.05")
-        + &scene(0.1).replace("s.run();", "s.run(\"analysis\");");
+        + scene(0.1)
+            .replace("s.run();", "s.run(\"analysis\");")
+            .as_str();
     std::fs::write(dir.join("two.rhai"), two).unwrap();
     std::fs::write(
         dir.join("ref.csv"),
@@ -411,6 +413,30 @@ fn bad_studies_are_refused_before_any_case_runs() {
 
 /// The example studies of `studies/` run (with short pushes and coarse grids) and write
 /// their pages.
+/// fdem's own studies (`fdem validate`, `fdem sweep`) declare their cases and build the
+/// first of every scene with its values (a parameter a scene never reads is an error).
+#[test]
+fn fdems_own_studies_declare_and_build() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for (name, cases, scenes) in [("validation", 27, 4), ("speed_accuracy", 43, 3)] {
+        let file = root.join("studies").join(format!("{name}.rhai"));
+        let out =
+            std::env::temp_dir().join(format!("fdem-study-{}-check-{name}", std::process::id()));
+        let o = super::run_fdem(args(&file, &out, &["--check"]));
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(
+            text.contains(&format!("{cases} cases declared on {scenes} scenes")),
+            "{name}: {text}"
+        );
+        assert!(!out.join("results.csv").exists(), "{name}: ran cases");
+    }
+}
+
 #[test]
 fn the_example_studies_run() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));

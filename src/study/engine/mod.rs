@@ -350,6 +350,19 @@ fn check_parameters(d: &Declared, out: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Declares a study file's cases and builds the first case of every scene (a typo in a
+/// parameter is an error), without running any: the cases declared before any ran (not
+/// those of `bisect` and `after`, which depend on results).
+pub fn check_study(path: &Path, opts: &StudyOptions) -> Result<Vec<CaseSpec>> {
+    let d = declare(path, opts)?;
+    std::fs::create_dir_all(&opts.out).map_err(|source| FdemError::Io {
+        path: opts.out.display().to_string(),
+        source,
+    })?;
+    check_parameters(&d, &opts.out)?;
+    Ok(d.spec.cases)
+}
+
 /// Runs a study file: declares, checks, runs (or reuses) the cases, writes results.csv,
 /// and calls the file's `reduce(r)` if it has one.
 pub fn run_study(path: &Path, opts: &StudyOptions) -> Result<StudyReport> {
