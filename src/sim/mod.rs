@@ -2,6 +2,7 @@
 pub(crate) mod arrays;
 mod checks;
 mod contacts;
+mod cores;
 mod energy;
 mod forces;
 mod ledger;

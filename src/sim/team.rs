@@ -48,6 +48,9 @@ struct Team {
     panic: Mutex<Option<Box<dyn std::any::Any + Send>>>,
     /// Members so far, the caller included (a helper may join at any stage).
     members: AtomicUsize,
+    /// Members that take part in the stages; the others sleep, since other processes
+    /// keep their cores busy ([`Watch`]).
+    active: AtomicUsize,
     closed: AtomicBool,
 }
 
@@ -72,6 +75,7 @@ pub(crate) fn with_team<R: Send>(f: impl FnOnce() -> R + Send) -> R {
         job: UnsafeCell::new(None),
         panic: Mutex::new(None),
         members: AtomicUsize::new(1),
+        active: AtomicUsize::new(wanted + 1),
         closed: AtomicBool::new(false),
     };
     let mut out = None;
@@ -112,6 +116,11 @@ impl Team {
     /// Members of the formed team, the caller included.
     fn size(&self) -> usize {
         self.members.load(Ordering::Acquire).min(self.blocks.len())
+    }
+
+    /// Members that take part in the next stage.
+    fn working(&self) -> usize {
+        self.size().min(self.active.load(Ordering::Relaxed)).max(1)
     }
 
     /// Runs tasks of the current stage, from block `me` first and then from the others,
@@ -165,6 +174,11 @@ fn serve(team: &Team) {
     };
     let (mut seen, mut idle) = (0, 0u32);
     while !team.closed.load(Ordering::Acquire) {
+        if me >= team.active.load(Ordering::Relaxed) {
+            // its core is wanted elsewhere: sleep rather than spin until it is free again
+            std::thread::sleep(std::time::Duration::from_micros(500));
+            continue;
+        }
         let stage = team.stage.0.load(Ordering::Acquire);
         if stage != seen {
             seen = stage;
@@ -190,13 +204,63 @@ pub(crate) fn for_each_task(tasks: usize, job: &Job<'_>) {
     let team = CURRENT.with(|c| c.get());
     // SAFETY: CURRENT points at the team of a running `with_team` on this thread
     let team = unsafe { team.as_ref() };
+    if let Some(t) = team {
+        WATCH.with(|w| w.borrow_mut().look(t));
+    }
     match team {
-        Some(t) if tasks > 1 && t.size() > 1 => run_stage(t, tasks, job),
+        Some(t) if tasks > 1 && t.working() > 1 => run_stage(t, tasks, job),
+        Some(t) if t.size() > 1 => (0..tasks).for_each(job),
         _ if tasks > 1 && rayon::current_num_threads() > 1 => {
             use rayon::prelude::*;
             (0..tasks).into_par_iter().for_each(job)
         }
         _ => (0..tasks).for_each(job),
+    }
+}
+
+thread_local! {
+    /// The caller's look at the other processes' load, for the team it leads.
+    static WATCH: std::cell::RefCell<Watch> = std::cell::RefCell::new(Watch::default());
+}
+
+/// Whether teams follow the other processes' load: unless `FDEM_TEAM_WATCH=0`.
+fn watching() -> bool {
+    static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *ON.get_or_init(|| std::env::var_os("FDEM_TEAM_WATCH").is_none_or(|v| v != "0"))
+}
+
+/// Every [`Watch::EVERY`] of the caller's stages and at most every half second, how many
+/// cores other processes kept busy since the last look; the team keeps as many members
+/// as there are cores free ([`super::cores::members_for`]).
+#[derive(Default)]
+struct Watch {
+    stages: u32,
+    last: Option<(std::time::Instant, super::cores::Counters)>,
+}
+
+impl Watch {
+    const EVERY: u32 = 512;
+    const WINDOW: std::time::Duration = std::time::Duration::from_millis(500);
+
+    fn look(&mut self, team: &Team) {
+        self.stages = self.stages.wrapping_add(1);
+        if !self.stages.is_multiple_of(Self::EVERY) || !watching() {
+            return;
+        }
+        let now = std::time::Instant::now();
+        match self.last {
+            Some((t, _)) if now - t < Self::WINDOW => {}
+            Some((_, before)) => {
+                let Some(after) = super::cores::read() else {
+                    return;
+                };
+                let other = super::cores::other_busy(before, after, after.cores);
+                let keep = super::cores::members_for(other, after.cores, team.blocks.len());
+                team.active.store(keep, Ordering::Relaxed);
+                self.last = Some((now, after));
+            }
+            None => self.last = super::cores::read().map(|c| (now, c)),
+        }
     }
 }
 
@@ -208,7 +272,7 @@ fn run_stage(team: &Team, tasks: usize, job: &Job<'_>) {
         unsafe { std::mem::transmute::<&Job<'_>, &'static Job<'static>>(job) };
     unsafe { *team.job.get() = Some(job) };
     team.done.0.store(0, Ordering::Relaxed);
-    let n = team.size();
+    let n = team.working();
     for (k, b) in team.blocks[..n].iter().enumerate() {
         let (start, end) = (k * tasks / n, (k + 1) * tasks / n);
         b.0.store(
@@ -388,6 +452,33 @@ mod tests {
             assert!(a.iter().all(|&v| v == 50));
             assert!(b.iter().enumerate().all(|(c, &v)| v == 50 * c as u64));
         }
+    }
+
+    /// A team shrunk to its caller (other processes took the cores) and grown again
+    /// still runs every task of every stage once, the sleeping helper taking none.
+    #[test]
+    fn a_shrunk_team_runs_every_task_once() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let mut a = vec![0u32; 4000];
+        pool.install(|| {
+            with_team(|| {
+                for round in 0..300 {
+                    let keep = if (100..200).contains(&round) { 1 } else { 2 };
+                    CURRENT.with(|c| {
+                        // SAFETY: with_team's team is alive while its body runs
+                        let team = unsafe { &*c.get() };
+                        team.active.store(keep, Ordering::Relaxed);
+                    });
+                    for_each_chunk((Chunks::new(&mut a, 10),), |_, (piece,)| {
+                        piece.iter_mut().for_each(|v| *v += 1)
+                    });
+                }
+            })
+        });
+        assert!(a.iter().all(|&v| v == 300));
     }
 
     #[test]
