@@ -184,6 +184,7 @@ def study(
     retries: int = 1,
     progress: bool = False,
     yes: bool = False,
+    pages: str | os.PathLike | None = None,
 ) -> StudyResult:
     """Runs a study file (``fdem study``; docs/studies.md) with its cases on Dask.
 
@@ -205,6 +206,7 @@ def study(
       ``distributed.scheduler.allowed-failures`` setting.
     - ``progress``: a bar that counts cases.
     - ``yes``: allow more than 10,000 cases.
+    - ``pages``: where the reduction's pages and charts go (``--pages``; default ``out``).
 
     Raises :class:`fdem.ScriptError` for an error in the study file or a case's scene that
     shows when its first case is built (before any case runs), ``KeyboardInterrupt`` on
@@ -218,10 +220,13 @@ def study(
         raise ValueError(f'files must be "shared" or "archive", not {files!r}')
     if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
         raise ValueError(f"retries must be an int ≥ 0, not {retries!r}")
+    pages_p = optional_path("pages", pages)
     bar = Bar(0, "cases", p.stem) if progress else None
 
     def run(executor):
-        return _fdem.study(str(p), str(out_p), pairs, executor, 1, reuse, yes)
+        return _fdem.study(
+            str(p), str(out_p), pairs, executor, 1, reuse, yes, None if pages_p is None else str(pages_p)
+        )
 
     def on_dask(c):
         return run(_DaskExecutor(c, threads, files, retries, bar))

@@ -85,7 +85,7 @@ impl Executor for PyExecutor<'_> {
 /// `reduce(r)`. Returns the output folder, the cases (`id`, `params`, `state`, `message`,
 /// `dir`) and the brackets of its bisections.
 #[pyfunction]
-#[pyo3(signature = (path, out, params, executor=None, jobs=1, reuse=true, yes=false))]
+#[pyo3(signature = (path, out, params, executor=None, jobs=1, reuse=true, yes=false, pages=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn study<'py>(
     py: Python<'py>,
@@ -96,6 +96,7 @@ pub fn study<'py>(
     jobs: usize,
     reuse: bool,
     yes: bool,
+    pages: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let opts = StudyOptions {
         out,
@@ -106,7 +107,7 @@ pub fn study<'py>(
         },
         params,
         yes,
-        pages: None,
+        pages,
     };
     let report = match executor {
         Some(run) => {

@@ -43,6 +43,18 @@ def test_dask_gives_the_serial_results(client, tmp_path):
     assert slides[(0.6, 0.45)] < 1e-5 and slides[(0.3, 0.2)] < 1e-5
 
 
+def test_pages_go_where_asked(tmp_path):
+    """``pages`` (``--pages``): the reduction's page in its own folder, the cases in ``out``,
+    read back from there on a second call."""
+    out, pages = tmp_path / "out", tmp_path / "pages"
+    fdem.study(DATA / "grid.rhai", client="serial", out=out, pages=pages)
+    assert (pages / "page.md").read_text().startswith("| mu | push | slide (m) |")
+    assert not (out / "page.md").exists() and (out / "results.csv").exists()
+    again = fdem.study(DATA / "grid.rhai", client="serial", out=out)
+    assert (out / "page.md").read_text() == (pages / "page.md").read_text()
+    assert len(again.cases) == 6
+
+
 def test_archives_give_the_same_results(client, tmp_path):
     fdem.study(DATA / "grid.rhai", client="serial", out=tmp_path / "serial")
     fdem.study(DATA / "grid.rhai", client=client, out=tmp_path / "tar", files="archive")
