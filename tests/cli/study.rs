@@ -413,12 +413,17 @@ fn bad_studies_are_refused_before_any_case_runs() {
 
 /// The example studies of `studies/` run (with short pushes and coarse grids) and write
 /// their pages.
-/// fdem's own studies (`fdem validate`, `fdem sweep`) declare their cases and build the
-/// first of every scene with its values (a parameter a scene never reads is an error).
+/// fdem's own studies (`fdem validate`, `fdem sweep`, the restraint study) declare their
+/// cases and build the first of every scene with its values (a parameter a scene never reads is an error).
 #[test]
 fn fdems_own_studies_declare_and_build() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for (name, cases, scenes) in [("validation", 27, 4), ("speed_accuracy", 43, 3)] {
+    let studies = [
+        ("validation", 27, 4),
+        ("speed_accuracy", 43, 3),
+        ("restraint_stiffness", 21, 2),
+    ];
+    for (name, cases, scenes) in studies {
         let file = root.join("studies").join(format!("{name}.rhai"));
         let out =
             std::env::temp_dir().join(format!("fdem-study-{}-check-{name}", std::process::id()));
