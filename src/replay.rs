@@ -55,20 +55,8 @@ fn displacement_frame(rec: &Recording, target: f64) -> Result<usize> {
                 "the recording has no displacement channel: use a time or a step with --at".into(),
             )
         })?;
-    let step_col = rec.columns.iter().position(|c| c == "step").unwrap_or(0);
-    let row = rec
-        .rows
-        .iter()
-        .min_by(|a, b| (a[col] - target).abs().total_cmp(&(b[col] - target).abs()))
-        .ok_or_else(|| FdemError::Invalid("the recording has no rows".into()))?;
-    let step = row[step_col];
-    Ok((0..rec.frames.len())
-        .min_by(|&a, &b| {
-            (rec.frames[a].step as f64 - step)
-                .abs()
-                .total_cmp(&(rec.frames[b].step as f64 - step).abs())
-        })
-        .unwrap())
+    rec.frame_where(col, target)
+        .ok_or_else(|| FdemError::Invalid("the recording has no rows".into()))
 }
 
 /// `--magnify` and `--colour` as a [`Render`]; bad values are refused by name.

@@ -86,14 +86,9 @@ dry.add(#{ numerics: #{ contact_penalty: 3.0 }, _name: "dry_contact_3", _label: 
 // the checks a run's warnings come from
 fn warning_kinds(list) {
     if type_of(list) != "array" || list.is_empty() { return "–"; }
-    let kinds = "";
-    for w in list {
-        if kinds != "" { kinds += ", "; }
-        kinds += if w.contains("kinetic energy") { "inertia" }
-            else if w.contains("joint penalty") { "compliance" }
-            else if w.contains("overlap") { "overlap" } else { "other" };
-    }
-    kinds
+    join(list.map(|w| if w.contains("kinetic energy") { "inertia" }
+        else if w.contains("joint penalty") { "compliance" }
+        else if w.contains("overlap") { "overlap" } else { "other" }), ", ")
 }
 
 fn pct(x) { if x.is_nan() { "–" } else { signed(x, 1) + " %" } }

@@ -54,13 +54,6 @@ fn err_pct(v, reference) {
     if e.abs() < 1.0 { signed(e, 1) + " %" } else { signed(e, 0) + " %" }
 }
 
-// the texts of a list joined by `sep`
-fn join_with(list, sep) {
-    let out = "";
-    for x in list { if out != "" { out += sep; } out += x; }
-    out
-}
-
 fn yes(b) { if b { "yes" } else { "**no**" } }
 
 // the force (kN) against the top displacement (mm) of case `k`, from δ = 0 on
@@ -256,7 +249,7 @@ fn reduce(r) {
         if id == "j4d" {
             beams_first = seq.len() >= 2 && seq.extract(0, 2).all(|s| s.kind == "bottom bed joint" || s.kind == "top bed joint");
         }
-        md += `- ${id.to_upper()}: ${join_with(seq.map(|s| s.kind + " at " + fixed(s.at_m * 1e3, 2) + " mm"), ", then ")}` + "\n";
+        md += `- ${id.to_upper()}: ${join(seq.map(|s| s.kind + " at " + fixed(s.at_m * 1e3, 2) + " mm"), ", then ")}` + "\n";
     }
     md += "\n" + `The paper's sequence for J4D/J5D, bed joints against both beams before any other crack element: ${yes(beams_first)}.` + "\n\n";
     let after = m.at[kj4] + 0.3;

@@ -138,6 +138,23 @@ impl Recording {
         let i = self.columns.iter().position(|c| c == name)?;
         Some(self.rows.iter().map(|r| r[i]).collect())
     }
+
+    /// The frame whose step is nearest to that of the row where channel `col` comes
+    /// closest to `target` (the `step` channel, else the first); `None` without rows or
+    /// frames.
+    pub fn frame_where(&self, col: usize, target: f64) -> Option<usize> {
+        let step_col = self.columns.iter().position(|c| c == "step").unwrap_or(0);
+        let row = self
+            .rows
+            .iter()
+            .min_by(|a, b| (a[col] - target).abs().total_cmp(&(b[col] - target).abs()))?;
+        let step = row[step_col];
+        (0..self.frames.len()).min_by(|&a, &b| {
+            (self.frames[a].step as f64 - step)
+                .abs()
+                .total_cmp(&(self.frames[b].step as f64 - step).abs())
+        })
+    }
 }
 
 /// Reads a recording; a truncated or corrupt file is an error naming the file.

@@ -4,4 +4,4 @@
 pub mod engine;
 pub mod outcome;
 
-pub use outcome::{io, peak, raw_peak, ringing, Outcome, SMOOTH_MM};
+pub use outcome::{io, peak, smoothed_peak_of, Outcome, SMOOTH_MM};

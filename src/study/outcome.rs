@@ -1,5 +1,5 @@
 //! What a case's run left in its folder (curve.csv and summary.json), and the measures
-//! of its curve: the smoothed peak, the largest value, the ringing, the inertia ratio.
+//! of its curve: the smoothed peak and the inertia ratio.
 use crate::{FdemError, Result};
 use std::path::Path;
 
@@ -19,18 +19,8 @@ pub struct Outcome {
     pub steps: u64,
     pub wall_time: f64,
     pub end: String,
-    /// Δt / Δt_crit of the run.
-    pub dt_ratio: f64,
-    /// Δt_crit of the run (s).
-    pub dt_crit: f64,
-    /// What set Δt_crit ("triangles", "crack elements", …; summary.json).
-    pub dt_limited_by: String,
     /// The run's warnings (summary.json).
     pub warnings: Vec<String>,
-    /// Crack elements broken by the end of the run (summary.json).
-    pub broken: u64,
-    /// β that `selective_mass: "auto"` chose, if it did (summary.json).
-    pub beta_chosen: Option<f64>,
     /// The whole summary.json.
     pub summary: serde_json::Value,
 }
@@ -49,11 +39,6 @@ impl Outcome {
             steps: summary["steps"].as_u64().unwrap_or(0),
             wall_time: summary["wall_time_s"].as_f64().unwrap_or(0.0),
             end: summary["end_state"].as_str().unwrap_or("").to_string(),
-            dt_ratio: summary["dt_over_dt_crit"].as_f64().unwrap_or(f64::NAN),
-            dt_crit: summary["dt_crit_s"].as_f64().unwrap_or(f64::NAN),
-            dt_limited_by: summary["dt_limited_by"].as_str().unwrap_or("").to_string(),
-            broken: summary["broken_crack_elements"].as_u64().unwrap_or(0),
-            beta_chosen: summary["time_step"]["selective_mass_chosen"].as_f64(),
             warnings: summary["warnings"]
                 .as_array()
                 .map(|a| {
@@ -85,16 +70,6 @@ impl Outcome {
         r.get(r.len() / 2).copied().unwrap_or(f64::NAN)
     }
 
-    /// The row whose displacement is nearest to `d_mm` (mm), the first of equal ones.
-    pub fn row_near(&self, d_mm: f64) -> Option<usize> {
-        let d = self.column("displacement_m")?;
-        (0..d.len()).min_by(|&a, &b| {
-            (d[a] * 1e3 - d_mm)
-                .abs()
-                .total_cmp(&(d[b] * 1e3 - d_mm).abs())
-        })
-    }
-
     pub fn column(&self, name: &str) -> Option<Vec<f64>> {
         let i = self.header.iter().position(|c| c == name)?;
         Some(self.rows.iter().map(|r| r[i]).collect())
@@ -105,49 +80,48 @@ impl Outcome {
 /// crack events and during sliding are averaged out of the reported peak.
 pub const SMOOTH_MM: f64 = 0.125;
 
-fn force_and_displacement(r: &Outcome) -> (Vec<f64>, Vec<f64>) {
-    (
-        r.column("force_N").unwrap_or_default(),
-        r.column("displacement_m").unwrap_or_default(),
-    )
+/// The smoothed peak of a force `f` over a displacement `d` (m): where it is (m) and
+/// the force averaged over ±SMOOTH_MM of displacement there.
+pub fn smoothed_peak_of(f: &[f64], d: &[f64]) -> Option<(f64, f64)> {
+    let d_mm: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
+    crate::output::peak::smoothed_peak(f, &d_mm, SMOOTH_MM).map(|(k, m)| (d[k], m))
 }
 
 /// Peak of the force (kN) averaged over ±SMOOTH_MM of displacement, and where it is (mm).
 pub fn peak(r: &Outcome) -> (f64, f64) {
-    let (f, d) = force_and_displacement(r);
-    let d_mm: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
-    crate::output::peak::smoothed_peak(&f, &d_mm, SMOOTH_MM)
-        .map_or((0.0, 0.0), |(k, m)| (m / 1e3, d_mm[k]))
-}
-
-/// The force (kN) averaged over ±SMOOTH_MM of displacement at top displacement `d_mm`,
-/// or `None` if the run stopped before it: a point of the curve rather than its peak.
-pub fn force_at(r: &Outcome, d_mm: f64) -> Option<f64> {
-    let (f, d) = force_and_displacement(r);
-    let d_mm_rows: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
-    crate::output::peak::moving_magnitude_at(&f, &d_mm_rows, SMOOTH_MM, d_mm).map(|m| m / 1e3)
-}
-
-/// Ringing of the force in phase `phase`: the RMS of its departure from the ±SMOOTH_MM
-/// average, over the smoothed peak (%). Oscillations that damping should remove show here.
-pub fn ringing(r: &Outcome, phase: f64) -> f64 {
-    let (f, d) = force_and_displacement(r);
-    let d_mm: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
-    let ph = r.column("phase").unwrap_or_default();
-    super::engine::ringing(&f, &d_mm, &ph, phase, SMOOTH_MM)
-}
-
-/// Largest single value of the force (kN) and where it is (mm), spikes included.
-pub fn raw_peak(r: &Outcome) -> (f64, f64) {
-    let (f, d) = force_and_displacement(r);
-    crate::output::peak::largest(&f).map_or((0.0, 0.0), |k| {
-        (f[k].abs() / 1e3, d.get(k).map_or(0.0, |v| v * 1e3))
-    })
+    let (f, d) = (
+        r.column("force_N").unwrap_or_default(),
+        r.column("displacement_m").unwrap_or_default(),
+    );
+    smoothed_peak_of(&f, &d).map_or((0.0, 0.0), |(at, m)| (m / 1e3, at * 1e3))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn force_and_displacement(r: &Outcome) -> (Vec<f64>, Vec<f64>) {
+        (
+            r.column("force_N").unwrap_or_default(),
+            r.column("displacement_m").unwrap_or_default(),
+        )
+    }
+
+    /// The ringing of the force in phase `phase` (%), as `r.ringing` reduces it.
+    fn ringing(r: &Outcome, phase: f64) -> f64 {
+        let (f, d) = force_and_displacement(r);
+        let d_mm: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
+        let ph = r.column("phase").unwrap_or_default();
+        crate::study::engine::ringing(&f, &d_mm, &ph, phase, SMOOTH_MM)
+    }
+
+    /// Largest single value of the force (kN) and where it is (mm), spikes included.
+    fn raw_peak(r: &Outcome) -> (f64, f64) {
+        let (f, d) = force_and_displacement(r);
+        crate::output::peak::largest(&f).map_or((0.0, 0.0), |k| {
+            (f[k].abs() / 1e3, d.get(k).map_or(0.0, |v| v * 1e3))
+        })
+    }
 
     /// An outcome of rows `(phase, displacement m, force N)`.
     fn outcome(rows: impl Iterator<Item = [f64; 3]>) -> Outcome {
@@ -159,12 +133,7 @@ mod tests {
             steps: 0,
             wall_time: 0.0,
             end: "completed".into(),
-            dt_ratio: 0.5,
-            dt_crit: 1e-6,
-            dt_limited_by: String::new(),
             warnings: vec![],
-            broken: 0,
-            beta_chosen: None,
             summary: serde_json::Value::Null,
         }
     }

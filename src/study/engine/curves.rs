@@ -4,7 +4,7 @@
 use super::reduce::{err, floats, to_array, RResult, Results};
 use crate::script::named;
 use crate::sim::peak::{moving_magnitude, moving_magnitude_at};
-use crate::study::SMOOTH_MM;
+use crate::study::{smoothed_peak_of, SMOOTH_MM};
 use rhai::{Array, Dynamic, Engine};
 
 /// Ringing of `|f|` over the rows of one phase: the RMS of its departure from the
@@ -126,23 +126,26 @@ pub fn register(engine: &mut Engine) {
             })))
         },
     );
-    named(
-        engine,
-        "smoothed_peak_at",
-        &[
+    for (name, position) in [("smoothed_peak", false), ("smoothed_peak_at", true)] {
+        let sig = [
             "r: Results",
             "force: string",
             "displacement_m: string",
             "array",
-        ],
-        |r: &mut Results, force: &str, disp: &str| -> RResult<Array> {
-            let (f, d) = (r.columns(force)?, r.columns(disp)?);
-            Ok(to_array(f.iter().zip(&d).map(|(f, d)| {
-                crate::sim::peak::smoothed_peak(f, &in_mm(d), SMOOTH_MM)
-                    .map_or(f64::NAN, |(k, _)| d[k])
-            })))
-        },
-    );
+        ];
+        named(
+            engine,
+            name,
+            &sig,
+            move |r: &mut Results, force: &str, disp: &str| -> RResult<Array> {
+                let (f, d) = (r.columns(force)?, r.columns(disp)?);
+                Ok(to_array(f.iter().zip(&d).map(|(f, d)| {
+                    // where it is (m), or its value
+                    smoothed_peak_of(f, d).map_or(f64::NAN, |(at, m)| if position { at } else { m })
+                })))
+            },
+        );
+    }
     named(
         engine,
         "value_near",

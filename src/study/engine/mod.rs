@@ -180,6 +180,7 @@ pub const STUDY_DOCS: &[(&str, &str)] = &[
     ("read_table", "A CSV file beside the study file (reference data), as a map of its columns by name: numbers where every cell is one, else text; `#` lines are comments. `read_table(\"../tests/data/validation_peaks.csv\").peak_kN`"),
     ("crack_sequence", "Case `k`'s crack elements by kind (`crack through a unit`, `bottom bed joint` and `top bed joint` against the blocks named `base` and `beam`, `interior bed joint`, `head joint`) in the order the first of each broke, with the top displacement then: `[#{ kind, at_m }]`, from its recording (a case declared with `_record: true`). `r.crack_sequence(0)[0].kind`"),
     ("render", "Draws case `k`'s recorded frame nearest to a top displacement (m), or its last frame, as a PNG (broken crack elements red, damaged orange). `r.render(0, \"after_peak.png\", 4.4*mm)`"),
+    ("join", "The texts of a list joined by a separator. `join([\"a\", \"b\"], \", then \")`"),
     ("include", "The text of a file beside the study file (hand-written notes for its page). `include(\"notes.md\")`"),
     ("sig", "A number as text with `digits` significant digits. `sig(0.1096875, 3)`"),
     ("table", "A Markdown table from `[[header, values], …]`, numbers to four significant digits. `table([[\"mu\", r.param(\"mu\")], [\"peak (kN)\", peaks]])`"),

@@ -282,6 +282,15 @@ pub fn register(engine: &mut Engine, dir: PathBuf) {
     );
     named(
         engine,
+        "join",
+        &["list: array", "separator: string", "string"],
+        |list: Array, sep: &str| -> String {
+            let texts: Vec<String> = list.iter().map(|v| v.to_string()).collect();
+            texts.join(sep)
+        },
+    );
+    named(
+        engine,
         "include",
         &["file: string", "string"],
         move |file: &str| -> RResult<String> {

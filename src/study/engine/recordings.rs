@@ -68,28 +68,12 @@ pub fn crack_sequence(rec: &Recording) -> Vec<(&'static str, f64)> {
     seen
 }
 
-/// The frame nearest to top displacement `d` (m): the frame nearest to the step of the
-/// curve's row nearest to `d`; the last frame for a recording without that curve.
+/// The frame nearest to top displacement `d` (m) ([`Recording::frame_where`] on
+/// `displacement_m`); the last frame for a recording without that curve.
 pub fn frame_near(rec: &Recording, d: f64) -> usize {
     let last = rec.frames.len().saturating_sub(1);
-    let col = |name: &str| rec.columns.iter().position(|c| c == name);
-    let (Some(dc), Some(sc)) = (col("displacement_m"), col("step")) else {
-        return last;
-    };
-    let row = rec
-        .rows
-        .iter()
-        .min_by(|a, b| (a[dc] - d).abs().total_cmp(&(b[dc] - d).abs()));
-    let Some(step) = row.map(|r| r[sc]) else {
-        return last;
-    };
-    (0..rec.frames.len())
-        .min_by(|&a, &b| {
-            (rec.frames[a].step as f64 - step)
-                .abs()
-                .total_cmp(&(rec.frames[b].step as f64 - step).abs())
-        })
-        .unwrap_or(last)
+    let col = rec.columns.iter().position(|c| c == "displacement_m");
+    col.and_then(|c| rec.frame_where(c, d)).unwrap_or(last)
 }
 
 impl Results {

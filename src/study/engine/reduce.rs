@@ -317,24 +317,6 @@ pub fn register(engine: &mut Engine) {
     );
     named(
         engine,
-        "smoothed_peak",
-        &[
-            "r: Results",
-            "force: string",
-            "displacement_m: string",
-            "array",
-        ],
-        |r: &mut Results, force: &str, disp: &str| -> RResult<Array> {
-            let (f, d) = (r.columns(force)?, r.columns(disp)?);
-            Ok(to_array(f.iter().zip(&d).map(|(f, d)| {
-                let d_mm: Vec<f64> = d.iter().map(|v| v * 1e3).collect();
-                crate::sim::peak::smoothed_peak(f, &d_mm, crate::study::SMOOTH_MM)
-                    .map_or(f64::NAN, |(_, m)| m)
-            })))
-        },
-    );
-    named(
-        engine,
         "column",
         &["r: Results", "case: int", "column: string", "array"],
         |r: &mut Results, k: i64, name: &str| -> RResult<Array> {
