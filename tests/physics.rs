@@ -6,5 +6,6 @@ mod physics {
     mod crack;
     mod dynamics;
     mod elastic;
+    mod fidelity;
     mod stability;
 }

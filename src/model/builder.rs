@@ -370,9 +370,32 @@ impl ModelBuilder {
         self.measures.push((name.into(), m));
     }
 
+    /// The fidelity block `b` is built with: `Auto` for a fracturable block when
+    /// `numerics.fidelity` is "auto".
+    pub fn fidelity_of(&self, b: &BlockSpec) -> Fidelity {
+        match b.fidelity {
+            Fidelity::Fracturable if self.numerics.auto_fidelity => Fidelity::Auto,
+            f => f,
+        }
+    }
+
+    /// Whether any block is built as `Auto`.
+    fn any_auto(&self) -> bool {
+        self.blocks
+            .iter()
+            .any(|b| self.fidelity_of(b) == Fidelity::Auto)
+    }
+
     /// Validates the scene, meshes it and resolves selections.
     pub fn build(&self) -> Result<Model> {
         self.validate()?;
+        if self.any_auto() && self.numerics.auto_fidelity {
+            let mut b = self.clone();
+            for blk in &mut b.blocks {
+                blk.fidelity = self.fidelity_of(blk);
+            }
+            return assemble(&b);
+        }
         assemble(self)
     }
 
@@ -542,6 +565,25 @@ impl ModelBuilder {
                 "numerics insert_at {} must lie in (0, 1]: the fraction of the strength at which a crack element is inserted",
                 n.insert_at
             ));
+        }
+        if !(n.promote_at > 0.0 && n.promote_at <= 1.0) {
+            return bad(format!(
+                "numerics promote_at {} must lie in (0, 1]: the fraction of the strength at which an auto block is promoted to fracturable",
+                n.promote_at
+            ));
+        }
+        for b in self
+            .blocks
+            .iter()
+            .filter(|b| self.fidelity_of(b) == Fidelity::Auto)
+        {
+            let s = self.solids.iter().find(|s| s.name == b.solid);
+            if let Some(s) = s.filter(|s| !(s.crack.ft.is_finite() && s.crack.fs.is_finite())) {
+                return bad(format!(
+                    "block `{}`: fidelity auto needs a material with a finite strength, and `{}` has ft = {}, fs = {}",
+                    b.name, s.name, s.crack.ft, s.crack.fs
+                ));
+            }
         }
         if n.selective_mass > 0.0 && n.insert_unit_cracks {
             return bad(

@@ -99,7 +99,7 @@ fn on_crack_line(lines: &[[[f64; 2]; 2]], p: [f64; 2], q: [f64; 2]) -> bool {
 /// interior edge of a fracturable block, or only those on its crack lines.
 fn cracks_at(g: &Group, piece: &MeshPiece, k: usize, a: u32, b: u32) -> bool {
     let spec = g.blocks[k].1;
-    spec.fidelity == Fidelity::Fracturable
+    spec.fidelity.cracks()
         && spec.crack_lines.as_ref().is_none_or(|lines| {
             on_crack_line(lines, piece.points[a as usize], piece.points[b as usize])
         })
@@ -118,7 +118,7 @@ fn shared_corners(g: &Group, piece: &MeshPiece, labels: &[usize]) -> Vec<u32> {
     }
     for e in interior_edges(piece) {
         let l = labels[e.t];
-        if labels[e.ta] != l || g.blocks[l].1.fidelity != Fidelity::Fracturable {
+        if labels[e.ta] != l || !g.blocks[l].1.fidelity.cracks() {
             continue;
         }
         if cracks_at(g, piece, l, e.a, e.b) {
@@ -183,7 +183,7 @@ pub(super) fn add_group(m: &mut Model, g: &Group) -> Result<()> {
         // a node per mesh vertex (elastic, rigid), per triangle corner (fracturable), or
         // per group of corners joined across edges off the crack lines
         let mut node_of: HashMap<u32, u32> = HashMap::new();
-        let partial = spec.fidelity == Fidelity::Fracturable && spec.crack_lines.is_some();
+        let partial = spec.fidelity.cracks() && spec.crack_lines.is_some();
         for (t, tri) in piece
             .tris
             .iter()
@@ -194,7 +194,7 @@ pub(super) fn add_group(m: &mut Model, g: &Group) -> Result<()> {
             for (j, &v) in tri.iter().enumerate() {
                 let key = if partial {
                     Some(corner_rep[3 * t + j])
-                } else if spec.fidelity != Fidelity::Fracturable {
+                } else if !spec.fidelity.cracks() {
                     Some(v)
                 } else {
                     None

@@ -31,6 +31,19 @@ pub enum Fidelity {
     /// A rigid body: meshed for contact and mass only, moving as a whole (free, or with
     /// every node prescribed alike).
     Rigid,
+    /// Meshed as `Fracturable`, but starts elastic: its node copies move as one and its
+    /// crack elements are dormant until one of them reaches `numerics.promote_at` of its
+    /// strength; then the whole block is promoted to fracturable, every crack element
+    /// taking over the traction its triangles carry (`src/sim/ties.rs`).
+    Auto,
+}
+
+impl Fidelity {
+    /// Whether the block is meshed with a node per triangle corner and crack elements on
+    /// its interior edges (fracturable, or auto which may become so).
+    pub fn cracks(self) -> bool {
+        matches!(self, Fidelity::Fracturable | Fidelity::Auto)
+    }
 }
 
 /// One block of the assembled mesh.
@@ -235,6 +248,12 @@ pub struct Numerics {
     /// default 1). The inserted element starts on its curve with the traction it takes
     /// over, so `k < 1` only lets it take part earlier.
     pub insert_at: f64,
+    /// For blocks of fidelity `Auto`, the fraction `k` of the strength at which the block
+    /// is promoted to fracturable: when any of its dormant crack elements reaches it, in
+    /// the sense of `insert_at` (0 < k ≤ 1).
+    pub promote_at: f64,
+    /// Every fracturable block of the scene is built as `Auto` (`numerics.fidelity: "auto"`).
+    pub auto_fidelity: bool,
     /// Selective mass scaling β ≥ 0: the relative motion of the node copies that crack
     /// elements join carries `(1 + β)` times its mass, their motion together none more
     /// (`src/sim/selective.rs`), so the penalty of the crack elements sets a larger Δt.
@@ -244,6 +263,9 @@ pub struct Numerics {
     /// most [`MAX_AUTO_SELECTIVE_MASS`]) until the crack elements no longer set Δt.
     pub selective_auto: bool,
 }
+
+/// The default of `numerics.promote_at`.
+pub const DEFAULT_PROMOTE_AT: f64 = 0.5;
 
 /// The largest β that `selective_mass: "auto"` takes: past it the extra inertia moves the
 /// answer (J4D on the 40 mm Delaunay mesh, F(2 mm) at 2.5 mm: 62.2 kN with β = 31,
@@ -269,6 +291,8 @@ impl Default for Numerics {
             max_triangles: 4e6,
             insert_unit_cracks: false,
             insert_at: 1.0,
+            promote_at: DEFAULT_PROMOTE_AT,
+            auto_fidelity: false,
             selective_mass: 0.0,
             selective_auto: false,
         }
@@ -303,6 +327,12 @@ pub struct Model {
 }
 
 impl Model {
+    /// Whether some crack elements start dormant: insertion on, or a block of fidelity
+    /// `Auto`.
+    pub fn has_dormant_cracks(&self) -> bool {
+        self.numerics.insert_unit_cracks || self.bodies.iter().any(|b| b.fidelity == Fidelity::Auto)
+    }
+
     /// Whether crack element `j` joins two different blocks (a mortar joint) rather than
     /// two triangles of one unit.
     pub fn joint_between_blocks(&self, j: usize) -> bool {

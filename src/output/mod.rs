@@ -59,6 +59,28 @@ pub fn write_summary(dir: &Path, r: &RunResult) -> Result<()> {
     std::fs::write(&path, serde_json::to_string_pretty(&summary(r)).unwrap()).map_err(io(&path))
 }
 
+/// Blocks of fidelity auto: how many, when and why each was promoted, and how many sat at
+/// each fidelity over time (after each step with a promotion).
+fn auto_fidelity(r: &RunResult) -> serde_json::Value {
+    let mut over_time =
+        vec![serde_json::json!({ "time_s": 0.0, "elastic": r.auto_blocks, "fracturable": 0 })];
+    for (k, p) in r.promotions.iter().enumerate() {
+        if r.promotions.get(k + 1).is_some_and(|q| q.step == p.step) {
+            continue;
+        }
+        over_time.push(serde_json::json!({
+            "time_s": p.time_s, "step": p.step,
+            "elastic": r.auto_blocks - (k + 1), "fracturable": k + 1,
+        }));
+    }
+    serde_json::json!({
+        "blocks": r.auto_blocks,
+        "promoted": r.promotions.len(),
+        "promotions": r.promotions,
+        "over_time": over_time,
+    })
+}
+
 /// The summary as JSON.
 pub fn summary(r: &RunResult) -> serde_json::Value {
     let peaks: serde_json::Map<String, serde_json::Value> = r
@@ -76,6 +98,7 @@ pub fn summary(r: &RunResult) -> serde_json::Value {
         "interface_elements": r.joint_counts.1,
         "broken_crack_elements": r.broken,
         "inserted_crack_elements": r.inserted,
+        "auto_fidelity": auto_fidelity(r),
         "contact_pairs": r.contact_pairs,
         "contact_detections": r.detections,
         "steps": r.steps,

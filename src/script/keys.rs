@@ -77,7 +77,7 @@ pub const BLOCK: &[Key] = &[
     k(
         "fidelity",
         "string",
-        "`fracturable` | `elastic` | `rigid`",
+        "`fracturable` | `elastic` | `rigid` | `auto`",
         "fracturable",
     ),
     k("size", "number", "m", "required unless `grid` is given"),
@@ -250,6 +250,8 @@ pub const NUMERICS: &[Key] = &[
     k("max_triangles", "number", "triangles", "4e6"),
     k("insert_cracks", "bool", "", "false"),
     k("insert_at", "number", "× strength", "1"),
+    k("promote_at", "number", "× strength", "0.5"),
+    k("fidelity", "\"auto\" or \"block\"", "", "\"block\""),
     k(
         "selective_mass",
         "number or \"auto\"",

@@ -202,8 +202,12 @@ impl Sink for RunSinks {
             p.report(s);
         }
         self.bar.set_position((s.fraction * 1000.0) as u64);
+        let auto = match s.promoted {
+            (_, 0) => String::new(),
+            (p, n) => format!(" fracturable={p}/{n} auto"),
+        };
         self.bar.set_message(format!(
-            "step {} t={:.4}s contacts={}",
+            "step {} t={:.4}s contacts={}{auto}",
             s.step, s.time, s.contact_pairs
         ));
     }

@@ -142,9 +142,10 @@ pub(super) fn block(name: &str, shape: &Shape, m: &Map) -> RResult<BlockSpec> {
         "fracturable" => Fidelity::Fracturable,
         "elastic" => Fidelity::Elastic,
         "rigid" => Fidelity::Rigid,
+        "auto" => Fidelity::Auto,
         f => {
             return err(format!(
-                "block `{name}`: fidelity `{f}` is not `fracturable`, `elastic` or `rigid`"
+                "block `{name}`: fidelity `{f}` is not `fracturable`, `elastic`, `rigid` or `auto`"
             ))
         }
     };
@@ -167,9 +168,9 @@ pub(super) fn block(name: &str, shape: &Shape, m: &Map) -> RResult<BlockSpec> {
             size: need_num(m, "size", &format!("block `{name}`"))?,
         },
     };
-    if m.contains_key("cracks") && fidelity != Fidelity::Fracturable {
+    if m.contains_key("cracks") && !fidelity.cracks() {
         return err(format!(
-            "block `{name}`: `cracks` needs fidelity `fracturable`"
+            "block `{name}`: `cracks` needs fidelity `fracturable` or `auto`"
         ));
     }
     Ok(BlockSpec {

@@ -304,7 +304,7 @@ impl Contacts {
                 if body != tri_body[b as usize] {
                     return true;
                 }
-                bodies[body as usize].fidelity == crate::model::Fidelity::Fracturable
+                bodies[body as usize].fidelity.cracks()
                     && (k > lo || opened[a as usize] && opened[b as usize])
             };
             grid.detect(&this.list, tri_box, this.buffer, accept, &mut new_pairs);

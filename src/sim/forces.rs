@@ -53,8 +53,9 @@ struct Inputs<'a> {
     free_edges: &'a [u8],
     /// How each crack element takes part, and the triangles' stresses it is checked with.
     joint_status: &'a [u8],
-    /// Fraction of the strength at which a dormant crack element is inserted.
-    insert_at: f64,
+    /// Fraction of the strength at which each dormant crack element is inserted (or
+    /// promotes its block).
+    dormant_at: &'a [f64],
     tri_sigma: &'a [[f64; 3]],
     dt: f64,
 }
@@ -130,7 +131,7 @@ impl Simulation {
             pair_laws: &c.laws,
             free_edges: &c.free_edges,
             joint_status: &st.joint_status,
-            insert_at: self.model.numerics.insert_at,
+            dormant_at: &self.ties.at,
             tri_sigma: &st.tri_sigma,
             dt: self.dt,
         };
@@ -303,7 +304,7 @@ impl Inputs<'_> {
                     DORMANT => {
                         let [a, b] = j.tris.map(|t| self.tri_sigma[t as usize]);
                         let law = &self.crack_laws[j.solid as usize];
-                        let at = self.insert_at;
+                        let at = self.dormant_at[i];
                         request[k] = may_reach_strength(a, b, law, at)
                             && dormant_strength_reached(nodes_of(i), a, b, law, at);
                         continue;

@@ -30,4 +30,5 @@ pub use run::{EndState, RunResult, Sample};
 pub use simulation::{Simulation, StageClock, MAX_STEPS};
 pub use sink::{Frame, FrameRate, Row, RunOptions, Sink, Status};
 pub use state::State;
+pub use ties::Promotion;
 pub use timestep::{CappedContact, StepLimit};

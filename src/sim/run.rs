@@ -58,6 +58,9 @@ pub struct RunResult {
     /// Crack elements inside units inserted by the end of the run (0 unless
     /// `numerics.insert_unit_cracks`; those still dormant never took part).
     pub inserted: usize,
+    /// Blocks of fidelity `Auto`, and those promoted to fracturable, in order.
+    pub auto_blocks: usize,
+    pub promotions: Vec<super::Promotion>,
     /// Contact pairs in the last broad-phase list, and how many detections ran.
     pub contact_pairs: usize,
     pub detections: u64,

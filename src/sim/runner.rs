@@ -157,6 +157,8 @@ impl Simulation {
             joint_counts: self.model.joint_counts(),
             broken: 0,
             inserted: 0,
+            auto_blocks: self.ties.promoted().1,
+            promotions: vec![],
             contact_pairs: 0,
             detections: 0,
             phase_stops: vec![],
@@ -345,6 +347,7 @@ impl Runner<'_> {
                         step: sim.state.step,
                         time: sim.state.time,
                         contact_pairs: sim.contact_pairs(),
+                        promoted: sim.ties.promoted(),
                     });
                     if let Some(u) = stop {
                         self.phase_stops
@@ -384,6 +387,8 @@ impl Runner<'_> {
             joint_counts: model.joint_counts(),
             broken: sim.state.broken_count(),
             inserted: sim.state.inserted_count(),
+            auto_blocks: sim.ties.promoted().1,
+            promotions: sim.ties.promotions.clone(),
             contact_pairs: sim.contact_pairs(),
             detections: sim.detections(),
             phase_stops: std::mem::take(&mut self.phase_stops),

@@ -66,6 +66,8 @@ pub struct Status {
     pub step: u64,
     pub time: f64,
     pub contact_pairs: usize,
+    /// Auto blocks promoted to fracturable so far, and auto blocks in all.
+    pub promoted: (usize, usize),
 }
 
 /// Receives a run's topology once, then its rows, frames and progress. Every method has a

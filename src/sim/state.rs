@@ -63,7 +63,7 @@ impl State {
             joint_new_break: vec![false; nj],
             joint_status: vec![0; nj],
             joint_request: vec![false; nj],
-            tri_sigma: vec![[0.0; 3]; if m.numerics.insert_unit_cracks { nt } else { 0 }],
+            tri_sigma: vec![[0.0; 3]; if m.has_dormant_cracks() { nt } else { 0 }],
             time: 0.0,
             step: 0,
             vmax: 0.0,

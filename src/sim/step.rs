@@ -81,7 +81,7 @@ impl Simulation {
     /// and then each group's sums (a group may span chunks).
     /// `(g, c)` are [`Self::update_coefficients`].
     fn gather_for_groups_or_ties(&mut self, (g, c): ([f64; 2], (f64, f64))) {
-        if self.ties.on {
+        if self.ties.on && !self.selective.on {
             self.gather_for_ties(g);
         }
         if self.selective.on {
@@ -141,12 +141,18 @@ impl Simulation {
                     [0.0 + m * g[0], 0.0 + m * g[1]]
                 };
                 let (f, fj, fc) = if ties.on {
-                    let f = if ties.is_tied(i) {
-                        ties.group_force(i)
+                    // with selective mass too, the groups' gather serves both
+                    let (f, fj, fc) = if sel.on {
+                        (&sel.f, &sel.f_joint, &sel.f_contact)
                     } else {
-                        ties.f[i]
+                        (&ties.f, &ties.f_joint, &ties.f_contact)
                     };
-                    (f, ties.f_joint[i], ties.f_contact[i])
+                    let own = if ties.is_tied(i) {
+                        ties.group_force(f, i)
+                    } else {
+                        f[i]
+                    };
+                    (own, fj[i], fc[i])
                 } else if sel.on {
                     (sel.f[i], sel.f_joint[i], sel.f_contact[i])
                 } else {

@@ -10,11 +10,17 @@
 //! law's strength ([`strength_reached`]), the element is *inserted*; once one of its node
 //! pairs is cut loose it takes part with the traction the continuum had there
 //! ([`inserted_point_state`]), and from then on it is an ordinary crack element.
+//!
+//! A block of fidelity `Auto` is tied the same way whether insertion is on or not, but
+//! it is *promoted* as a whole: when any of its dormant elements reaches
+//! `numerics.promote_at` of its strength, every dormant element of the block is inserted
+//! at once, so all its node copies are cut loose in the same step and each element
+//! takes over the traction the continuum had on its edge.
 use super::{Arrays, State};
 use crate::joint::{
     crack_edge_frame, crack_forces, inserted_point_state, strength_reached, CrackLaw,
 };
-use crate::model::Model;
+use crate::model::{Fidelity, Model};
 
 /// Evaluated every step from the start (mortar joints, or insertion off).
 pub(crate) const INTRINSIC: u8 = 0;
@@ -40,26 +46,65 @@ pub(crate) struct Ties {
     pub f: Vec<[f64; 2]>,
     pub f_joint: Vec<[f64; 2]>,
     pub f_contact: Vec<[f64; 2]>,
+    /// Fraction of the strength at which each dormant element is inserted (`insert_at`)
+    /// or promotes its block (`promote_at`).
+    pub at: Vec<f64>,
+    /// The dormant elements of each auto block: `auto_joints[auto_start[b]..auto_start[b + 1]]`.
+    auto_start: Vec<u32>,
+    auto_joints: Vec<u32>,
+    /// The auto blocks promoted so far, in order.
+    pub promotions: Vec<Promotion>,
     scratch: Vec<u32>,
     queue: Vec<u32>,
 }
 
+/// An auto block promoted to fracturable.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Promotion {
+    /// Block index and name.
+    pub block: u32,
+    pub name: String,
+    /// Step and analysis time (s) of the promotion.
+    pub step: u64,
+    pub time_s: f64,
+    /// The crack element that reached `promote_at` and what it reached: `"tension"`
+    /// (`σ/ft`) or `"shear"` (`(|τ| − μ (−σ)⁺)/fs`).
+    pub element: u32,
+    pub mode: String,
+    pub ratio: f64,
+}
+
 impl Ties {
-    /// Ties every unit's node copies when `m.numerics.insert_unit_cracks` is on. Crack
-    /// elements between blocks, and those at a node that a phase prescribes or that
-    /// belongs to a rigid body, stay intrinsic. Sets `st.joint_status`.
+    /// Ties every unit's node copies when `m.numerics.insert_unit_cracks` is on, and
+    /// those of every auto block. Crack elements between blocks, and those at a node that
+    /// a phase prescribes or that belongs to a rigid body, stay intrinsic. Sets
+    /// `st.joint_status`.
     pub fn new(m: &Model, a: &Arrays, st: &mut State) -> Self {
-        if !m.numerics.insert_unit_cracks {
+        if !m.has_dormant_cracks() {
             return Self::default();
         }
         let nn = m.nodes.len();
         let excluded = a.prescribed_or_rigid(m);
+        let auto = |j: usize| {
+            m.bodies[m.tri_body[m.joints[j].tris[0] as usize] as usize].fidelity == Fidelity::Auto
+        };
+        let mut at = vec![m.numerics.insert_at; m.joints.len()];
+        let mut of_block = vec![];
         for (j, e) in m.joints.iter().enumerate() {
-            if !m.joint_between_blocks(j) && !e.nodes.iter().any(|&n| excluded[n as usize]) {
+            let eligible = m.numerics.insert_unit_cracks || auto(j);
+            if eligible
+                && !m.joint_between_blocks(j)
+                && !e.nodes.iter().any(|&n| excluded[n as usize])
+            {
                 st.joint_status[j] = DORMANT;
                 st.joint_intact[j] = false;
+                if auto(j) {
+                    at[j] = m.numerics.promote_at;
+                    of_block.push((m.tri_body[e.tris[0] as usize], j as u32));
+                }
             }
         }
+        let (auto_start, auto_joints) = super::arrays::csr(m.bodies.len(), of_block.into_iter());
         let mut t = Ties {
             on: st.joint_status.contains(&DORMANT),
             root: (0..nn as u32).collect(),
@@ -68,6 +113,9 @@ impl Ties {
             f: vec![[0.0; 2]; nn],
             f_joint: vec![[0.0; 2]; nn],
             f_contact: vec![[0.0; 2]; nn],
+            at,
+            auto_start,
+            auto_joints,
             ..Default::default()
         };
         if !t.on {
@@ -84,16 +132,17 @@ impl Ties {
         self.next[i] as usize != i
     }
 
-    /// Sum of `f` over node `i`'s group, from its root along the cycle (the same order
-    /// for every member, so all of them get the same velocity bit for bit).
+    /// Sum of the node forces `f` over node `i`'s group, from its root along the cycle
+    /// (the same order for every member, so all of them get the same velocity bit for
+    /// bit).
     #[inline(always)]
-    pub fn group_force(&self, i: usize) -> [f64; 2] {
+    pub fn group_force(&self, f: &[[f64; 2]], i: usize) -> [f64; 2] {
         let r = self.root[i];
-        let mut s = self.f[r as usize];
+        let mut s = f[r as usize];
         let mut n = self.next[r as usize];
         while n != r {
-            s[0] += self.f[n as usize][0];
-            s[1] += self.f[n as usize][1];
+            s[0] += f[n as usize][0];
+            s[1] += f[n as usize][1];
             n = self.next[n as usize];
         }
         s
@@ -172,13 +221,34 @@ impl Ties {
         }
         let mut seeds = vec![];
         for j in 0..st.joint_request.len() {
-            if std::mem::take(&mut st.joint_request[j]) && st.joint_status[j] == DORMANT {
+            if !(std::mem::take(&mut st.joint_request[j]) && st.joint_status[j] == DORMANT) {
+                continue;
+            }
+            let b = m.tri_body[m.joints[j].tris[0] as usize];
+            let whole = &self.auto_joints
+                [self.auto_start[b as usize] as usize..self.auto_start[b as usize + 1] as usize];
+            if m.bodies[b as usize].fidelity == Fidelity::Auto && !whole.is_empty() {
+                self.promotions.push(promotion(m, a, st, b, j));
+                for &k in whole {
+                    if st.joint_status[k as usize] == DORMANT {
+                        st.joint_status[k as usize] = WAITING;
+                        let n = m.joints[k as usize].nodes;
+                        seeds.extend([n[0], n[1]]);
+                    }
+                }
+            } else {
                 st.joint_status[j] = WAITING;
                 let n = m.joints[j].nodes;
                 seeds.extend([n[0], n[1]]);
             }
         }
         self.wake(m, a, st, &seeds);
+    }
+
+    /// Auto blocks promoted so far, and auto blocks in all.
+    pub fn promoted(&self) -> (usize, usize) {
+        let all = (self.auto_start.windows(2)).filter(|w| w[1] > w[0]).count();
+        (self.promotions.len(), all)
     }
 
     /// Makes the dormant elements at node `n` intrinsic (a support now holds it, so it
@@ -241,6 +311,33 @@ impl Ties {
             st.joint_status[j] = LIVE;
             st.joint_intact[j] = false;
         }
+    }
+}
+
+/// The promotion of auto block `b` by its dormant element `j`: what `j` reached, from the
+/// mean stress of its two triangles on its edge.
+fn promotion(m: &Model, a: &Arrays, st: &State, b: u32, j: usize) -> Promotion {
+    let e = &m.joints[j];
+    let [ta, tb] = e.tris.map(|t| st.tri_sigma[t as usize]);
+    let sig = std::array::from_fn::<f64, 3, _>(|k| 0.5 * (ta[k] + tb[k]));
+    let (u, n) = crack_edge_frame(e.nodes.map(|n| st.x[n as usize]));
+    let (sn, tau) = edge_traction(sig, u, n);
+    let law = &a.crack_laws[e.solid as usize];
+    let tension = sn / law.ft;
+    let shear = (tau.abs() - law.mu * (-sn).max(0.0)) / law.fs;
+    let (mode, ratio) = if tension >= shear {
+        ("tension", tension)
+    } else {
+        ("shear", shear)
+    };
+    Promotion {
+        block: b,
+        name: m.bodies[b as usize].name.clone(),
+        step: st.step,
+        time_s: st.time,
+        element: j as u32,
+        mode: mode.into(),
+        ratio,
     }
 }
 
