@@ -70,9 +70,10 @@ pub fn look(magnify: f64, colour: &str) -> Result<Render> {
         "blocks" => fdem::record::Colour::Blocks,
         "displacement" => fdem::record::Colour::Displacement,
         "velocity" => fdem::record::Colour::Velocity,
+        "fidelity" => fdem::record::Colour::Fidelity,
         c => {
             return Err(FdemError::Invalid(format!(
-                "--colour {c}: use blocks, displacement or velocity"
+                "--colour {c}: use blocks, displacement, velocity or fidelity"
             )))
         }
     };

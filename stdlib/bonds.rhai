@@ -11,6 +11,8 @@
 //   unit_grid     optional [nx, ny]: a structured grid for every unit instead of `size`
 //                 (nx scaled to the width of partial units)
 //   fracturable   optional list of unit names that may split; the others are elastic
+//   fidelity      of the units that may split: "fracturable" (default), "auto" (start
+//                 elastic, promoted to fracturable near their strength) or "elastic"
 //                 (see typologies::tu_eindhoven_test and r.blocks_near_strength)
 //   unit_cracks   "everywhere" (default: crack elements on every interior edge of a unit)
 //                 or "middle": only on the unit's vertical middle line, its other
@@ -62,16 +64,20 @@ fn flemish_bond(s, o) {
 fn units(o) {
     check_options(o, "bond", ["x0", "y0", "length", "courses", "material", "thickness"],
                   ["unit_w", "unit_h", "brick_w", "brick_h", "joint", "size", "unit_grid",
-                   "group", "prefix", "fracturable", "voids", "unit_cracks"]);
+                   "group", "prefix", "fracturable", "voids", "unit_cracks", "fidelity"]);
     if !("size" in o) && !("unit_grid" in o) { throw "bond: give `size` (m) or `unit_grid` ([nx, ny])"; }
     if "joint" in o {
         check_options(o, "bond", ["brick_w", "brick_h", "joint"],
                       ["x0", "y0", "length", "courses", "material", "thickness", "size",
-                       "unit_grid", "group", "prefix", "fracturable", "voids", "unit_cracks"]);
+                       "unit_grid", "group", "prefix", "fracturable", "voids", "unit_cracks", "fidelity"]);
     } else if !("unit_w" in o) || !("unit_h" in o) {
         throw "bond: give `unit_w` and `unit_h` (m), or `brick_w`, `brick_h` and `joint`";
     }
     if !("prefix" in o) { o.prefix = ""; }
+    if !("fidelity" in o) { o.fidelity = "fracturable"; }
+    if o.fidelity != "fracturable" && o.fidelity != "auto" && o.fidelity != "elastic" {
+        throw `bond: fidelity is "fracturable", "auto" or "elastic", not "${o.fidelity}"`;
+    }
     if !("unit_cracks" in o) { o.unit_cracks = "everywhere"; }
     if o.unit_cracks != "everywhere" && o.unit_cracks != "middle" {
         throw `bond: unit_cracks is "everywhere" or "middle", not "${o.unit_cracks}"`;
@@ -104,7 +110,7 @@ fn lay(s, o, pattern) {
             for piece in cut(x, x + w, y, y + o.unit_h, voids) {
                 let name = `${o.prefix}c${c}u${k}` + (if piece[2] > 0 { `p${piece[2]}` } else { "" });
                 // units in `fracturable` (when given) may split; the others stay elastic
-                let fidelity = if "fracturable" in o && !(name in o.fracturable) { "elastic" } else { "fracturable" };
+                let fidelity = if "fracturable" in o && !(name in o.fracturable) { "elastic" } else { o.fidelity };
                 let spec = #{ material: o.material, thickness: o.thickness,
                               tag: "unit", fidelity: fidelity };
                 if "group" in o { spec.group = o.group; }
@@ -112,7 +118,7 @@ fn lay(s, o, pattern) {
                     // a structured grid scaled to the piece: [nx, ny] for a whole unit
                     let nx = max(1, ((piece[1] - piece[0]) / o.unit_w * o.unit_grid[0]).round().to_int());
                     spec.grid = [nx, o.unit_grid[1]];
-                    if o.unit_cracks == "middle" && fidelity == "fracturable" {
+                    if o.unit_cracks == "middle" && fidelity != "elastic" {
                         let xm = (piece[0] + piece[1]) / 2.0;
                         spec.cracks = if nx % 2 == 0 { [[xm, y, xm, y + o.unit_h]] } else { [] };
                     }

@@ -11,13 +11,13 @@ import "stone" as stone;
 /// [nx, ny] per unit), variant ("J4D"...), law ("nonlinear" | "linear"), precompression
 /// (Pa), window (optional [x, y, w, h]) or windows (a list of them), each under a steel
 /// lintel one course high bearing half a unit on each side, rig (optional vertical
-/// stiffness of a loading rig over the beam, N/m), fracturable and unit_cracks (as for
-/// bonds::running_bond).
+/// stiffness of a loading rig over the beam, N/m), fracturable, unit_cracks and fidelity
+/// (of the units: "fracturable", "auto" or "elastic"; as for bonds::running_bond).
 /// Measures: displacement_m and force_N (the top beam, horizontal), uplift_m.
 fn beam_wall(s, o) {
     check_options(o, "typologies::beam_wall", ["length", "courses", "unit_w", "unit_h",
                   "thickness", "size", "variant", "law", "precompression"],
-                  ["window", "windows", "fracturable", "rig", "unit_cracks"]);
+                  ["window", "windows", "fracturable", "rig", "unit_cracks", "fidelity"]);
     materials::tu_eindhoven(s, o.variant, o.law);
     materials::steel(s);
     let h = o.courses * o.unit_h;
@@ -27,6 +27,7 @@ fn beam_wall(s, o) {
     let steel = #{ material: "steel", fidelity: "elastic", thickness: o.thickness, group: "wall" };
     if "fracturable" in o { b.fracturable = o.fracturable; }
     if "unit_cracks" in o { b.unit_cracks = o.unit_cracks; }
+    if "fidelity" in o { b.fidelity = o.fidelity; }
     if type_of(o.size) == "array" {
         // structured units; the beams' grid lines meet every unit vertex, which needs an
         // even nx: a half unit gets nx/2 cells (with an odd nx the beams' nodes would land

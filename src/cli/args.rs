@@ -75,7 +75,7 @@ pub enum Command {
         /// Draw the displacements this many times larger (stated on the picture).
         #[arg(long, default_value_t = 1.0)]
         magnify: f64,
-        /// Colour the triangles by `blocks` (default), `displacement` or `velocity`.
+        /// Colour the triangles by `blocks` (default), `displacement`, `velocity` or `fidelity` (each block's at that frame).
         #[arg(long, default_value = "blocks")]
         colour: String,
     },

@@ -27,6 +27,10 @@ pub struct RecordedFrame {
     pub contact_nodes: Vec<u32>,
     #[serde(default)]
     pub contact_n: Vec<f32>,
+    /// Fidelity of each block at this frame: 0 rigid, 1 elastic, 2 fracturable (a block
+    /// of fidelity auto is 1 until it is promoted); empty in recordings before 24 Dec 2026.
+    #[serde(default)]
+    pub fidelity: Vec<u8>,
 }
 
 /// The topology, as recorded once.
@@ -118,6 +122,7 @@ impl RecordedFrame {
                 .filter(|c| **c != [0.0; 2])
                 .flat_map(|c| [c[0] as f32, c[1] as f32])
                 .collect(),
+            fidelity: f.fidelity.to_vec(),
         }
     }
 }
@@ -213,6 +218,9 @@ pub enum Colour {
     Displacement,
     /// The speed between the frames around this one.
     Velocity,
+    /// Each block's fidelity at this frame: rigid grey, elastic blue, fracturable brick
+    /// (where a scene of fidelity auto was refined).
+    Fidelity,
 }
 
 /// How a frame is drawn: displacements magnified `magnify` times (1: true scale), and
@@ -248,7 +256,7 @@ fn node_values(rec: &Recording, k: usize, colour: Colour) -> Option<(Vec<f64>, &
     let f = &rec.frames[k];
     let t = &rec.topology;
     match colour {
-        Colour::Blocks => None,
+        Colour::Blocks | Colour::Fidelity => None,
         Colour::Displacement => Some((
             t.nodes
                 .iter()
@@ -340,6 +348,16 @@ pub fn render_frame_with(rec: &Recording, k: usize, path: &Path, r: Render) -> R
     if let Some((_, unit, scale)) = &values {
         title += &format!("; {unit}: blue 0 to red {:.3}", top * scale);
     }
+    let by_fidelity = r.colour == Colour::Fidelity;
+    if by_fidelity {
+        let n = |c: u8| f.fidelity.iter().filter(|&&x| x == c).count();
+        title += &format!(
+            "; blocks: {} fracturable (brick), {} elastic (blue), {} rigid (grey)",
+            n(2),
+            n(1),
+            n(0)
+        );
+    }
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 18))
         .margin(10)
@@ -356,6 +374,11 @@ pub fn render_frame_with(rec: &Recording, k: usize, path: &Path, r: Render) -> R
                 let mean = tri.iter().map(|&n| v[n as usize]).sum::<f64>() / 3.0;
                 heat(if top > 0.0 { mean / top } else { 0.0 })
             }
+            None if by_fidelity => match f.fidelity.get(body as usize) {
+                Some(0) => RGBColor(170, 170, 170),
+                Some(1) => RGBColor(150, 185, 225),
+                _ => RGBColor(200, 120, 90),
+            },
             None => shades[body as usize % 3],
         };
         Polygon::new(

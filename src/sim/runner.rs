@@ -117,6 +117,7 @@ impl Simulation {
             .map(|i| super::arrays::gather(&c.slot_start, &c.slots, &c.forces, i))
             .collect();
         let st = &self.state;
+        let fidelity = self.fidelity_now();
         sink.frame(&Frame {
             step: st.step,
             time: st.time,
@@ -126,7 +127,25 @@ impl Simulation {
             stress: &stress,
             compression: &st.tri_plastic,
             contact: &contact,
+            fidelity: &fidelity,
         })
+    }
+
+    /// Each block's fidelity now, as [`Frame::fidelity`] codes.
+    pub fn fidelity_now(&self) -> Vec<u8> {
+        use super::sink::{FIDELITY_ELASTIC, FIDELITY_FRACTURABLE, FIDELITY_RIGID};
+        use crate::model::Fidelity;
+        let mut out: Vec<u8> = (self.model.bodies.iter())
+            .map(|b| match b.fidelity {
+                Fidelity::Rigid => FIDELITY_RIGID,
+                Fidelity::Elastic | Fidelity::Auto => FIDELITY_ELASTIC,
+                Fidelity::Fracturable => FIDELITY_FRACTURABLE,
+            })
+            .collect();
+        for p in &self.ties.promotions {
+            out[p.block as usize] = FIDELITY_FRACTURABLE;
+        }
+        out
     }
 
     /// Recomputes the state parts of the ledger: the strain energy, and the crushing

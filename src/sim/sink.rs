@@ -21,7 +21,15 @@ pub struct Frame<'a> {
     pub compression: &'a [crate::fem::PlasticState],
     /// Contact force on each node (N), summed over its contact pairs.
     pub contact: &'a [[f64; 2]],
+    /// Fidelity of each block now: [`FIDELITY_RIGID`], [`FIDELITY_ELASTIC`] or
+    /// [`FIDELITY_FRACTURABLE`] (a block of fidelity auto is elastic until promoted).
+    pub fidelity: &'a [u8],
 }
+
+/// Codes of [`Frame::fidelity`].
+pub const FIDELITY_RIGID: u8 = 0;
+pub const FIDELITY_ELASTIC: u8 = 1;
+pub const FIDELITY_FRACTURABLE: u8 = 2;
 
 /// One curve row: the sample and what names its values.
 pub struct Row<'a> {

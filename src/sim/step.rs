@@ -87,6 +87,19 @@ impl Simulation {
         if self.selective.on {
             self.gather_for_groups(g, c);
         }
+        if self.ties.on {
+            let f = std::mem::take(if self.selective.on {
+                &mut self.selective.f
+            } else {
+                &mut self.ties.f
+            });
+            self.ties.sum_groups(&f);
+            if self.selective.on {
+                self.selective.f = f;
+            } else {
+                self.ties.f = f;
+            }
+        }
     }
 
     /// Stage 5: gathers forces per node, applies supports and mass damping, updates
@@ -148,7 +161,7 @@ impl Simulation {
                         (&ties.f, &ties.f_joint, &ties.f_contact)
                     };
                     let own = if ties.is_tied(i) {
-                        ties.group_force(f, i)
+                        ties.group_f[ties.root[i] as usize]
                     } else {
                         f[i]
                     };

@@ -16,6 +16,7 @@
 //! `numerics.promote_at` of its strength, every dormant element of the block is inserted
 //! at once, so all its node copies are cut loose in the same step and each element
 //! takes over the traction the continuum had on its edge.
+use super::arrays::CHUNK;
 use super::{Arrays, State};
 use crate::joint::{
     crack_edge_frame, crack_forces, inserted_point_state, strength_reached, CrackLaw,
@@ -46,6 +47,8 @@ pub(crate) struct Ties {
     pub f: Vec<[f64; 2]>,
     pub f_joint: Vec<[f64; 2]>,
     pub f_contact: Vec<[f64; 2]>,
+    /// Force on each tied group (N), at its root: [`Self::sum_groups`] of this step.
+    pub group_f: Vec<[f64; 2]>,
     /// Fraction of the strength at which each dormant element is inserted (`insert_at`)
     /// or promotes its block (`promote_at`).
     pub at: Vec<f64>,
@@ -113,6 +116,7 @@ impl Ties {
             f: vec![[0.0; 2]; nn],
             f_joint: vec![[0.0; 2]; nn],
             f_contact: vec![[0.0; 2]; nn],
+            group_f: vec![[0.0; 2]; nn],
             at,
             auto_start,
             auto_joints,
@@ -146,6 +150,22 @@ impl Ties {
             n = self.next[n as usize];
         }
         s
+    }
+
+    /// Sums the node forces `f` of every tied group once, into [`Self::group_f`] at its
+    /// root (the order of [`Self::group_force`]); chunks of roots on the team.
+    pub fn sum_groups(&mut self, f: &[[f64; 2]]) {
+        let mut out = std::mem::take(&mut self.group_f);
+        let this = &*self;
+        super::team::for_each_chunk((super::team::Chunks::new(&mut out, CHUNK),), |c, (g,)| {
+            for (k, gk) in g.iter_mut().enumerate() {
+                let i = c * CHUNK + k;
+                if this.root[i] as usize == i && this.next[i] as usize != i {
+                    *gk = this.group_force(f, i);
+                }
+            }
+        });
+        self.group_f = out;
     }
 
     /// Every node that shares a group with one of `seeds`, ascending, into `out`.

@@ -1,0 +1,72 @@
+// fidelity "auto" against full fidelity, on the same mesh and settings, side by side: every
+// fracturable block starts elastic (node copies tied, crack elements dormant) and is
+// promoted to fracturable as a whole when one of its crack elements reaches promote_at of
+// its strength (docs/method.md, "Blocks of fidelity auto"). J4D for promote_at 0.3–0.9
+// (the peak against the threshold), J7D, the façade on the [4, 2] grid, the dry-stone wall.
+// Run with
+//   fdem study studies/auto_fidelity.rhai
+// and read out/auto_fidelity/auto_fidelity.md (the last run: docs/studies/).
+let auto = |k| #{ numerics: #{ fidelity: "auto", promote_at: k }, _name: `auto ${k}` };
+let full = #{ numerics: #{}, _name: "full" };
+let j4d = study("../scripts/j4d.rhai");
+j4d.set("push", param("push", 8*mm));
+j4d.add(full);
+for k in [0.3, 0.5, 0.7, 0.9] { j4d.add(auto.call(k)); }
+let j7d = study("../scripts/j7d.rhai");
+j7d.set("push", param("push_j7d", 4*mm));
+j7d.add(full);
+j7d.add(auto.call(0.5));
+let facade = study("../scripts/facade.rhai");
+facade.set("mesh", [4, 2]);
+facade.add(full);
+facade.add(auto.call(0.5));
+let dry = study("../scripts/dry_stone_wall.rhai");
+dry.add(full);
+dry.add(auto.call(0.5));
+
+fn reduce(r) {
+    let scene = r.scene();
+    let name = r.param("_name");
+    let peak = r.smoothed_peak("force_N", "displacement_m").map(|v| v / 1e3);
+    let wall = r.wall_time();
+    let steps = r.summary("steps");
+    let blocks = r.summary("auto_fidelity.blocks");
+    let promoted = r.summary("auto_fidelity.promoted");
+    let energy = r.summary("energy_balance_error");
+    let state = r.state();
+    let cols = #{ scene: [], run: [], state: [], steps: [], wall: [], speed: [], peak: [], err: [], promoted: [], energy: [] };
+    let full_of = #{};
+    for k in 0..r.len() { if name[k] == "full" { full_of[scene[k]] = k; } }
+    let j4d = #{ k: [], err: [] };
+    for k in 0..r.len() {
+        let f = full_of[scene[k]];
+        cols.scene.push(scene[k]);
+        cols.run.push(name[k]);
+        cols.state.push(state[k]);
+        cols.steps.push(steps[k]);
+        cols.wall.push(fixed(wall[k], 1));
+        cols.speed.push(fixed(wall[f] / wall[k], 2));
+        cols.peak.push(fixed(peak[k], 1));
+        cols.err.push(signed(100.0 * (peak[k] / peak[f] - 1.0), 1));
+        cols.promoted.push(if name[k] == "full" { "–" } else { `${promoted[k]} of ${blocks[k]}` });
+        cols.energy.push(fixed(100.0 * energy[k], 2));
+        if scene[k] == "j4d" && name[k] != "full" {
+            j4d.k.push(r.param("numerics")[k].promote_at);
+            j4d.err.push(100.0 * (peak[k] / peak[f] - 1.0));
+        }
+    }
+    r.chart("img/auto_fidelity_threshold.png", #{
+        title: "J4D with fidelity auto: peak against the promotion threshold",
+        x: "promote_at (× strength)", y: "smoothed peak against full fidelity (%)",
+        series: [#{ label: "auto", x: j4d.k, y: j4d.err, style: "markers" }] });
+    let text = "# fidelity \"auto\" against full fidelity\n\n" +
+        "Each scene at full fidelity and with `numerics: #{ fidelity: \"auto\" }` on the same mesh and settings " +
+        "(`fdem study studies/auto_fidelity.rhai`, one case at a time on this machine's cores). " +
+        "\"speed\" is the full run's wall time over this run's; \"peak\" the smoothed peak of force_N against displacement_m; " +
+        "\"promoted\" the auto blocks promoted to fracturable by the end; \"energy\" the energy balance error.\n\n" +
+        table([["scene", cols.scene], ["run", cols.run], ["end", cols.state], ["steps", cols.steps],
+               ["wall time (s)", cols.wall], ["speed", cols.speed], ["peak (kN)", cols.peak],
+               ["peak vs full (%)", cols.err], ["promoted", cols.promoted], ["energy error (%)", cols.energy]]) +
+        "\n![J4D: peak against promote_at](img/auto_fidelity_threshold.png)\n";
+    r.write("auto_fidelity.md", text);
+}
