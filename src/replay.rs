@@ -66,17 +66,11 @@ pub fn look(magnify: f64, colour: &str) -> Result<Render> {
             "--magnify {magnify}: must be positive"
         )));
     }
-    let colour = match colour {
-        "blocks" => fdem::record::Colour::Blocks,
-        "displacement" => fdem::record::Colour::Displacement,
-        "velocity" => fdem::record::Colour::Velocity,
-        "fidelity" => fdem::record::Colour::Fidelity,
-        c => {
-            return Err(FdemError::Invalid(format!(
-                "--colour {c}: use blocks, displacement, velocity or fidelity"
-            )))
-        }
-    };
+    let colour = fdem::record::Colour::from_name(colour).ok_or_else(|| {
+        FdemError::Invalid(format!(
+            "--colour {colour}: use blocks, displacement, velocity or fidelity"
+        ))
+    })?;
     Ok(Render { magnify, colour })
 }
 

@@ -18,8 +18,9 @@ j7d.add(full);
 j7d.add(auto.call(0.5));
 let facade = study("../scripts/facade.rhai");
 facade.set("mesh", [4, 2]);
-facade.add(full);
-facade.add(auto.call(0.5));
+facade.add(full + #{ _record: true });
+facade.add(auto.call(0.5) + #{ _record: true });
+facade.add(auto.call(0.3));
 let dry = study("../scripts/dry_stone_wall.rhai");
 dry.add(full);
 dry.add(auto.call(0.5));
@@ -48,7 +49,7 @@ fn reduce(r) {
         cols.speed.push(fixed(wall[f] / wall[k], 2));
         cols.peak.push(fixed(peak[k], 1));
         cols.err.push(signed(100.0 * (peak[k] / peak[f] - 1.0), 1));
-        cols.promoted.push(if name[k] == "full" { "–" } else { `${promoted[k]} of ${blocks[k]}` });
+        cols.promoted.push(if name[k] == "full" { "–" } else { `${fixed(promoted[k], 0)} of ${fixed(blocks[k], 0)}` });
         cols.energy.push(fixed(100.0 * energy[k], 2));
         if scene[k] == "j4d" && name[k] != "full" {
             j4d.k.push(r.param("numerics")[k].promote_at);
@@ -59,6 +60,16 @@ fn reduce(r) {
         title: "J4D with fidelity auto: peak against the promotion threshold",
         x: "promote_at (× strength)", y: "smoothed peak against full fidelity (%)",
         series: [#{ label: "auto", x: j4d.k, y: j4d.err, style: "markers" }] });
+    // the façade's collapse at full fidelity and with auto, and where auto refined it
+    let facade_full = -1;
+    let facade_auto = -1;
+    for k in 0..r.len() {
+        if scene[k] == "facade" && name[k] == "full" { facade_full = k; }
+        if scene[k] == "facade" && name[k] == "auto 0.5" { facade_auto = k; }
+    }
+    r.render(facade_full, "img/auto_facade_full.png");
+    r.render(facade_auto, "img/auto_facade_auto.png");
+    r.render(facade_auto, "img/auto_facade_fidelity.png", #{ colour: "fidelity" });
     let text = "# fidelity \"auto\" against full fidelity\n\n" +
         "Each scene at full fidelity and with `numerics: #{ fidelity: \"auto\" }` on the same mesh and settings " +
         "(`fdem study studies/auto_fidelity.rhai`, one case at a time on this machine's cores). " +
@@ -67,6 +78,10 @@ fn reduce(r) {
         table([["scene", cols.scene], ["run", cols.run], ["end", cols.state], ["steps", cols.steps],
                ["wall time (s)", cols.wall], ["speed", cols.speed], ["peak (kN)", cols.peak],
                ["peak vs full (%)", cols.err], ["promoted", cols.promoted], ["energy error (%)", cols.energy]]) +
-        "\n![J4D: peak against promote_at](img/auto_fidelity_threshold.png)\n";
+        "\n![J4D: peak against promote_at](img/auto_fidelity_threshold.png)\n\n" +
+        "## The façade's collapse\n\nThe last frame (the push stops when the force drops below 60 % of its peak) at full fidelity, with auto, " +
+        "and with auto coloured by each block's fidelity then (brick: promoted to fracturable; blue: still elastic; the steel beams and lintels are elastic blocks):\n\n" +
+        "![façade at full fidelity](img/auto_facade_full.png)\n\n![façade with auto](img/auto_facade_auto.png)\n\n" +
+        "![façade with auto, blocks by fidelity](img/auto_facade_fidelity.png)\n\n" + include("auto_fidelity_notes.md");
     r.write("auto_fidelity.md", text);
 }

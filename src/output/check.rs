@@ -58,10 +58,23 @@ pub fn check_report(name: &str, sim: &Simulation, timed: Option<(f64, u64)>) -> 
         ),
     };
     let l = &sim.limit;
+    let auto = m
+        .bodies
+        .iter()
+        .filter(|b| b.fidelity == crate::model::Fidelity::Auto)
+        .count();
+    let auto = if auto > 0 {
+        format!(
+            "\n{name}: {auto} of {} blocks of fidelity auto (elastic until promoted near their strength): Δt and the steps are those of full fidelity, and so is the cost of a step within about 10 % (studies/auto_fidelity.rhai), so the estimate holds for both",
+            m.bodies.len()
+        )
+    } else {
+        String::new()
+    };
     format!(
         "{name}: {} blocks, {} nodes, {} triangles, {inside} crack elements in units, {between} bonded joints\n\
          {name}: dt = {:.3e} s = {:.2} dt_crit (triangles {:.3e} s, with crack elements {:.3e} s, contact {:.3e} s; limited by {}{}{})\n\
-         {name}: {} phases, {:.4} s simulated = {:.3e} steps; about {:.0} s on {} threads ({basis}, and a script that stops the push at collapse shorter)",
+         {name}: {} phases, {:.4} s simulated = {:.3e} steps; about {:.0} s on {} threads ({basis}, and a script that stops the push at collapse shorter){auto}",
         m.bodies.len(),
         m.nodes.len(),
         m.tris.len(),

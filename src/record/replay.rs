@@ -223,6 +223,19 @@ pub enum Colour {
     Fidelity,
 }
 
+impl Colour {
+    /// The colour of a name: `blocks`, `displacement`, `velocity` or `fidelity`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Some(match name {
+            "blocks" => Colour::Blocks,
+            "displacement" => Colour::Displacement,
+            "velocity" => Colour::Velocity,
+            "fidelity" => Colour::Fidelity,
+            _ => return None,
+        })
+    }
+}
+
 /// How a frame is drawn: displacements magnified `magnify` times (1: true scale), and
 /// the triangles' colour.
 #[derive(Clone, Copy, Debug, PartialEq)]

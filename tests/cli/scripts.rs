@@ -221,8 +221,6 @@ fn user_errors_have_messages_and_lines() {
         // a promotion threshold outside (0, 1], at its s.numerics line
         ("s.fix(#{ body: \"base\" });\ns.numerics(#{ promote_at: 0.0 });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "numerics promote_at 0 must lie in (0, 1]", 6),
         ("s.fix(#{ body: \"base\" });\ns.numerics(#{ fidelity: \"fast\" });\n", "numerics fidelity `fast` is not `auto`", 6),
-        // fidelity auto on a material without a finite strength, at its s.block line
-        ("s.material(\"glass\", #{ E: 10*GPa, nu: 0.2, density: 2500*kg_m3, ft: 1e300 * 1e300, GfI: 100*N_m });\ns.block(\"u\", rect(0, 0.1, 0.1, 0.1), #{ material: \"glass\", fidelity: \"auto\", size: 0.05, thickness: 0.1 });\ns.fix(#{ body: \"base\" });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "block `u`: fidelity auto needs a material with a finite strength", 6),
         // a grid without cells
         ("s.block(\"b\", rect(0, 0.1, 0.1, 0.1), #{ material: \"stone\", grid: [0, 4], thickness: 0.1 });\n", "`grid` must be a whole number ≥ 1", 5),
         // an endless phase, at its s.phase line

@@ -159,3 +159,25 @@ fn a_bar_promoted_mid_run_follows_the_fracturable_bar() {
         auto.energy_error()
     );
 }
+
+/// Bad input: fidelity auto on a material without a finite strength (a script cannot make
+/// one: `ft` must be finite there), and a promotion threshold outside (0, 1].
+#[test]
+fn auto_needs_a_strength_and_a_threshold_in_range() {
+    let mut b = pulled_bar(Fidelity::Auto, 10.0);
+    b.solids[0].crack.ft = f64::INFINITY;
+    let e = b.build().unwrap_err().to_string();
+    assert!(
+        e.contains("block `bar`: fidelity auto needs a material with a finite strength"),
+        "{e}"
+    );
+    for k in [0.0, 1.5, f64::NAN] {
+        let mut b = pulled_bar(Fidelity::Auto, 10.0);
+        b.numerics.promote_at = k;
+        let e = b.build().unwrap_err().to_string();
+        assert!(
+            e.contains("promote_at") && e.contains("must lie in (0, 1]"),
+            "{e}"
+        );
+    }
+}

@@ -2,7 +2,7 @@
 //! `run.mcap`): the order in which the crack elements of each kind first broke, and
 //! pictures of its frames.
 use super::reduce::{err, floats, RResult, Results};
-use crate::record::{read_recording, render_frame, Recording};
+use crate::record::{read_recording, render_frame, render_frame_with, Colour, Recording, Render};
 use crate::script::named;
 use rhai::{Array, Dynamic, Engine, Map};
 use std::rc::Rc;
@@ -130,6 +130,33 @@ pub fn register(engine: &mut Engine) {
             let rec = r.recording(k)?;
             let p = r.page_path(file)?;
             render_frame(&rec, frame_near(&rec, at), &p).or_else(|e| err(e.to_string()))
+        },
+    );
+    named(
+        engine,
+        "render",
+        &["r: Results", "case: int", "file: string", "options: map"],
+        |r: &mut Results, k: i64, file: &str, o: Map| -> RResult<()> {
+            let rec = r.recording(k)?;
+            let p = r.page_path(file)?;
+            let frame = match o.get("at_m") {
+                Some(at) => frame_near(&rec, floats(&vec![at.clone()], "render: `at_m`")?[0]),
+                None => rec.frames.len().saturating_sub(1),
+            };
+            let colour = match o.get("colour") {
+                Some(c) => {
+                    let name = c.clone().into_string().unwrap_or_default();
+                    Colour::from_name(&name).ok_or_else(|| {
+                        format!("render: `colour` is blocks, displacement, velocity or fidelity, not `{name}`")
+                    })?
+                }
+                None => Colour::Blocks,
+            };
+            let look = Render {
+                colour,
+                ..Render::default()
+            };
+            render_frame_with(&rec, frame, &p, look).or_else(|e| err(e.to_string()))
         },
     );
     named(
