@@ -36,6 +36,7 @@ j4d.add(row.call("inserted_penalty_40", "unit cracks inserted on demand, joint p
 j4d.add(row.call("contact_0.3", "contact penalty 0.3 E", #{ numerics: beta + #{ contact_penalty: 0.3 } }));
 j4d.add(row.call("contact_10", "contact penalty 10 E", #{ numerics: beta + #{ contact_penalty: 10.0 } }));
 j4d.add(row.call("elastic_units", "fidelity: every unit elastic (only mortar joints crack)", #{ fracturable: [], numerics: beta }));
+j4d.add(row.call("auto", "fidelity auto: every unit starts elastic and is promoted to fracturable at 0.3 of its strength (studies/auto_fidelity.rhai)", #{ numerics: #{ fidelity: "auto" } }));
 j4d.add(row.call("mass_1", "no mass scaling (Δt / 1.41)", #{ numerics: beta + #{ mass_scaling: 1.0 } }));
 j4d.add(row.call("selective_0", "lumped mass (selective mass 0)", #{ numerics: #{ selective_mass: 0.0 } }));
 j4d.add(row.call("selective_3", "selective mass 3", #{ numerics: #{ selective_mass: 3.0 } }));
@@ -77,6 +78,7 @@ for v in [100, 200] {
 }
 dry.add(#{ numerics: #{ selective_mass: 0.0, dt_safety: 0.5 }, _name: "dry_lumped", _label: "lumped mass, dt_safety 0.5 (the defaults until 16 December 2026)" });
 dry.add(#{ numerics: #{ selective_mass: 0.0 }, _name: "dry_lumped_0.8", _label: "lumped mass, dt_safety 0.8" });
+dry.add(#{ numerics: #{ fidelity: "auto" }, _name: "dry_auto", _label: "fidelity auto: stones start elastic, promoted to fracturable at 0.3 of their strength" });
 dry.add(#{ numerics: #{ mass_scaling: 4.0 }, _name: "dry_mass_4", _label: "mass scaling 4 (Δt × 2)" });
 dry.add(#{ numerics: #{ contact_penalty: 0.3 }, _name: "dry_contact_0.3", _label: "contact penalty 0.3 E" });
 dry.add(#{ numerics: #{ contact_penalty: 3.0 }, _name: "dry_contact_3", _label: "contact penalty 3 E" });

@@ -265,7 +265,7 @@ pub struct Numerics {
 }
 
 /// The default of `numerics.promote_at`.
-pub const DEFAULT_PROMOTE_AT: f64 = 0.5;
+pub const DEFAULT_PROMOTE_AT: f64 = 0.3;
 
 /// The largest β that `selective_mass: "auto"` takes: past it the extra inertia moves the
 /// answer (J4D on the 40 mm Delaunay mesh, F(2 mm) at 2.5 mm: 62.2 kN with β = 31,

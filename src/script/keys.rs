@@ -250,7 +250,7 @@ pub const NUMERICS: &[Key] = &[
     k("max_triangles", "number", "triangles", "4e6"),
     k("insert_cracks", "bool", "", "false"),
     k("insert_at", "number", "× strength", "1"),
-    k("promote_at", "number", "× strength", "0.5"),
+    k("promote_at", "number", "× strength", "0.3"),
     k("fidelity", "\"auto\" or \"block\"", "", "\"block\""),
     k(
         "selective_mass",

@@ -258,3 +258,22 @@ bonds::running_bond(s, #{ x0: 0.0, y0: 0.0, length: 0.66, courses: 2, brick_w: 0
     );
     assert!((area(&b) - 0.66 * 2.0 * 0.062).abs() < 1e-9);
 }
+
+/// The bonds take the units' fidelity: `auto` for every unit, or only for those named in
+/// `fracturable` (the others elastic).
+#[test]
+fn bonds_take_the_units_fidelity() {
+    use fdem::model::Fidelity;
+    let count =
+        |b: &fdem::ModelBuilder, f: Fidelity| b.blocks.iter().filter(|k| k.fidelity == f).count();
+    let all = wall("running_bond", "o.fidelity = \"auto\";");
+    assert_eq!(count(&all, Fidelity::Auto), all.blocks.len());
+    let some = wall(
+        "running_bond",
+        "o.fidelity = \"auto\"; o.fracturable = [\"bc0u0\", \"bc1u0\"];",
+    );
+    assert_eq!(count(&some, Fidelity::Auto), 2);
+    assert_eq!(count(&some, Fidelity::Elastic), some.blocks.len() - 2);
+    let plain = wall("running_bond", "");
+    assert_eq!(count(&plain, Fidelity::Fracturable), plain.blocks.len());
+}

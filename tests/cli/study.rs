@@ -420,7 +420,7 @@ fn fdems_own_studies_declare_and_build() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let studies = [
         ("validation", 27, 4),
-        ("speed_accuracy", 43, 3),
+        ("speed_accuracy", 45, 3),
         ("restraint_stiffness", 21, 2),
     ];
     for (name, cases, scenes) in studies {
