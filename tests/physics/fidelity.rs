@@ -181,3 +181,32 @@ fn auto_needs_a_strength_and_a_threshold_in_range() {
         );
     }
 }
+
+/// A promotion leaves the run bit-identical for any thread count, with selective mass too:
+/// a finer auto bar (100 × 4 grid, selective mass β = 3) pulled through its promotion on
+/// 1 and 3 threads gives the same rows and the same final positions, bit for bit.
+#[test]
+fn promotion_is_bit_identical_for_any_thread_count() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut b = pulled_bar(Fidelity::Auto, 10.0);
+            b.blocks[0].mesher = Mesher::Grid { nx: 100, ny: 4 };
+            b.numerics.selective_mass = 3.0;
+            let mut s = sim(&b);
+            let r = s.run(&mut ());
+            assert_eq!(r.promotions.len(), 1);
+            (force(&r), s.state.x.clone())
+        })
+    };
+    let (one, three) = (run(1), run(3));
+    assert!(one
+        .0
+        .iter()
+        .zip(&three.0)
+        .all(|(a, b)| a.to_bits() == b.to_bits()));
+    assert!(one.1 == three.1, "positions differ between 1 and 3 threads");
+}
