@@ -117,8 +117,22 @@ pub(super) fn assemble(b: &ModelBuilder) -> Result<Model> {
             kind,
         });
     }
+    // how far an auto scene was refined, in every curve and recording
+    let auto = m
+        .bodies
+        .iter()
+        .any(|b| b.fidelity == crate::model::Fidelity::Auto);
+    if auto && !m.measures.iter().any(|x| x.name == FRACTURABLE_BLOCKS) {
+        m.measures.push(Measure {
+            name: FRACTURABLE_BLOCKS.into(),
+            kind: MeasureKind::FracturableBlocks,
+        });
+    }
     Ok(m)
 }
+
+/// The column of [`MeasureKind::FracturableBlocks`].
+pub const FRACTURABLE_BLOCKS: &str = "fracturable_blocks";
 
 /// The first pair of blocks (in the order they were added) whose interiors overlap. Only
 /// pairs whose bounding boxes meet are tested, found by a sweep along x: a wall of 23,000

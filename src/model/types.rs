@@ -123,6 +123,9 @@ pub enum MeasureKind {
     /// Work absorbed by these crack elements since the start (J): what they store
     /// elastically plus what they dissipate in fracture and friction.
     JointWork(Vec<u32>),
+    /// Blocks of fidelity auto promoted to fracturable so far (a count): added as the
+    /// column `fracturable_blocks` to every model that has such blocks.
+    FracturableBlocks,
 }
 
 /// Which crack elements a work measure counts.

@@ -99,6 +99,7 @@ impl Simulation {
             .map(|(k, m)| match &m.kind {
                 MeasureKind::Reaction(..) => reaction_sum[k] / window.max(1) as f64,
                 MeasureKind::JointWork(ids) => self.joint_work_of(ids),
+                MeasureKind::FracturableBlocks => self.ties.promotions.len() as f64,
                 MeasureKind::Displacement(nodes, d) => {
                     nodes
                         .iter()

@@ -70,6 +70,15 @@ fn a_promoted_bar_keeps_its_force_and_takes_the_fracturable_slope() {
     let t = |k: usize| auto.samples[k].time;
     let at = auto.promotions[0].time_s;
     let cut = (0..a.len()).position(|k| t(k) >= at).unwrap();
+    // the curve's count of fracturable blocks: 0 before the promotion, 1 after
+    let k = auto
+        .measures
+        .iter()
+        .position(|m| m == "fracturable_blocks")
+        .unwrap();
+    let count = |j: usize| auto.samples[j].values[k];
+    assert!(count(cut - 1) == 0.0 && count(cut) == 1.0 && count(a.len() - 1) == 1.0);
+    assert!(!full.measures.iter().any(|m| m == "fracturable_blocks"));
     // the slope of a run's force over 4 ms (one period of the bar) before the time `to`
     let slope = |r: &fdem::sim::RunResult, to: f64| {
         let (c, k) = (
