@@ -411,12 +411,6 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
             n.insert_unit_cracks = bool_or(&m, "insert_cracks", n.insert_unit_cracks)?;
             n.insert_at = num_or(&m, "insert_at", n.insert_at)?;
             n.promote_at = num_or(&m, "promote_at", n.promote_at)?;
-            if !(n.promote_at > 0.0 && n.promote_at <= 1.0) {
-                return err(format!(
-                    "numerics promote_at {} must lie in (0, 1]: the fraction of the strength at which an auto block is promoted to fracturable",
-                    n.promote_at
-                ));
-            }
             match get_str(&m, "fidelity")?.as_deref() {
                 None => {}
                 Some("auto") => n.auto_fidelity = true,

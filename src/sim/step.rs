@@ -88,17 +88,8 @@ impl Simulation {
             self.gather_for_groups(g, c);
         }
         if self.ties.on {
-            let f = std::mem::take(if self.selective.on {
-                &mut self.selective.f
-            } else {
-                &mut self.ties.f
-            });
-            self.ties.sum_groups(&f);
-            if self.selective.on {
-                self.selective.f = f;
-            } else {
-                self.ties.f = f;
-            }
+            let sel = &self.selective;
+            self.ties.sum_groups(sel.on.then_some(&sel.f[..]));
         }
     }
 

@@ -55,8 +55,9 @@ pub(crate) struct Ties {
     /// The dormant elements of each auto block: `auto_joints[auto_start[b]..auto_start[b + 1]]`.
     auto_start: Vec<u32>,
     auto_joints: Vec<u32>,
-    /// The auto blocks promoted so far, in order.
+    /// The auto blocks promoted so far, in order, and how many auto blocks there are.
     pub promotions: Vec<Promotion>,
+    auto_blocks: usize,
     scratch: Vec<u32>,
     queue: Vec<u32>,
 }
@@ -118,6 +119,7 @@ impl Ties {
             f_contact: vec![[0.0; 2]; nn],
             group_f: vec![[0.0; 2]; nn],
             at,
+            auto_blocks: auto_start.windows(2).filter(|w| w[1] > w[0]).count(),
             auto_start,
             auto_joints,
             ..Default::default()
@@ -152,11 +154,13 @@ impl Ties {
         s
     }
 
-    /// Sums the node forces `f` of every tied group once, into [`Self::group_f`] at its
-    /// root (the order of [`Self::group_force`]); chunks of roots on the team.
-    pub fn sum_groups(&mut self, f: &[[f64; 2]]) {
+    /// Sums the node forces of every tied group once, into [`Self::group_f`] at its root
+    /// (the order of [`Self::group_force`]): those of the selective mass's gather when it
+    /// ran (`f`), else this one's own; chunks of roots on the team.
+    pub fn sum_groups(&mut self, f: Option<&[[f64; 2]]>) {
         let mut out = std::mem::take(&mut self.group_f);
         let this = &*self;
+        let f = f.unwrap_or(&this.f);
         super::team::for_each_chunk((super::team::Chunks::new(&mut out, CHUNK),), |c, (g,)| {
             for (k, gk) in g.iter_mut().enumerate() {
                 let i = c * CHUNK + k;
@@ -267,8 +271,7 @@ impl Ties {
 
     /// Auto blocks promoted so far, and auto blocks in all.
     pub fn promoted(&self) -> (usize, usize) {
-        let all = (self.auto_start.windows(2)).filter(|w| w[1] > w[0]).count();
-        (self.promotions.len(), all)
+        (self.promotions.len(), self.auto_blocks)
     }
 
     /// Makes the dormant elements at node `n` intrinsic (a support now holds it, so it

@@ -32,6 +32,30 @@ pub fn block(
     BlockSpec::new(name, outline, solid, fidelity, mesher, 0.1)
 }
 
+/// A bar `"bar"` 1 m × 0.05 m of solid `"s"` (E = 1 GPa, ν = 0, ρ = 1000 kg/m³), on an
+/// `nx` × `ny` grid, with nothing holding it.
+pub fn bar(fidelity: Fidelity, nx: usize, ny: usize) -> ModelBuilder {
+    let mut b = ModelBuilder::new();
+    b.solid(solid("s", 1e9, 0.0, 1000.0));
+    b.block(block(
+        "bar",
+        Polygon::rectangle(0.0, 0.0, 1.0, 0.05),
+        "s",
+        fidelity,
+        Mesher::Grid { nx, ny },
+    ));
+    b
+}
+
+/// `f` run on a pool of `threads` threads.
+pub fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
 pub fn on(body: &str) -> Selector {
     Selector {
         body: Some(body.into()),

@@ -103,15 +103,7 @@ fn rigid_rotation_is_stress_free() {
 /// A fixed–free bar 1 m × 0.05 m (E = 1 GPa, ν = 0, ρ = 1000 kg/m³, 40 × 2 grid), held
 /// at its left end, with one free phase of 1 s and the joint penalty `penalty` × E.
 fn fixed_free_bar(fidelity: Fidelity, penalty: f64) -> ModelBuilder {
-    let mut b = ModelBuilder::new();
-    b.solid(solid("s", 1e9, 0.0, 1000.0));
-    b.block(block(
-        "bar",
-        Polygon::rectangle(0.0, 0.0, 1.0, 0.05),
-        "s",
-        fidelity,
-        Mesher::Grid { nx: 40, ny: 2 },
-    ));
+    let mut b = bar(fidelity, 40, 2);
     b.support(hold(side("bar", Side::Left)));
     b.phase(fdem::model::builder::PhaseSpec::new("free", 1.0));
     b.numerics.penalty_factor = penalty;

@@ -1,6 +1,6 @@
 //! Blocks of fidelity auto: promoted mid-run with their state carried over.
 use super::common::*;
-use fdem::geometry::{Mesher, Polygon};
+use fdem::geometry::Mesher;
 use fdem::model::builder::{MeasureSpec, MotionSpec, PhaseSpec, Side};
 use fdem::model::{Dof, Fidelity, ModelBuilder};
 
@@ -9,15 +9,7 @@ use fdem::model::{Dof, Fidelity, ModelBuilder};
 /// with the joint penalty `penalty` × E and mass damping 2000 /s (0.6 of critical for
 /// its first mode: the pull is nearly quasi-static).
 fn pulled_bar(fidelity: Fidelity, penalty: f64) -> ModelBuilder {
-    let mut b = ModelBuilder::new();
-    b.solid(solid("s", 1e9, 0.0, 1000.0));
-    b.block(block(
-        "bar",
-        Polygon::rectangle(0.0, 0.0, 1.0, 0.05),
-        "s",
-        fidelity,
-        Mesher::Grid { nx: 20, ny: 2 },
-    ));
+    let mut b = bar(fidelity, 20, 2);
     let (duration, stretch) = (0.02, 4e-4);
     b.support(hold(side("bar", Side::Left)));
     b.support(MotionSpec {
@@ -197,11 +189,7 @@ fn auto_needs_a_strength_and_a_threshold_in_range() {
 #[test]
 fn promotion_is_bit_identical_for_any_thread_count() {
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
+        on_threads(threads, || {
             let mut b = pulled_bar(Fidelity::Auto, 10.0);
             b.blocks[0].mesher = Mesher::Grid { nx: 100, ny: 4 };
             b.numerics.selective_mass = 3.0;

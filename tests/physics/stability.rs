@@ -103,11 +103,7 @@ fn critical_step_is_reported_with_its_limit() {
 /// The stack's positions after 3000 steps on `threads` threads, the steps taken one by
 /// one (rayon's tasks) or as a run takes them (`team`: the workers kept as a team).
 fn run_with_threads(threads: usize, team: bool) -> Vec<[f64; 2]> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap();
-    pool.install(|| {
+    on_threads(threads, || {
         let mut b = ModelBuilder::new();
         b.solid(solid("s", 5e9, 0.2, 2000.0));
         b.block(block(

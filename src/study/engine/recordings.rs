@@ -2,7 +2,7 @@
 //! `run.mcap`): the order in which the crack elements of each kind first broke, and
 //! pictures of its frames.
 use super::reduce::{err, floats, RResult, Results};
-use crate::record::{read_recording, render_frame, render_frame_with, Colour, Recording, Render};
+use crate::record::{read_recording, render_frame_with, Colour, Recording, Render};
 use crate::script::named;
 use rhai::{Array, Dynamic, Engine, Map};
 use std::rc::Rc;
@@ -127,9 +127,7 @@ pub fn register(engine: &mut Engine) {
         &["r: Results", "case: int", "file: string", "at_m: number"],
         |r: &mut Results, k: i64, file: &str, at: Dynamic| -> RResult<()> {
             let at = floats(&vec![at], "render: the displacement")?[0];
-            let rec = r.recording(k)?;
-            let p = r.page_path(file)?;
-            render_frame(&rec, frame_near(&rec, at), &p).or_else(|e| err(e.to_string()))
+            render(r, k, file, Some(at), Colour::Blocks)
         },
     );
     named(
@@ -137,11 +135,9 @@ pub fn register(engine: &mut Engine) {
         "render",
         &["r: Results", "case: int", "file: string", "options: map"],
         |r: &mut Results, k: i64, file: &str, o: Map| -> RResult<()> {
-            let rec = r.recording(k)?;
-            let p = r.page_path(file)?;
-            let frame = match o.get("at_m") {
-                Some(at) => frame_near(&rec, floats(&vec![at.clone()], "render: `at_m`")?[0]),
-                None => rec.frames.len().saturating_sub(1),
+            let at = match o.get("at_m") {
+                Some(at) => Some(floats(&vec![at.clone()], "render: `at_m`")?[0]),
+                None => None,
             };
             let colour = match o.get("colour") {
                 Some(c) => {
@@ -152,11 +148,7 @@ pub fn register(engine: &mut Engine) {
                 }
                 None => Colour::Blocks,
             };
-            let look = Render {
-                colour,
-                ..Render::default()
-            };
-            render_frame_with(&rec, frame, &p, look).or_else(|e| err(e.to_string()))
+            render(r, k, file, at, colour)
         },
     );
     named(
@@ -164,10 +156,23 @@ pub fn register(engine: &mut Engine) {
         "render",
         &["r: Results", "case: int", "file: string"],
         |r: &mut Results, k: i64, file: &str| -> RResult<()> {
-            let rec = r.recording(k)?;
-            let p = r.page_path(file)?;
-            let last = rec.frames.len().saturating_sub(1);
-            render_frame(&rec, last, &p).or_else(|e| err(e.to_string()))
+            render(r, k, file, None, Colour::Blocks)
         },
     );
+}
+
+/// Draws case `k`'s frame nearest to the top displacement `at` (m), or its last frame,
+/// into the page's `file`, coloured by `colour`.
+fn render(r: &mut Results, k: i64, file: &str, at: Option<f64>, colour: Colour) -> RResult<()> {
+    let rec = r.recording(k)?;
+    let p = r.page_path(file)?;
+    let frame = match at {
+        Some(at) => frame_near(&rec, at),
+        None => rec.frames.len().saturating_sub(1),
+    };
+    let look = Render {
+        colour,
+        ..Render::default()
+    };
+    render_frame_with(&rec, frame, &p, look).or_else(|e| err(e.to_string()))
 }
