@@ -63,7 +63,17 @@ pub fn check_report(name: &str, sim: &Simulation, timed: Option<(f64, u64)>) -> 
         .iter()
         .filter(|b| b.fidelity == crate::model::Fidelity::Auto)
         .count();
-    let auto = if auto > 0 {
+    let early = sim.unpromoted_dt();
+    let auto = if auto > 0 && !early.is_empty() {
+        let fewer: f64 = (m.phases.iter().zip(&early))
+            .map(|(p, dt)| (p.duration / dt).ceil())
+            .sum();
+        format!(
+            "\n{name}: {auto} of {} blocks of fidelity auto (elastic until promoted near their strength): Δt is the elastic blocks' until the first promotion and full fidelity's after it, so the run takes between {fewer:.3e} steps (about {:.0} s, if no block is promoted) and the steps above (a step costs about the same at either fidelity)",
+            m.bodies.len(),
+            seconds * fewer / steps
+        )
+    } else if auto > 0 {
         format!(
             "\n{name}: {auto} of {} blocks of fidelity auto (elastic until promoted near their strength): Δt and the steps are those of full fidelity, and so is the cost of a step within about 10 % (studies/auto_fidelity.rhai), so the estimate holds for both",
             m.bodies.len()
@@ -73,7 +83,7 @@ pub fn check_report(name: &str, sim: &Simulation, timed: Option<(f64, u64)>) -> 
     };
     format!(
         "{name}: {} blocks, {} nodes, {} triangles, {inside} crack elements in units, {between} bonded joints\n\
-         {name}: dt = {:.3e} s = {:.2} dt_crit (triangles {:.3e} s, with crack elements {:.3e} s, contact {:.3e} s; limited by {}{}{})\n\
+         {name}: dt = {:.3e} s = {:.2} dt_crit (triangles {:.3e} s, with crack elements {:.3e} s, contact {:.3e} s; limited by {}{}{}{})\n\
          {name}: {} phases, {:.4} s simulated = {:.3e} steps; about {:.0} s on {} threads ({basis}, and a script that stops the push at collapse shorter){auto}",
         m.bodies.len(),
         m.nodes.len(),
@@ -86,6 +96,7 @@ pub fn check_report(name: &str, sim: &Simulation, timed: Option<(f64, u64)>) -> 
         l.limited_by,
         l.capped_note(),
         sim.later_phase_steps(),
+        sim.unpromoted_note(),
         m.phases.len(),
         duration,
         steps,

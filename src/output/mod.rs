@@ -78,6 +78,8 @@ fn auto_fidelity(r: &RunResult) -> serde_json::Value {
         "promoted": r.promotions.len(),
         "promotions": r.promotions,
         "over_time": over_time,
+        "dt_unpromoted_per_phase_s": r.unpromoted_dt,
+        "step_change": r.step_change,
     })
 }
 

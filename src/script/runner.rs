@@ -361,13 +361,14 @@ impl Context {
         );
         if !self.opts.quiet {
             eprintln!(
-                "{name}: {n} nodes, {t} triangles, {j} crack elements; dt = {:.3e} s ({:.2} of dt_crit {:.3e} s, limited by {}{}{}); {:.0} steps",
+                "{name}: {n} nodes, {t} triangles, {j} crack elements; dt = {:.3e} s ({:.2} of dt_crit {:.3e} s, limited by {}{}{}{}); {:.0} steps",
                 sim.dt,
                 sim.dt / sim.limit.dt_crit,
                 sim.limit.dt_crit,
                 sim.limit.limited_by,
                 sim.limit.capped_note(),
                 sim.later_phase_steps(),
+                sim.unpromoted_note(),
                 sim.planned_steps()
             );
         }

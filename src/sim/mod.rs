@@ -19,6 +19,7 @@ mod step;
 mod team;
 mod ties;
 mod timestep;
+mod unpromoted;
 
 pub use arrays::Arrays;
 pub use checks::{sliver_warning, INERTIA_RATIO};
@@ -32,3 +33,4 @@ pub use sink::{Frame, FrameRate, Row, RunOptions, Sink, Status};
 pub use state::State;
 pub use ties::Promotion;
 pub use timestep::{CappedContact, StepLimit};
+pub use unpromoted::StepChange;

@@ -61,6 +61,10 @@ pub struct RunResult {
     /// Blocks of fidelity `Auto`, and those promoted to fracturable, in order.
     pub auto_blocks: usize,
     pub promotions: Vec<super::Promotion>,
+    /// Δt of each phase before the first promotion, where it was longer than full
+    /// fidelity's (empty otherwise), and when the run changed to full fidelity's.
+    pub unpromoted_dt: Vec<f64>,
+    pub step_change: Option<super::StepChange>,
     /// Contact pairs in the last broad-phase list, and how many detections ran.
     pub contact_pairs: usize,
     pub detections: u64,

@@ -71,7 +71,8 @@ impl Simulation {
         if let Some(s) = self.loading.phase_start.get_mut(p) {
             *s = self.state.time;
         }
-        if let Some(l) = self.phase_limits.get(p) {
+        self.phase = p;
+        if let Some(l) = self.limits_now().get(p) {
             (self.limit, self.dt) = (l.clone(), l.dt);
         }
         for m in &phase.motions {
@@ -88,6 +89,8 @@ impl Simulation {
         self.loading.list_histories();
         let (m, a) = (&*self.model, &self.arrays);
         self.contacts.set_inertia(m, a, &self.loading.prescribed);
+        // a support that made a dormant element intrinsic ends the unpromoted step
+        self.follow_promotions();
     }
 
     fn measure_values(&self, reaction_sum: &[f64], window: u64) -> Vec<f64> {
@@ -179,6 +182,8 @@ impl Simulation {
             inserted: 0,
             auto_blocks: self.ties.promoted().1,
             promotions: vec![],
+            unpromoted_dt: self.unpromoted_dt(),
+            step_change: None,
             contact_pairs: 0,
             detections: 0,
             phase_stops: vec![],
@@ -282,15 +287,18 @@ impl Runner<'_> {
             sim.start_phase(pi);
             let t0 = sim.state.time;
             let from: Vec<f64> = sim.loading.load_factor.clone();
-            let steps = (phase.duration / sim.dt).ceil() as u64;
-            let every = (steps / model.numerics.samples_per_phase.max(1) as u64).max(1);
+            let mut steps = (phase.duration / sim.dt).ceil() as u64;
+            let mut every = (steps / model.numerics.samples_per_phase.max(1) as u64).max(1);
+            let (mut k, mut since_row) = (0, 0);
             let mut w = Window {
                 sums: vec![0.0; nm],
                 steps: 0,
                 peak: vec![0.0_f64; nm],
                 rows: 0,
             };
-            for k in 1..=steps {
+            while k < steps {
+                k += 1;
+                since_row += 1;
                 sim.ramp(phase, sim.state.time - t0, &from);
                 // the interrupt flag is looked at every 64 steps, so a run stops within
                 // milliseconds even between curve rows
@@ -310,7 +318,15 @@ impl Runner<'_> {
                     let t = sim.state.time + 0.5 * sim.dt;
                     sim.loading.follow_histories(&model, t);
                 }
+                let dt = sim.dt;
                 let res = sim.step();
+                if sim.dt != dt {
+                    // the step changed (the first promotion): the phase keeps its end time
+                    // and its rows their spacing in time
+                    let left = t0 + phase.duration - sim.state.time;
+                    steps = k + (left / sim.dt).ceil().max(0.0) as u64;
+                    every = ((every as f64 * dt / sim.dt).round() as u64).max(1);
+                }
                 for (j, m) in model.measures.iter().enumerate() {
                     if let MeasureKind::Reaction(nodes, d) = &m.kind {
                         w.sums[j] += nodes
@@ -324,7 +340,8 @@ impl Runner<'_> {
                     self.stop(sim, EndState::Unstable(reason), pi, &w);
                     break 'phases;
                 }
-                if k % every == 0 || k == steps {
+                if since_row >= every || k == steps {
+                    since_row = 0;
                     let s = sim.sample(pi, &w.sums, w.steps);
                     if let Some(reason) = sim.passive_work_violation(&s.energy) {
                         self.end = EndState::Unstable(reason);
@@ -409,6 +426,8 @@ impl Runner<'_> {
             inserted: sim.state.inserted_count(),
             auto_blocks: sim.ties.promoted().1,
             promotions: sim.ties.promotions.clone(),
+            unpromoted_dt: sim.unpromoted_dt(),
+            step_change: sim.step_change,
             contact_pairs: sim.contact_pairs(),
             detections: sim.detections(),
             phase_stops: std::mem::take(&mut self.phase_stops),

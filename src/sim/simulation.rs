@@ -59,6 +59,20 @@ pub struct Simulation {
     pub limit: StepLimit,
     /// The step limit of every phase, from the directions each holds.
     pub phase_limits: Vec<StepLimit>,
+    /// The step limit of every phase while no auto block has been promoted, where it is
+    /// longer: dormant crack elements carry nothing and tied copies move as one, so the
+    /// auto blocks set the step as elastic blocks do. It holds until [`Self::step_change`]
+    /// ([`Self::follow_promotions`]).
+    pub unpromoted_limits: Option<Vec<StepLimit>>,
+    /// The phase running now.
+    pub(crate) phase: usize,
+    /// Δt of the last step's position update (s): a step's velocity update spans half of
+    /// it and half of its own ([`Self::kick_step`]).
+    pub(crate) dt_last: f64,
+    /// While set, the step bounds keep dormant elements dormant and tied copies as one.
+    pub(crate) bound_unpromoted: bool,
+    /// When the step changed at the first woken element, if it did.
+    pub step_change: Option<super::unpromoted::StepChange>,
     /// Per-stage wall time, off unless [`Simulation::time_stages`] turned it on.
     pub(crate) clock: Option<StageClock>,
     /// Tied node groups of the crack elements inserted on demand.
@@ -92,14 +106,21 @@ impl Simulation {
             dt: 0.0,
             limit: Default::default(),
             phase_limits: vec![],
+            unpromoted_limits: None,
+            phase: 0,
+            dt_last: 0.0,
+            bound_unpromoted: false,
+            step_change: None,
             clock: None,
             model: model.clone(),
         };
         sim.contacts
             .set_inertia(m, &sim.arrays, &sim.loading.prescribed);
-        sim.phase_limits = sim.phase_limits();
-        sim.limit = sim.phase_limits[0].clone();
+        (sim.phase_limits, sim.unpromoted_limits) = sim.step_limits();
+        sim.merge_capped();
+        sim.limit = sim.limits_now()[0].clone();
         sim.dt = sim.limit.dt;
+        sim.dt_last = sim.dt;
         let steps = sim.planned_steps();
         if !(steps <= MAX_STEPS) {
             // named by its longest phase, so that a script error can point at it

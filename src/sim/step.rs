@@ -21,6 +21,7 @@ impl Simulation {
         self.lap(2);
         self.joint_forces();
         self.insert_cracks();
+        self.follow_promotions();
         self.lap(3);
         self.contact_forces();
         self.lap(4);
@@ -63,7 +64,7 @@ impl Simulation {
     /// of the velocity update `v' = c_v v + c_f f/m`: the central difference with mass
     /// damping α solved for v'.
     fn update_coefficients(&self) -> ([f64; 2], (f64, f64)) {
-        let (dt, s) = (self.dt, self.model.numerics.mass_scaling);
+        let (dt, s) = (self.kick_step(), self.model.numerics.mass_scaling);
         let alpha = self.loading.mass_damping;
         let pull = self.loading.ground_pull();
         let g = [
@@ -104,7 +105,7 @@ impl Simulation {
         let pull = self.loading.ground_pull();
         let ground_v = self.loading.ground_velocity;
         let load = &self.loading;
-        let inv_dt = 1.0 / dt;
+        let (inv_dt, inv_kick) = (1.0 / dt, 1.0 / self.kick_step());
         let (a, c, ties, sel) = (&self.arrays, &self.contacts, &self.ties, &self.selective);
         let beta = sel.beta;
         let super::State {
@@ -189,7 +190,7 @@ impl Simulation {
                         if pres[i][d] {
                             let vn = tv[i][d] * vf;
                             // the mass damping's pull acts on free directions only
-                            rc[k][d] = m * (vn - v0[d]) * inv_dt - (f[d] - m * pull[d]);
+                            rc[k][d] = m * (vn - v0[d]) * inv_kick - (f[d] - m * pull[d]);
                             if acc.is_some() {
                                 let a_p = (vn - c_v * v0[d]) / c_f;
                                 rc[k][d] += sel.reaction_coupling(group as usize, d, m, a_p);
@@ -361,6 +362,7 @@ impl Simulation {
         e.friction += friction;
         e.contact_damping += damping;
         self.contacts.drift += 2.0 * s.vmax * dt;
+        self.dt_last = dt;
         let st = &mut self.state;
         st.vmax = s.vmax;
         st.time += dt;

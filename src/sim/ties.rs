@@ -58,6 +58,9 @@ pub(crate) struct Ties {
     /// The auto blocks promoted so far, in order, and how many auto blocks there are.
     pub promotions: Vec<Promotion>,
     auto_blocks: usize,
+    /// Whether any element has left the dormant state (inserted, promoted, or made
+    /// intrinsic at a support).
+    pub woke: bool,
     scratch: Vec<u32>,
     queue: Vec<u32>,
 }
@@ -243,6 +246,7 @@ impl Ties {
         if !st.joint_request.contains(&true) {
             return;
         }
+        self.woke = true;
         let mut seeds = vec![];
         for j in 0..st.joint_request.len() {
             if !(std::mem::take(&mut st.joint_request[j]) && st.joint_status[j] == DORMANT) {
@@ -288,6 +292,7 @@ impl Ties {
                 // at rest relative to each other: the intrinsic law starts at zero opening
                 st.joint_status[j] = INTRINSIC;
                 st.joint_intact[j] = true;
+                self.woke = true;
             }
         }
         self.wake(m, a, st, &[n]);

@@ -382,10 +382,11 @@ impl Simulation {
     fn omega_max(&mut self, with_joints: bool) -> f64 {
         let (state, contacts) = (self.state.clone(), self.contacts.clone());
         let groups = self.selective.clone();
-        // any dormant crack element may be inserted: the bound counts them as intrinsic
+        // any dormant crack element may be inserted: the bound counts them as intrinsic,
+        // unless it is the bound until the first one wakes
         let st = &mut self.state;
         for (s, i) in st.joint_status.iter_mut().zip(&mut st.joint_intact) {
-            if matches!(*s, super::ties::DORMANT | super::ties::WAITING) {
+            if matches!(*s, super::ties::DORMANT | super::ties::WAITING) && !self.bound_unpromoted {
                 (*s, *i) = (super::ties::INTRINSIC, true);
             }
         }
@@ -443,6 +444,14 @@ impl Simulation {
                 r
             })
             .collect();
+        // with tied copies the start is their groups' mass-weighted mean
+        let tied = s.bound_unpromoted && s.ties.on && !s.selective.on;
+        if tied {
+            let mu: Vec<[f64; 2]> = (u.iter().zip(&s.arrays.mass))
+                .map(|(p, &m)| [m * p[0], m * p[1]])
+                .collect();
+            s.tied_update(&mu, &mut u);
+        }
         let (mut lambda, mut prev, mut calm) = (0.0, 0.0, 0);
         for _ in 0..300 {
             let umax = u
@@ -475,6 +484,19 @@ impl Simulation {
                 let a = &s.arrays;
                 s.selective
                     .solve((&ku, &a.inv_mass, &a.mass), &prescribed, &mut u);
+            } else if tied {
+                // u ← M⁻¹ K u of the tied system: a group moves as one
+                let mut ku = vec![[0.0; 2]; nn];
+                for i in 0..nn {
+                    for d in 0..2 {
+                        if free(i, d) {
+                            ku[i][d] = -(f[i][d] - f0[i][d]) * umax / eps;
+                            uku += u[i][d] * ku[i][d];
+                            umu += u[i][d] * u[i][d] * s.arrays.mass[i];
+                        }
+                    }
+                }
+                s.tied_update(&ku, &mut u);
             } else {
                 for i in 0..nn {
                     for d in 0..2 {

@@ -1,8 +1,8 @@
 //! Blocks of fidelity auto: promoted mid-run with their state carried over.
 use super::common::*;
 use fdem::geometry::Mesher;
-use fdem::model::builder::{MeasureSpec, MotionSpec, PhaseSpec, Side};
-use fdem::model::{Dof, Fidelity, ModelBuilder};
+use fdem::model::builder::{LoadSpec, MeasureSpec, MotionSpec, PhaseSpec, Side};
+use fdem::model::{Dof, Fidelity, LoadRamp, ModelBuilder};
 
 /// A bar 1 m × 0.05 m (E = 1 GPa, ν = 0, ρ = 1000 kg/m³, ft = 1 MPa, 20 × 2 grid) held
 /// at its left end and pulled at its right end by 0.36 mm (0.36 ft) in 20 ms,
@@ -43,6 +43,18 @@ fn run(f: Fidelity, penalty: f64) -> fdem::sim::RunResult {
 fn force(r: &fdem::sim::RunResult) -> Vec<f64> {
     let k = r.measures.iter().position(|m| m == "force_N").unwrap();
     r.samples.iter().map(|s| s.values[k]).collect()
+}
+
+/// The force of run `r` at time `t`, linear between its rows.
+fn force_at(r: &fdem::sim::RunResult, t: f64) -> f64 {
+    let (f, s) = (force(r), &r.samples);
+    let k = s
+        .iter()
+        .position(|s| s.time >= t)
+        .unwrap_or(s.len() - 1)
+        .max(1);
+    let (t0, t1) = (s[k - 1].time, s[k].time);
+    f[k - 1] + (f[k] - f[k - 1]) * ((t - t0) / (t1 - t0)).clamp(0.0, 1.0)
 }
 
 /// At the default penalty 10 E the crack elements make the fracturable bar softer than
@@ -118,7 +130,9 @@ fn a_promoted_bar_keeps_its_force_and_takes_the_fracturable_slope() {
 /// each crack element starts with the traction its triangles carried, so the force does
 /// not jump at the promotion, and the energy ledger still balances (measured: 0.05 % of the
 /// peak at most, energy error 2e-5; at this penalty an element started at zero traction
-/// passes too, which the test above does not let through).
+/// passes too, which the test above does not let through). The rows are compared at the
+/// same times (the crack elements at the held ends stay intrinsic, so they set Δt before
+/// the promotion too, but less of it than all of them).
 #[test]
 fn a_bar_promoted_mid_run_follows_the_fracturable_bar() {
     let (full, auto) = (
@@ -136,19 +150,117 @@ fn a_bar_promoted_mid_run_follows_the_fracturable_bar() {
         p.ratio
     );
     assert!((p.ratio - 0.2).abs() < 0.02, "{p:?}");
-    let (a, b) = (force(&auto), force(&full));
-    assert_eq!(a.len(), b.len());
+    let b = force(&full);
     let peak = b.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let worst = a
-        .iter()
-        .zip(&b)
-        .map(|(x, y)| (x - y).abs() / peak)
+    let worst = (auto.samples.iter().zip(force(&auto)))
+        .map(|(s, x)| (x - force_at(&full, s.time)).abs() / peak)
         .fold(0.0, f64::max);
     // the continuum's E A / L times the end's travel, v (T − ramp/2) = 0.36 mm
     assert!(
         (peak / (1e9 * 0.005 * 3.6e-4) - 1.0).abs() < 0.05,
         "peak {peak} N"
     );
+    assert!(
+        worst < 0.01,
+        "largest difference {:.3} % of the peak",
+        100.0 * worst
+    );
+    assert!(
+        auto.energy_error() < 0.01,
+        "energy error {}",
+        auto.energy_error()
+    );
+}
+
+/// A free bar (no supports) stretched by equal and opposite end pressures that rise to
+/// 0.36 ft in 20 ms (mass damping 2000 /s), penalty 1000 E. Until its promotion at 0.2 ft
+/// the auto bar steps at the elastic bar's Δt (the bound of its tied copies is the
+/// continuum's within 0.5 %, measured 0.09 %; the copies' bound without the ties is a
+/// lone triangle's, far shorter), more than 3 × the fracturable bar's (measured 33 ×),
+/// and from the step of
+/// its promotion at the fracturable bar's (the velocity update of that step spans the
+/// mean of the two). Its elongation follows the fracturable bar's within 1 % of the
+/// largest at every row (compared at the same times; measured 0.055 %) and its energy
+/// balances.
+#[test]
+fn an_unpromoted_bar_takes_the_elastic_step_and_the_full_one_at_promotion() {
+    let free_bar = |f: Fidelity| {
+        let mut b = bar(f, 20, 2);
+        let sigma = 0.36 * b.solids[0].crack.ft;
+        let mut pull = PhaseSpec::new("pull", 0.02);
+        for s in [Side::Left, Side::Right] {
+            let on = side("bar", s);
+            let l = b.load(
+                LoadSpec::Pressure {
+                    on,
+                    pressure: -sigma,
+                },
+                0.0,
+            );
+            pull.ramps.push(LoadRamp {
+                load: l,
+                to: 1.0,
+                over: 0.02,
+            });
+        }
+        pull.mass_damping = 2000.0;
+        b.phase(pull);
+        for (name, s) in [("left_m", Side::Left), ("right_m", Side::Right)] {
+            b.measure(name, MeasureSpec::Displacement(side("bar", s), 0));
+        }
+        b.numerics.penalty_factor = 1000.0;
+        b.numerics.promote_at = 0.2;
+        b.numerics.samples_per_phase = 200;
+        let mut s = sim(&b);
+        let r = s.run(&mut ());
+        assert_eq!(r.end, fdem::sim::EndState::Completed);
+        r
+    };
+    let (full, auto, elastic) = (
+        free_bar(Fidelity::Fracturable),
+        free_bar(Fidelity::Auto),
+        free_bar(Fidelity::Elastic),
+    );
+    assert_eq!(auto.promotions.len(), 1, "{:?}", auto.promotions);
+    let change = auto.step_change.expect("the step changes at the promotion");
+    assert!(
+        (auto.unpromoted_dt[0] / elastic.limit.dt - 1.0).abs() < 5e-3,
+        "unpromoted Δt {:.4e} s, the elastic bar's {:.4e} s",
+        auto.unpromoted_dt[0],
+        elastic.limit.dt
+    );
+    assert!(
+        change.dt_before_s == auto.unpromoted_dt[0]
+            && change.dt_before_s > 3.0 * change.dt_after_s
+            && change.dt_after_s == full.limit.dt,
+        "{change:?}, the fracturable bar's Δt {:.4e} s",
+        full.limit.dt
+    );
+    assert_eq!(change.step, auto.promotions[0].step);
+    assert!(full.step_change.is_none() && full.unpromoted_dt.is_empty());
+    let stretch =
+        |r: &fdem::sim::RunResult, k: usize| r.samples[k].values[1] - r.samples[k].values[0];
+    let at = |r: &fdem::sim::RunResult, t: f64| {
+        let s = &r.samples;
+        let k = s
+            .iter()
+            .position(|s| s.time >= t)
+            .unwrap_or(s.len() - 1)
+            .max(1);
+        let w = ((t - s[k - 1].time) / (s[k].time - s[k - 1].time)).clamp(0.0, 1.0);
+        stretch(r, k - 1) + (stretch(r, k) - stretch(r, k - 1)) * w
+    };
+    let peak = (0..full.samples.len())
+        .map(|k| stretch(&full, k))
+        .fold(0.0, f64::max);
+    // E = 1 GPa, L = 1 m: 0.36 MPa stretches the bar by 0.36 mm
+    assert!(
+        (peak / 3.6e-4 - 1.0).abs() < 0.05,
+        "peak elongation {peak} m"
+    );
+    let worst = (0..auto.samples.len())
+        .map(|k| (stretch(&auto, k) - at(&full, auto.samples[k].time)).abs() / peak)
+        .fold(0.0, f64::max);
     assert!(
         worst < 0.01,
         "largest difference {:.3} % of the peak",
