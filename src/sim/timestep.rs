@@ -199,7 +199,8 @@ impl Simulation {
         let mut bounds = self.contact_bounds();
         let touching = self.solid_pairs_touching();
         let mut capped = vec![];
-        if self.model.numerics.cap_contact_penalty {
+        // the unpromoted step keeps full fidelity's penalties: contact answers alike
+        if self.model.numerics.cap_contact_penalty && !self.bound_unpromoted {
             for (k, b) in bounds.iter_mut().enumerate() {
                 // the bound goes as 1/sqrt(p): p · (b/Δt)² puts it at Δt
                 let factor = (*b / dt_elements).powi(2);

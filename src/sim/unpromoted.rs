@@ -6,49 +6,40 @@
 //! until the first element wakes, then the step of full fidelity for the rest of the run;
 //! the step whose position update changes Δt gives its velocity update the mean of the
 //! two, `v⁺ = v⁻ + a (Δt_old + Δt_new)/2`, the central difference on uneven steps.
+//!
+//! The contact penalties are those full fidelity would have (capped against its step,
+//! not the longer one), so contact may bound the longer step: a softer contact would
+//! change the answer (the seismic wall's drift at 0.3 g grew 16 × with its penalty
+//! × 0.12, `docs/method.md`).
 use super::{Simulation, StepLimit};
 use crate::model::Fidelity;
 
 impl Simulation {
     /// The phases' step limits ([`Self::phase_limits`]) and, where a scene has auto
     /// blocks, no selective mass and no Δt of its own, those with every dormant element
-    /// dormant and tied copies as one, if the step they allow is longer by more than
-    /// 0.1 % (else `None`, and the contact penalties as full fidelity alone sets them).
+    /// dormant and tied copies as one (at the contact penalties full fidelity set), if
+    /// the step they allow is longer by more than 0.1 % (else `None`).
     pub(crate) fn step_limits(&mut self) -> (Vec<StepLimit>, Option<Vec<StepLimit>>) {
         let m = self.model.clone();
         let auto = m.bodies.iter().any(|b| b.fidelity == Fidelity::Auto);
         let plain = !(m.numerics.selective_auto || self.selective.on || m.numerics.dt.is_some());
+        let full = self.phase_limits();
         if !(self.ties.on && auto && plain) {
-            return (self.phase_limits(), None);
+            return (full, None);
         }
-        let laws = self.contacts.laws.clone();
         self.bound_unpromoted = true;
         let early = self.phase_limits();
         self.bound_unpromoted = false;
-        let full = self.phase_limits();
-        if early.iter().zip(&full).any(|(e, f)| e.dt > 1.001 * f.dt) {
-            (full, Some(early))
-        } else {
-            self.contacts.laws = laws;
-            (self.phase_limits(), None)
-        }
+        let longer = early.iter().zip(&full).any(|(e, f)| e.dt > 1.001 * f.dt);
+        (full, longer.then_some(early))
     }
 
-    /// Gives every limit, both before and after a promotion, the contact penalties that
-    /// both passes lowered (the factors of one pair multiply): the run keeps one set.
+    /// Gives the unpromoted limits the note of the contact penalties full fidelity
+    /// lowered: the run keeps one set.
     pub(crate) fn merge_capped(&mut self) {
-        let Some(early) = &mut self.unpromoted_limits else {
-            return;
-        };
-        let mut capped = early.first().map(|l| l.capped.clone()).unwrap_or_default();
-        for c in self.phase_limits.first().map_or(&[][..], |l| &l.capped[..]) {
-            match capped.iter_mut().find(|p| p.solids == c.solids) {
-                Some(p) => p.factor *= c.factor,
-                None => capped.push(c.clone()),
-            }
-        }
-        for l in early.iter_mut().chain(self.phase_limits.iter_mut()) {
-            l.capped.clone_from(&capped);
+        let capped = self.phase_limits.first().map(|l| l.capped.clone());
+        for l in self.unpromoted_limits.iter_mut().flatten() {
+            l.capped.clone_from(capped.as_ref().unwrap_or(&vec![]));
         }
     }
 

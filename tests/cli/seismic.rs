@@ -175,3 +175,56 @@ s.run();
     let t = stop["time_s"].as_f64().unwrap();
     assert!((t / (0.5 / 9.80665) - 1.0).abs() < 0.05, "stopped at {t} s");
 }
+
+/// The seismic wall with `fidelity: "auto"` stones steps, until a stone is promoted, at
+/// the longest Δt the scene allows with full fidelity's contact penalties (contact bounds
+/// it, the elastic stones would allow 3 × more), then at the fracturable wall's: `fdem
+/// check` says both, and neither lowers the contact penalty (elastic stones, whose own
+/// step is 3 × longer, get it × 0.12, which changes the drift; `docs/method.md`).
+#[test]
+fn auto_stones_keep_full_fidelitys_contact_and_take_its_step_when_promoted() {
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let script = root.join("scripts/seismic_wall.rhai");
+    let out = std::env::temp_dir().join(format!("fdem-cli-{}-auto-seismic", std::process::id()));
+    let check = |fidelity: &str| {
+        let o = super::run_fdem([
+            "check",
+            script.to_str().unwrap(),
+            "--set",
+            &format!("fidelity=\"{fidelity}\""),
+            "--set",
+            "rrd=false",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = format!(
+            "{}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        text.lines()
+            .find(|l| l.contains(": dt = "))
+            .unwrap()
+            .to_string()
+    };
+    let number_after = |line: &str, key: &str| -> f64 {
+        let rest = &line[line.find(key).unwrap_or_else(|| panic!("{key} in {line}")) + key.len()..];
+        rest.split_whitespace().next().unwrap().parse().unwrap()
+    };
+    let (auto, full, elastic) = (check("auto"), check("fracturable"), check("elastic"));
+    let full_dt = number_after(&full, "dt = ");
+    assert!(
+        auto.contains("limited by contact; until the first promotion (then dt = "),
+        "{auto}"
+    );
+    assert_eq!(
+        number_after(&auto, "(then dt = "),
+        full_dt,
+        "{auto}\n{full}"
+    );
+    let ratio = number_after(&auto, "dt = ") / full_dt;
+    assert!((1.0..1.1).contains(&ratio), "{ratio}: {auto}\n{full}");
+    assert!(!auto.contains("contact penalty lowered"), "{auto}");
+    assert!(elastic.contains("contact penalty lowered"), "{elastic}");
+}
