@@ -9,7 +9,7 @@
 //!
 //! The contact penalties are those full fidelity would have (capped against its step,
 //! not the longer one), so contact may bound the longer step: a softer contact would
-//! change the answer (the seismic wall's drift at 0.3 g grew 16 × with its penalty
+//! change the answer (the seismic wall's drift at 0.3 g grew 15 × with its penalty
 //! × 0.12, `docs/method.md`).
 use super::{Simulation, StepLimit};
 use crate::model::Fidelity;

@@ -422,6 +422,7 @@ fn fdems_own_studies_declare_and_build() {
         ("validation", 27, 4),
         ("speed_accuracy", 45, 3),
         ("restraint_stiffness", 21, 2),
+        ("auto_seismic", 11, 1),
     ];
     for (name, cases, scenes) in studies {
         let file = root.join("studies").join(format!("{name}.rhai"));
