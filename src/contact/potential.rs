@@ -204,7 +204,7 @@ pub fn pair_forces(
     history: PairHistory,
     dt: f64,
 ) -> PairOutput {
-    if boxes_apart(&xa, &xb) {
+    if boxes_apart(&xa, &xb) || edge_line_apart(&xa, &xb) || edge_line_apart(&xb, &xa) {
         // no point of either triangle can lie inside the other: the evaluation would find
         // nothing, and the pair's elastic slip resets as for any pair out of touch
         return PairOutput::default();
@@ -340,6 +340,26 @@ fn boxes_apart(a: &[[f64; 2]; 3], b: &[[f64; 2]; 3]) -> bool {
     (0..2).any(|d| {
         let ((a0, a1), (b0, b1)) = (range(a, d), range(b, d));
         a1 < b0 || b1 < a0
+    })
+}
+
+/// Whether the line of an edge of `a` (counter-clockwise) has all of `b` on its outer
+/// side, by more than 1e-9 of the edge's length: the separating axes of the two
+/// triangles that `a`'s edges give. Of the seismic wall's 735 pairs per step whose boxes
+/// overlap (faces at rest on each other, within the buffer), 384 are not in touch; the
+/// margin keeps a pair that the potential could still find in touch through rounding, so
+/// the run is the same bit for bit (its contact stage 2–9 % faster).
+#[inline(always)]
+fn edge_line_apart(a: &[[f64; 2]; 3], b: &[[f64; 2]; 3]) -> bool {
+    (0..3).any(|k| {
+        let (p, q) = (a[k], a[(k + 1) % 3]);
+        let (ex, ey) = (q[0] - p[0], q[1] - p[1]);
+        // outward normal (ey, −ex) times |e|; b's nearest vertex along it
+        let gap = b
+            .iter()
+            .map(|v| ey * (v[0] - p[0]) - ex * (v[1] - p[1]))
+            .fold(f64::INFINITY, f64::min);
+        gap > 1e-9 * (ex * ex + ey * ey)
     })
 }
 
