@@ -174,13 +174,14 @@ fn a_bar_promoted_mid_run_follows_the_fracturable_bar() {
 
 /// A free bar (no supports) stretched by equal and opposite end pressures that rise to
 /// 0.36 ft in 20 ms (mass damping 2000 /s), penalty 1000 E. Until its promotion at 0.2 ft
-/// the auto bar steps at the elastic bar's Δt (the bound of its tied copies is the
-/// continuum's within 0.5 %, measured 0.09 %; the copies' bound without the ties is a
-/// lone triangle's, far shorter), more than 3 × the fracturable bar's (measured 33 ×),
-/// and from the step of
+/// the auto bar's elements bound the step as the elastic bar's do (the bound of its tied
+/// copies is the continuum's within 0.5 %, measured 0.09 %; without the ties it would be
+/// a lone triangle's, far shorter), and its own contact bound at full fidelity's penalty
+/// (the elastic bar's cap lowers it; auto keeps full fidelity's), so it steps more than
+/// 3 × longer than the fracturable bar (measured 12 ×, contact-bound), and from the step of
 /// its promotion at the fracturable bar's (the velocity update of that step spans the
 /// mean of the two). Its elongation follows the fracturable bar's within 1 % of the
-/// largest at every row (compared at the same times; measured 0.055 %) and its energy
+/// largest at every row (compared at the same times; measured 0.11 %) and its energy
 /// balances.
 #[test]
 fn an_unpromoted_bar_takes_the_elastic_step_and_the_full_one_at_promotion() {
@@ -212,23 +213,34 @@ fn an_unpromoted_bar_takes_the_elastic_step_and_the_full_one_at_promotion() {
         b.numerics.promote_at = 0.2;
         b.numerics.samples_per_phase = 200;
         let mut s = sim(&b);
+        let bounds = (s.limit.clone(), s.unpromoted_limits.clone());
         let r = s.run(&mut ());
         assert_eq!(r.end, fdem::sim::EndState::Completed);
-        r
+        (r, bounds)
     };
-    let (full, auto, elastic) = (
+    let ((full, full_bound), (auto, auto_bound), (_, elastic_bound)) = (
         free_bar(Fidelity::Fracturable),
         free_bar(Fidelity::Auto),
         free_bar(Fidelity::Elastic),
     );
     assert_eq!(auto.promotions.len(), 1, "{:?}", auto.promotions);
     let change = auto.step_change.expect("the step changes at the promotion");
+    let early = &auto_bound.1.expect("an unpromoted step")[0];
     assert!(
-        (auto.unpromoted_dt[0] / elastic.limit.dt - 1.0).abs() < 5e-3,
-        "unpromoted Δt {:.4e} s, the elastic bar's {:.4e} s",
-        auto.unpromoted_dt[0],
-        elastic.limit.dt
+        (early.dt_elements / elastic_bound.0.dt_elements - 1.0).abs() < 5e-3,
+        "unpromoted elements' bound {:.4e} s, the elastic bar's {:.4e} s",
+        early.dt_elements,
+        elastic_bound.0.dt_elements
     );
+    // the bar's own contact bound at full fidelity's penalty (the elastic bar's is lowered)
+    assert_eq!(early.dt_contact, full_bound.0.dt_contact);
+    assert!(elastic_bound.0.dt_contact > full_bound.0.dt_contact);
+    assert_eq!(
+        early.dt_crit,
+        early.dt_elements.min(early.dt_contact),
+        "{early:?}"
+    );
+    assert!(full_bound.1.is_none());
     assert!(
         change.dt_before_s == auto.unpromoted_dt[0]
             && change.dt_before_s > 3.0 * change.dt_after_s
