@@ -86,13 +86,20 @@ def test_a_killed_worker_loses_no_case(cluster, client, tmp_path):
     killed = []
 
     def kill_a_busy_worker():
-        # six cases of 1–2 s on two workers: at 2 s both are running one
-        busy = [w for w, keys in client.processing().items() if keys]
-        pid = client.run(os.getpid, workers=busy[:1])[busy[0]]
-        os.kill(pid, signal.SIGKILL)
-        killed.append((busy[0], client.processing()[busy[0]]))
+        # six cases of 0.3–0.8 s on two workers: the first worker seen running one from
+        # 0.3 s into the study on (the cases' length depends on the machine, so it looks
+        # every 20 ms rather than at a fixed time, which missed them all when they ran fast)
+        time.sleep(0.3)
+        for _ in range(500):
+            busy = [w for w, keys in client.processing().items() if keys]
+            if busy:
+                pid = client.run(os.getpid, workers=busy[:1])[busy[0]]
+                os.kill(pid, signal.SIGKILL)
+                killed.append((busy[0], client.processing()[busy[0]]))
+                return
+            time.sleep(0.02)
 
-    timer = threading.Timer(2.0, kill_a_busy_worker)
+    timer = threading.Thread(target=kill_a_busy_worker)
     timer.start()
     r = fdem.study(DATA / "grid.rhai", client=client, out=out, params={"duration": 2.0})
     timer.join()
