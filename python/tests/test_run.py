@@ -120,6 +120,9 @@ def test_a_long_run_releases_the_gil(tmp_path):
 
 
 def test_ctrl_c_raises_within_a_second_and_leaves_a_valid_recording(tmp_path):
+    # a process started in the background by a non-interactive shell ignores SIGINT, and
+    # Python then installs no handler: the user's Ctrl-C is what this test is about
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     rec = tmp_path / "rec.mcap"
     timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
