@@ -117,7 +117,6 @@ impl Simulation {
         sim.contacts
             .set_inertia(m, &sim.arrays, &sim.loading.prescribed);
         (sim.phase_limits, sim.unpromoted_limits) = sim.step_limits();
-        sim.merge_capped();
         sim.limit = sim.limits_now()[0].clone();
         sim.dt = sim.limit.dt;
         sim.dt_last = sim.dt;

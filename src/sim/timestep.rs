@@ -470,45 +470,34 @@ impl Simulation {
             }
             force(&mut *s, &mut f);
             let (mut uku, mut umu) = (0.0, 0.0);
-            if s.selective.on {
-                // u ← M⁻¹ K u with the groups' mass matrix, λ = uᵀKu / uᵀMu
-                let mut ku = vec![[0.0; 2]; nn];
-                for i in 0..nn {
-                    for d in 0..2 {
-                        if free(i, d) {
-                            ku[i][d] = -(f[i][d] - f0[i][d]) * umax / eps;
-                            uku += u[i][d] * ku[i][d];
-                        }
+            // K u on the free directions, λ = uᵀKu / uᵀMu
+            let mut ku = vec![[0.0; 2]; nn];
+            for i in 0..nn {
+                for d in 0..2 {
+                    if free(i, d) {
+                        ku[i][d] = -(f[i][d] - f0[i][d]) * umax / eps;
+                        uku += u[i][d] * ku[i][d];
+                        umu += u[i][d] * u[i][d] * s.arrays.mass[i];
                     }
                 }
+            }
+            if s.selective.on {
+                // u ← M⁻¹ K u with the groups' mass matrix
                 umu = s.selective.norm2(&u, &s.arrays.mass);
                 let a = &s.arrays;
                 s.selective
                     .solve((&ku, &a.inv_mass, &a.mass), &prescribed, &mut u);
             } else if tied {
                 // u ← M⁻¹ K u of the tied system: a group moves as one
-                let mut ku = vec![[0.0; 2]; nn];
-                for i in 0..nn {
-                    for d in 0..2 {
-                        if free(i, d) {
-                            ku[i][d] = -(f[i][d] - f0[i][d]) * umax / eps;
-                            uku += u[i][d] * ku[i][d];
-                            umu += u[i][d] * u[i][d] * s.arrays.mass[i];
-                        }
-                    }
-                }
                 s.tied_update(&ku, &mut u);
             } else {
                 for i in 0..nn {
                     for d in 0..2 {
-                        if free(i, d) {
-                            let ku = -(f[i][d] - f0[i][d]) * umax / eps;
-                            uku += u[i][d] * ku;
-                            umu += u[i][d] * u[i][d] * s.arrays.mass[i];
-                            u[i][d] = ku / s.arrays.mass[i];
+                        u[i][d] = if free(i, d) {
+                            ku[i][d] / s.arrays.mass[i]
                         } else {
-                            u[i][d] = 0.0;
-                        }
+                            0.0
+                        };
                     }
                 }
             }

@@ -28,19 +28,14 @@ impl Simulation {
             return (full, None);
         }
         self.bound_unpromoted = true;
-        let early = self.phase_limits();
+        let mut early = self.phase_limits();
         self.bound_unpromoted = false;
+        // the run keeps one set of penalties: those full fidelity lowered, and its note
+        for (e, f) in early.iter_mut().zip(&full) {
+            e.capped.clone_from(&f.capped);
+        }
         let longer = early.iter().zip(&full).any(|(e, f)| e.dt > 1.001 * f.dt);
         (full, longer.then_some(early))
-    }
-
-    /// Gives the unpromoted limits the note of the contact penalties full fidelity
-    /// lowered: the run keeps one set.
-    pub(crate) fn merge_capped(&mut self) {
-        let capped = self.phase_limits.first().map(|l| l.capped.clone());
-        for l in self.unpromoted_limits.iter_mut().flatten() {
-            l.capped.clone_from(capped.as_ref().unwrap_or(&vec![]));
-        }
     }
 
     /// The step limits that hold now: the unpromoted ones until the first element wakes.

@@ -45,16 +45,31 @@ fn force(r: &fdem::sim::RunResult) -> Vec<f64> {
     r.samples.iter().map(|s| s.values[k]).collect()
 }
 
-/// The force of run `r` at time `t`, linear between its rows.
-fn force_at(r: &fdem::sim::RunResult, t: f64) -> f64 {
-    let (f, s) = (force(r), &r.samples);
+/// `value(k)` of run `r`'s rows at time `t`, linear between its rows.
+fn at_time(r: &fdem::sim::RunResult, t: f64, value: impl Fn(usize) -> f64) -> f64 {
+    let s = &r.samples;
     let k = s
         .iter()
         .position(|s| s.time >= t)
         .unwrap_or(s.len() - 1)
         .max(1);
     let (t0, t1) = (s[k - 1].time, s[k].time);
-    f[k - 1] + (f[k] - f[k - 1]) * ((t - t0) / (t1 - t0)).clamp(0.0, 1.0)
+    value(k - 1) + (value(k) - value(k - 1)) * ((t - t0) / (t1 - t0)).clamp(0.0, 1.0)
+}
+
+/// The auto run follows full fidelity: its largest difference (`worst`, a fraction of the
+/// peak) and its energy error both under 1 %.
+fn assert_follows(auto: &fdem::sim::RunResult, worst: f64) {
+    assert!(
+        worst < 0.01,
+        "largest difference {:.3} % of the peak",
+        100.0 * worst
+    );
+    assert!(
+        auto.energy_error() < 0.01,
+        "energy error {}",
+        auto.energy_error()
+    );
 }
 
 /// At the default penalty 10 E the crack elements make the fracturable bar softer than
@@ -153,23 +168,14 @@ fn a_bar_promoted_mid_run_follows_the_fracturable_bar() {
     let b = force(&full);
     let peak = b.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     let worst = (auto.samples.iter().zip(force(&auto)))
-        .map(|(s, x)| (x - force_at(&full, s.time)).abs() / peak)
+        .map(|(s, x)| (x - at_time(&full, s.time, |k| b[k])).abs() / peak)
         .fold(0.0, f64::max);
     // the continuum's E A / L times the end's travel, v (T − ramp/2) = 0.36 mm
     assert!(
         (peak / (1e9 * 0.005 * 3.6e-4) - 1.0).abs() < 0.05,
         "peak {peak} N"
     );
-    assert!(
-        worst < 0.01,
-        "largest difference {:.3} % of the peak",
-        100.0 * worst
-    );
-    assert!(
-        auto.energy_error() < 0.01,
-        "energy error {}",
-        auto.energy_error()
-    );
+    assert_follows(&auto, worst);
 }
 
 /// A free bar (no supports) stretched by equal and opposite end pressures that rise to
@@ -252,16 +258,6 @@ fn an_unpromoted_bar_takes_the_elastic_step_and_the_full_one_at_promotion() {
     assert!(full.step_change.is_none() && full.unpromoted_dt.is_empty());
     let stretch =
         |r: &fdem::sim::RunResult, k: usize| r.samples[k].values[1] - r.samples[k].values[0];
-    let at = |r: &fdem::sim::RunResult, t: f64| {
-        let s = &r.samples;
-        let k = s
-            .iter()
-            .position(|s| s.time >= t)
-            .unwrap_or(s.len() - 1)
-            .max(1);
-        let w = ((t - s[k - 1].time) / (s[k].time - s[k - 1].time)).clamp(0.0, 1.0);
-        stretch(r, k - 1) + (stretch(r, k) - stretch(r, k - 1)) * w
-    };
     let peak = (0..full.samples.len())
         .map(|k| stretch(&full, k))
         .fold(0.0, f64::max);
@@ -271,18 +267,12 @@ fn an_unpromoted_bar_takes_the_elastic_step_and_the_full_one_at_promotion() {
         "peak elongation {peak} m"
     );
     let worst = (0..auto.samples.len())
-        .map(|k| (stretch(&auto, k) - at(&full, auto.samples[k].time)).abs() / peak)
+        .map(|k| {
+            let t = auto.samples[k].time;
+            (stretch(&auto, k) - at_time(&full, t, |j| stretch(&full, j))).abs() / peak
+        })
         .fold(0.0, f64::max);
-    assert!(
-        worst < 0.01,
-        "largest difference {:.3} % of the peak",
-        100.0 * worst
-    );
-    assert!(
-        auto.energy_error() < 0.01,
-        "energy error {}",
-        auto.energy_error()
-    );
+    assert_follows(&auto, worst);
 }
 
 /// Bad input: fidelity auto on a material without a finite strength (a script cannot make
