@@ -370,26 +370,24 @@ impl ModelBuilder {
         self.measures.push((name.into(), m));
     }
 
-    /// The fidelity block `b` is built with: `Auto` for a fracturable block when
-    /// `numerics.fidelity` is "auto".
+    /// The fidelity block `b` is built with: a fracturable block takes
+    /// `numerics.fidelity`'s ("auto", "elastic", "rigid"; its own for "block").
     pub fn fidelity_of(&self, b: &BlockSpec) -> Fidelity {
         match b.fidelity {
-            Fidelity::Fracturable if self.numerics.auto_fidelity => Fidelity::Auto,
+            Fidelity::Fracturable => self.numerics.fracturable_as,
             f => f,
         }
-    }
-
-    /// Whether any block is built as `Auto`.
-    fn any_auto(&self) -> bool {
-        self.blocks
-            .iter()
-            .any(|b| self.fidelity_of(b) == Fidelity::Auto)
     }
 
     /// Validates the scene, meshes it and resolves selections.
     pub fn build(&self) -> Result<Model> {
         self.validate()?;
-        if self.any_auto() && self.numerics.auto_fidelity {
+        // numerics.fidelity relabels the fracturable blocks before they are meshed
+        if self
+            .blocks
+            .iter()
+            .any(|b| self.fidelity_of(b) != b.fidelity)
+        {
             let mut b = self.clone();
             for blk in &mut b.blocks {
                 blk.fidelity = self.fidelity_of(blk);

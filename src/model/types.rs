@@ -255,8 +255,10 @@ pub struct Numerics {
     /// is promoted to fracturable: when any of its dormant crack elements reaches it, in
     /// the sense of `insert_at` (0 < k ≤ 1).
     pub promote_at: f64,
-    /// Every fracturable block of the scene is built as `Auto` (`numerics.fidelity: "auto"`).
-    pub auto_fidelity: bool,
+    /// The fidelity every fracturable block of the scene is built with
+    /// (`numerics.fidelity`): `Fracturable` (each block's own, "block"), `Auto`, `Elastic`
+    /// (auto's ceiling: no block ever cracks) or `Rigid`.
+    pub fracturable_as: Fidelity,
     /// Selective mass scaling β ≥ 0: the relative motion of the node copies that crack
     /// elements join carries `(1 + β)` times its mass, their motion together none more
     /// (`src/sim/selective.rs`), so the penalty of the crack elements sets a larger Δt.
@@ -295,7 +297,7 @@ impl Default for Numerics {
             insert_unit_cracks: false,
             insert_at: 1.0,
             promote_at: DEFAULT_PROMOTE_AT,
-            auto_fidelity: false,
+            fracturable_as: Fidelity::Fracturable,
             selective_mass: 0.0,
             selective_auto: false,
         }

@@ -6,7 +6,7 @@ use super::runner::Context;
 use super::specs::{block, material, motion, phase};
 use crate::geometry::Polygon;
 use crate::model::builder::{LoadSpec, MeasureSpec, MotionSpec, Origin};
-use crate::model::{Dof, JointKind, ModelBuilder};
+use crate::model::{Dof, Fidelity, JointKind, ModelBuilder};
 use rhai::{Array, Dynamic, Engine, Map, NativeCallContext};
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -413,11 +413,13 @@ pub fn register(engine: &mut Engine, ctx: Rc<RefCell<Context>>) {
             n.promote_at = num_or(&m, "promote_at", n.promote_at)?;
             match get_str(&m, "fidelity")?.as_deref() {
                 None => {}
-                Some("auto") => n.auto_fidelity = true,
-                Some("block") => n.auto_fidelity = false,
+                Some("block") => n.fracturable_as = Fidelity::Fracturable,
+                Some("auto") => n.fracturable_as = Fidelity::Auto,
+                Some("elastic") => n.fracturable_as = Fidelity::Elastic,
+                Some("rigid") => n.fracturable_as = Fidelity::Rigid,
                 Some(f) => {
                     return err(format!(
-                        "numerics fidelity `{f}` is not `auto` (every fracturable block starts elastic and is promoted) or `block` (each block's own)"
+                        "numerics fidelity `{f}` is not `block` (each block's own), `auto` (every fracturable block starts elastic and is promoted), `elastic` or `rigid` (every fracturable block built so)"
                     ))
                 }
             }

@@ -251,7 +251,12 @@ pub const NUMERICS: &[Key] = &[
     k("insert_cracks", "bool", "", "false"),
     k("insert_at", "number", "× strength", "1"),
     k("promote_at", "number", "× strength", "0.3"),
-    k("fidelity", "\"auto\" or \"block\"", "", "\"block\""),
+    k(
+        "fidelity",
+        "\"block\", \"auto\", \"elastic\" or \"rigid\"",
+        "",
+        "\"block\"",
+    ),
     k(
         "selective_mass",
         "number or \"auto\"",
