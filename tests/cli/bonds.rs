@@ -277,3 +277,48 @@ fn bonds_take_the_units_fidelity() {
     let plain = wall("running_bond", "");
     assert_eq!(count(&plain, Fidelity::Fracturable), plain.blocks.len());
 }
+
+/// `numerics.fidelity` builds every fracturable unit as it names: "elastic" as if each
+/// unit had been declared elastic (the same nodes, no crack element inside a unit),
+/// "rigid" as rigid bodies on those nodes, "block" each unit's own; any other value is
+/// an error at its line.
+#[test]
+fn numerics_fidelity_builds_every_fracturable_unit_so() {
+    use fdem::model::{Fidelity, Model};
+    let built = |extra: &str| wall("running_bond", extra).build().unwrap();
+    let in_units = |m: &Model| {
+        let body = |t: u32| m.tri_body[t as usize];
+        m.joints
+            .iter()
+            .filter(|j| body(j.tris[0]) == body(j.tris[1]))
+            .count()
+    };
+    let own = built("s.numerics(#{ fidelity: \"block\" });");
+    assert!(in_units(&own) > 100, "{}", in_units(&own));
+    let declared = built("o.fidelity = \"elastic\";");
+    assert!(declared.nodes.len() < own.nodes.len() / 2);
+    for (name, f) in [("elastic", Fidelity::Elastic), ("rigid", Fidelity::Rigid)] {
+        let m = built(&format!("s.numerics(#{{ fidelity: \"{name}\" }});"));
+        assert!(m.bodies.iter().all(|b| b.fidelity == f), "{name}");
+        assert_eq!(in_units(&m), 0, "{name}");
+        assert_eq!(m.nodes, declared.nodes, "{name}");
+        assert_eq!(m.joints.len(), declared.joints.len(), "{name}");
+    }
+    let dir = std::env::temp_dir().join(format!("fdem-bonds-fid-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bad.rhai");
+    std::fs::write(
+        &file,
+        "let s = scene();\ns.numerics(#{ fidelity: \"solid\" });\n",
+    )
+    .unwrap();
+    let opts = ScriptOptions {
+        check: true,
+        ..ScriptOptions::new(dir.join("out"))
+    };
+    let e = run_script(&file, opts).err().expect("an error").to_string();
+    assert!(
+        e.contains("bad.rhai:2:") && e.contains("numerics fidelity `solid`"),
+        "{e}"
+    );
+}
