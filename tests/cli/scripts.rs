@@ -651,3 +651,49 @@ fn summary_counts_mortar_joints_and_unit_crack_elements() {
         "{text}"
     );
 }
+
+/// The large façade (studies/scenes/large_facade.rhai) repeats its storeys and bays: on
+/// a coarse grid, each storey adds the same blocks and triangles, and so does each bay.
+#[test]
+fn the_large_facade_repeats_its_storeys_and_bays() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let scene = root.join("studies/scenes/large_facade.rhai");
+    let count = |storeys: i64, bays: i64| -> (u64, u64) {
+        let out = std::env::temp_dir().join(format!(
+            "fdem-large-{}-{storeys}-{bays}",
+            std::process::id()
+        ));
+        let o = super::run_fdem([
+            "check",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--set",
+            &format!("storeys={storeys}"),
+            "--set",
+            &format!("bays={bays}"),
+            "--set",
+            "mesh=[2, 1]",
+        ]);
+        let text = String::from_utf8_lossy(&o.stdout).to_string();
+        assert!(
+            o.status.success(),
+            "{text}{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let field = |unit: &str| -> u64 {
+            let line = text.lines().find(|l| l.contains(" blocks, ")).unwrap();
+            let at = line.find(unit).unwrap();
+            line[..at].rsplit(' ').next().unwrap().parse().unwrap()
+        };
+        (field(" blocks"), field(" triangles"))
+    };
+    let (b1, t1) = count(1, 1);
+    let (b2, t2) = count(2, 1);
+    let (b3, t3) = count(3, 1);
+    assert_eq!((b3 - b2, t3 - t2), (b2 - b1, t2 - t1));
+    let (_, t12) = count(1, 2);
+    let (_, t13) = count(1, 3);
+    assert_eq!(t13 - t12, t12 - t1);
+    assert!(t2 > t1 && t12 > t1, "{t1} {t2} {t12}");
+}
