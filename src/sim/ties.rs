@@ -43,7 +43,8 @@ pub(crate) struct Ties {
     pub next: Vec<u32>,
     /// `1 / Σ m` over each node's group (1/kg).
     pub inv_mass: Vec<f64>,
-    /// Total, crack-element and contact force on every node in this step (N).
+    /// Total, crack-element and contact force on every node in this step (N); empty with
+    /// selective mass, whose gather the groups read instead.
     pub f: Vec<[f64; 2]>,
     pub f_joint: Vec<[f64; 2]>,
     pub f_contact: Vec<[f64; 2]>,
@@ -112,14 +113,25 @@ impl Ties {
             }
         }
         let (auto_start, auto_joints) = super::arrays::csr(m.bodies.len(), of_block.into_iter());
+        // with selective mass the groups read its gather (`sum_groups`), not one of their own
+        let own_gather = || {
+            vec![
+                [0.0; 2];
+                if m.numerics.selective_mass > 0.0 {
+                    0
+                } else {
+                    nn
+                }
+            ]
+        };
         let mut t = Ties {
             on: st.joint_status.contains(&DORMANT),
             root: (0..nn as u32).collect(),
             next: (0..nn as u32).collect(),
             inv_mass: a.inv_mass.clone(),
-            f: vec![[0.0; 2]; nn],
-            f_joint: vec![[0.0; 2]; nn],
-            f_contact: vec![[0.0; 2]; nn],
+            f: own_gather(),
+            f_joint: own_gather(),
+            f_contact: own_gather(),
             group_f: vec![[0.0; 2]; nn],
             at,
             auto_blocks: auto_start.windows(2).filter(|w| w[1] > w[0]).count(),
