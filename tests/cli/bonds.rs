@@ -316,7 +316,10 @@ fn numerics_fidelity_builds_every_fracturable_unit_so() {
         check: true,
         ..ScriptOptions::new(dir.join("out"))
     };
-    let e = run_script(&file, opts).err().expect("an error").to_string();
+    let e = run_script(&file, opts)
+        .map(|_| ())
+        .expect_err("an error")
+        .to_string();
     assert!(
         e.contains("bad.rhai:2:") && e.contains("numerics fidelity `solid`"),
         "{e}"
