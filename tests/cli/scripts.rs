@@ -220,7 +220,7 @@ fn user_errors_have_messages_and_lines() {
         ("s.fix(#{ body: \"base\" });\ns.numerics(#{ insert_cracks: true, insert_at: 1.5 });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "numerics insert_at 1.5 must lie in (0, 1]", 6),
         // a promotion threshold outside (0, 1], at its s.numerics line
         ("s.fix(#{ body: \"base\" });\ns.numerics(#{ promote_at: 0.0 });\ns.phase(\"p\", #{ duration: 0.001 });\ns.run();\n", "numerics promote_at 0 must lie in (0, 1]", 6),
-        ("s.fix(#{ body: \"base\" });\ns.numerics(#{ fidelity: \"fast\" });\n", "numerics fidelity `fast` is not `auto`", 6),
+        ("s.fix(#{ body: \"base\" });\ns.numerics(#{ fidelity: \"fast\" });\n", "numerics fidelity `fast` is not `block`", 6),
         // a grid without cells
         ("s.block(\"b\", rect(0, 0.1, 0.1, 0.1), #{ material: \"stone\", grid: [0, 4], thickness: 0.1 });\n", "`grid` must be a whole number ≥ 1", 5),
         // an endless phase, at its s.phase line
