@@ -3,6 +3,7 @@ use super::arrays::gather;
 use super::loading::held_by_phase;
 use super::Simulation;
 use crate::model::MAX_AUTO_SELECTIVE_MASS;
+use rayon::prelude::*;
 
 /// What limits the time step, as reported to the user.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
@@ -454,28 +455,41 @@ impl Simulation {
             s.tied_update(&mu, &mut u);
         }
         let (mut lambda, mut prev, mut calm) = (0.0, 0.0, 0);
+        let mut ku = vec![[0.0; 2]; nn];
+        // the node loops run in parallel; the sums stay serial, in node order, so the
+        // bound is the same for any thread count
+        let largest = |u: &[[f64; 2]]| {
+            u.par_iter()
+                .map(|p| p[0].abs().max(p[1].abs()))
+                .reduce(|| 0.0, f64::max)
+        };
         for _ in 0..300 {
-            let umax = u
-                .iter()
-                .flat_map(|p| p.iter())
-                .fold(0.0_f64, |a, b| a.max(b.abs()));
+            let umax = largest(&u);
             if umax == 0.0 {
                 break;
             }
-            for i in 0..nn {
-                s.state.x[i] = [
-                    x0[i][0] + eps * u[i][0] / umax,
-                    x0[i][1] + eps * u[i][1] / umax,
-                ];
-            }
+            s.state
+                .x
+                .par_iter_mut()
+                .zip(x0.par_iter().zip(&u))
+                .for_each(|(x, (x0, u))| {
+                    *x = [x0[0] + eps * u[0] / umax, x0[1] + eps * u[1] / umax]
+                });
             force(&mut *s, &mut f);
-            let (mut uku, mut umu) = (0.0, 0.0);
             // K u on the free directions, λ = uᵀKu / uᵀMu
-            let mut ku = vec![[0.0; 2]; nn];
+            ku.par_iter_mut().enumerate().for_each(|(i, k)| {
+                for d in 0..2 {
+                    k[d] = if free(i, d) {
+                        -(f[i][d] - f0[i][d]) * umax / eps
+                    } else {
+                        0.0
+                    };
+                }
+            });
+            let (mut uku, mut umu) = (0.0, 0.0);
             for i in 0..nn {
                 for d in 0..2 {
                     if free(i, d) {
-                        ku[i][d] = -(f[i][d] - f0[i][d]) * umax / eps;
                         uku += u[i][d] * ku[i][d];
                         umu += u[i][d] * u[i][d] * s.arrays.mass[i];
                     }
@@ -491,23 +505,18 @@ impl Simulation {
                 // u ← M⁻¹ K u of the tied system: a group moves as one
                 s.tied_update(&ku, &mut u);
             } else {
-                for i in 0..nn {
+                let mass = &s.arrays.mass;
+                u.par_iter_mut().enumerate().for_each(|(i, ui)| {
                     for d in 0..2 {
-                        u[i][d] = if free(i, d) {
-                            ku[i][d] / s.arrays.mass[i]
-                        } else {
-                            0.0
-                        };
+                        ui[d] = if free(i, d) { ku[i][d] / mass[i] } else { 0.0 };
                     }
-                }
+                });
             }
             lambda = uku / umu;
-            let norm = u
-                .iter()
-                .flat_map(|p| p.iter())
-                .fold(0.0_f64, |a, b| a.max(b.abs()));
+            let norm = largest(&u);
             if norm > 0.0 {
-                u.iter_mut().for_each(|p| *p = [p[0] / norm, p[1] / norm]);
+                u.par_iter_mut()
+                    .for_each(|p| *p = [p[0] / norm, p[1] / norm]);
             }
             if (lambda - prev).abs() <= 1e-6 * lambda {
                 calm += 1;
@@ -524,7 +533,7 @@ impl Simulation {
 
     /// Sums the triangle (and optionally crack-element) forces per node.
     pub(crate) fn gather_internal(&self, with_joints: bool, out: &mut [[f64; 2]]) {
-        for (i, o) in out.iter_mut().enumerate() {
+        out.par_iter_mut().enumerate().for_each(|(i, o)| {
             let (a, st) = (&self.arrays, &self.state);
             let mut f = gather(&a.tri_slot_start, &a.tri_slots, &st.tri_f, i);
             if with_joints {
@@ -532,6 +541,6 @@ impl Simulation {
                 f = [f[0] + j[0], f[1] + j[1]];
             }
             *o = f;
-        }
+        });
     }
 }
