@@ -114,16 +114,12 @@ impl Ties {
         }
         let (auto_start, auto_joints) = super::arrays::csr(m.bodies.len(), of_block.into_iter());
         // with selective mass the groups read its gather (`sum_groups`), not one of their own
-        let own_gather = || {
-            vec![
-                [0.0; 2];
-                if m.numerics.selective_mass > 0.0 {
-                    0
-                } else {
-                    nn
-                }
-            ]
+        let own = if m.numerics.selective_mass > 0.0 {
+            0
+        } else {
+            nn
         };
+        let own_gather = || vec![[0.0; 2]; own];
         let mut t = Ties {
             on: st.joint_status.contains(&DORMANT),
             root: (0..nn as u32).collect(),

@@ -487,16 +487,19 @@ impl Simulation {
                 }
             });
             let (mut uku, mut umu) = (0.0, 0.0);
+            let lumped = !s.selective.on;
             for i in 0..nn {
                 for d in 0..2 {
                     if free(i, d) {
                         uku += u[i][d] * ku[i][d];
-                        umu += u[i][d] * u[i][d] * s.arrays.mass[i];
+                        if lumped {
+                            umu += u[i][d] * u[i][d] * s.arrays.mass[i];
+                        }
                     }
                 }
             }
             if s.selective.on {
-                // u ← M⁻¹ K u with the groups' mass matrix
+                // u ← M⁻¹ K u with the groups' mass matrix, whose uᵀMu it gives
                 umu = s.selective.norm2(&u, &s.arrays.mass);
                 let a = &s.arrays;
                 s.selective

@@ -1,21 +1,26 @@
 //! Bond generators of the stdlib: counts, overlap rules, areas, openings.
 use fdem::script::{run_script, ScriptOptions};
 
-fn scenes(body: &str) -> Vec<fdem::ModelBuilder> {
+/// Checks the script `body`, written as `name.rhai` in a folder of its own: its scenes,
+/// or the error as the CLI prints it.
+fn check(name: &str, body: &str) -> Result<Vec<fdem::ModelBuilder>, String> {
     static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let k = N.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
     let dir = std::env::temp_dir().join(format!("fdem-bonds-{}-{k}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("bond.rhai");
+    let file = dir.join(format!("{name}.rhai"));
     std::fs::write(&file, body).unwrap();
     let opts = ScriptOptions {
         check: true,
         ..ScriptOptions::new(dir.join("out"))
     };
     run_script(&file, opts)
+        .map(|(_, scenes)| scenes)
         .map_err(|e| e.to_string())
-        .unwrap()
-        .1
+}
+
+fn scenes(body: &str) -> Vec<fdem::ModelBuilder> {
+    check("bond", body).unwrap()
 }
 
 fn wall(bond: &str, extra: &str) -> fdem::ModelBuilder {
@@ -304,22 +309,8 @@ fn numerics_fidelity_builds_every_fracturable_unit_so() {
         assert_eq!(m.nodes, declared.nodes, "{name}");
         assert_eq!(m.joints.len(), declared.joints.len(), "{name}");
     }
-    let dir = std::env::temp_dir().join(format!("fdem-bonds-fid-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("bad.rhai");
-    std::fs::write(
-        &file,
-        "let s = scene();\ns.numerics(#{ fidelity: \"solid\" });\n",
-    )
-    .unwrap();
-    let opts = ScriptOptions {
-        check: true,
-        ..ScriptOptions::new(dir.join("out"))
-    };
-    let e = run_script(&file, opts)
-        .map(|_| ())
-        .expect_err("an error")
-        .to_string();
+    let bad = "let s = scene();\ns.numerics(#{ fidelity: \"solid\" });\n";
+    let e = check("bad", bad).map(|_| ()).expect_err("an error");
     assert!(
         e.contains("bad.rhai:2:") && e.contains("numerics fidelity `solid`"),
         "{e}"
